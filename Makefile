@@ -1,0 +1,110 @@
+# DMM - dynamic muscle model.  `make` builds the CLI with gcc and make alone;
+# `make demo` runs the shipped example; `make check` installs what the tests
+# need (Debian packages, as root) and runs every suite.
+#
+# Layout of the build: $(BUILD)/obj/<dir>/<file>.o, $(BUILD)/lib*.a,
+# $(BUILD)/dmm, $(BUILD)/tests/<suite>.  Another configuration (the
+# sanitizers) builds into its own $(BUILD) with `make BUILD=... SAN=1`.
+
+BUILD ?= build
+CC ?= gcc
+ifeq ($(CC),cc)
+CC := gcc
+endif
+
+# The warning set of the core (SPEC: -Wall -Wextra -Wdouble-promotion
+# -Wconversion -Wshadow -ffp-contract=off, and -Werror in CI).
+WARN := -std=c99 -Wall -Wextra -Wdouble-promotion -Wconversion -Wshadow \
+        -Wundef -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual \
+        -ffp-contract=off
+WERROR ?= -Werror
+OPT ?= -O2 -g
+SAN ?=
+SANITIZE := -fsanitize=address,undefined,float-divide-by-zero,float-cast-overflow \
+            -fno-sanitize-recover=all -fno-omit-frame-pointer
+SANFLAGS := $(if $(SAN),$(SANITIZE))
+
+CPPFLAGS := -Iinclude -Icore -Iport/host
+CFLAGS := $(OPT) $(WARN) $(WERROR) $(SANFLAGS)
+# Host tools and tests may use POSIX (directories, rename, isatty).
+HOST_CFLAGS := $(CFLAGS) -D_POSIX_C_SOURCE=200809L
+LDLIBS := -lm
+
+CORE_SRC := $(wildcard core/*.c)
+HOST_SRC := $(filter-out port/host/dmm_main.c,$(wildcard port/host/*.c))
+CORE_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC))
+HOST_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(HOST_SRC))
+LIBCORE := $(BUILD)/libdmm.a
+LIBHOST := $(BUILD)/libdmmhost.a
+
+.PHONY: all cli demo check test-suites deps clean core-arm tools
+all: $(BUILD)/dmm tools
+
+$(BUILD)/obj/core/%.o: core/%.c $(wildcard include/*.h core/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+
+$(BUILD)/obj/%.o: %.c $(wildcard include/*.h core/*.h port/host/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(HOST_CFLAGS) -c $< -o $@
+
+$(LIBCORE): $(CORE_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^
+
+$(LIBHOST): $(HOST_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^
+
+$(BUILD)/dmm: $(BUILD)/obj/port/host/dmm_main.o $(LIBHOST) $(LIBCORE)
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
+
+cli: $(BUILD)/dmm
+
+# Host tools: tools/<name>.c -> $(BUILD)/<name>
+TOOL_SRC := $(wildcard tools/*.c)
+TOOL_BIN := $(patsubst tools/%.c,$(BUILD)/%,$(TOOL_SRC))
+tools: $(TOOL_BIN)
+$(BUILD)/%: $(BUILD)/obj/tools/%.o $(LIBHOST) $(LIBCORE)
+	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
+
+# ---------------------------------------------------------------- demo
+DEMO_MODEL := examples/appendix-b
+DEMO_CSV := $(BUILD)/demo/appendix-b.csv
+demo: $(BUILD)/dmm
+	@mkdir -p $(BUILD)/demo
+	@./$(BUILD)/dmm run $(DEMO_MODEL) -o $(DEMO_CSV)
+	@./$(BUILD)/dmm table $(DEMO_CSV) --node 3
+	@echo "Full results ($(words $(shell cat $(DEMO_CSV) | wc -l)) lines incl. header): $(DEMO_CSV)"
+
+# ---------------------------------------------------------------- tests
+UNIT_SRC := $(wildcard tests/unit/test_*.c)
+UNIT_BIN := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
+XFAIL_SRC := $(wildcard tests/unit/xfail_*.c)
+XFAIL_BIN := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(XFAIL_SRC))
+TEST_UTIL := $(BUILD)/obj/tests/unit/dmm_test.o
+
+$(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(TEST_UTIL) $(LIBHOST) $(LIBCORE)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $^ -lcmocka $(LDLIBS) -o $@
+
+test-bins: $(UNIT_BIN) $(XFAIL_BIN) $(BUILD)/dmm tools
+
+# Runs every suite of this configuration; prints per-suite counts.
+RESULTS ?= $(BUILD)/results
+test-suites: test-bins
+	@tests/run-suites.sh $(BUILD) $(RESULTS) $(UNIT_BIN) $(XFAIL_BIN) $(wildcard tests/cli/test_*.sh)
+
+deps:
+	@tools/install-deps.sh
+
+# `make check`: install what is missing, run the suites of every
+# configuration, end with one line "N passed, N failed".
+check: deps
+	@rm -f $(BUILD)/results/*.counts
+	@$(MAKE) --no-print-directory test-suites BUILD=$(BUILD) RESULTS=$(BUILD)/results
+	@$(MAKE) --no-print-directory test-suites BUILD=$(BUILD)/asan SAN=1 OPT="-O1 -g" RESULTS=$(BUILD)/results
+	@tests/summary.sh $(BUILD)/results
+
+clean:
+	rm -rf $(BUILD)

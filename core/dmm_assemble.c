@@ -1,0 +1,203 @@
+/*
+ * dmm_assemble.c - residual and Jacobian assembly.
+ */
+#include "dmm_assemble.h"
+
+#include "dmm_bar.h"
+#include "dmm_math.h"
+#include "dmm_panel.h"
+
+static void dmm_asm_trial_velocity(dmm_instance *inst)
+{
+    uint32_t n = 2u * inst->model->n_nodes;
+    uint32_t d;
+    for (d = 0; d < n; d++) {
+        inst->vs[d] = inst->c_v * (inst->us[d] - inst->u[d]) +
+                      inst->kv_v * inst->v[d] + inst->kv_a * inst->a[d];
+    }
+}
+
+static void dmm_asm_clear(dmm_instance *inst, int want_jac)
+{
+    const dmm_model *m = inst->model;
+    uint32_t k;
+    for (k = 0; k < m->n_unknowns; k++) {
+        inst->rhs[k] = 0.0f;
+    }
+    for (k = 0; want_jac && k < m->jac_len; k++) {
+        inst->jac[k] = 0.0f;
+    }
+}
+
+static void dmm_asm_add(dmm_instance *inst, int16_t r, int16_t c, float x)
+{
+    if (r >= 0 && c >= 0) {
+        inst->jac[dmm_asm_jac_index(inst->model, (uint32_t)r, (uint32_t)c)] += x;
+    }
+}
+
+/* The bar's 4x4 tangent [[kb, -kb], [-kb, kb]] into the Jacobian. */
+static void dmm_asm_bar_jac(dmm_instance *inst, const dmm_bar *b,
+                            const float kb[4])
+{
+    int r, c;
+    for (r = 0; r < 2; r++) {
+        for (c = 0; c < 2; c++) {
+            float x = kb[2 * r + c];
+            dmm_asm_add(inst, b->unk[r], b->unk[c], x);
+            dmm_asm_add(inst, b->unk[r], b->unk[2 + c], -x);
+            dmm_asm_add(inst, b->unk[2 + r], b->unk[c], -x);
+            dmm_asm_add(inst, b->unk[2 + r], b->unk[2 + c], x);
+        }
+    }
+}
+
+static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
+{
+    const dmm_model *m = inst->model;
+    uint32_t k;
+    for (k = 0; k < m->n_bars; k++) {
+        const dmm_bar *b = &m->bar[k];
+        dmm_bar_state s;
+        float fx, fy;
+        if (dmm_bar_eval(b, (dmm_force_length)m->force_length, inst->us, inst->vs,
+                         act, inst->use_fv, &s) != 0) {
+            return DMM_COLLAPSED;
+        }
+        fx = s.force * s.n[0];
+        fy = s.force * s.n[1];
+        if (b->unk[0] >= 0) inst->rhs[b->unk[0]] += fx;
+        if (b->unk[1] >= 0) inst->rhs[b->unk[1]] += fy;
+        if (b->unk[2] >= 0) inst->rhs[b->unk[2]] -= fx;
+        if (b->unk[3] >= 0) inst->rhs[b->unk[3]] -= fy;
+        if (want_jac) {
+            float kb[4];
+            dmm_bar_tangent(&s, inst->c_v, kb);
+            dmm_asm_bar_jac(inst, b, kb);
+        }
+    }
+    return DMM_CONVERGED;
+}
+
+/* Inertia M a_s and the external load F on every free DOF. */
+static void dmm_asm_nodes(dmm_instance *inst, int want_jac)
+{
+    const dmm_model *m = inst->model;
+    uint32_t d;
+    for (d = 0; d < 2u * m->n_nodes; d++) {
+        int16_t q = m->unk[d];
+        float mass = m->mass[d >> 1];
+        float acc;
+        if (q < 0) {
+            continue;
+        }
+        acc = inst->c_a * (inst->us[d] - inst->u[d]) + inst->ka_v * inst->v[d] +
+              inst->ka_a * inst->a[d];
+        inst->rhs[q] -= mass * acc - m->force[d];
+        if (want_jac) {
+            dmm_asm_add(inst, q, q, inst->c_a * mass);
+        }
+    }
+}
+
+static void dmm_asm_panel_coords(const dmm_instance *inst, const dmm_panel *p,
+                                 float x[8])
+{
+    const dmm_model *m = inst->model;
+    int c;
+    for (c = 0; c < 4; c++) {
+        uint32_t q = 2u * p->node[c];
+        x[2 * c] = m->x0[q] + inst->us[q];
+        x[2 * c + 1] = m->x0[q + 1] + inst->us[q + 1];
+    }
+}
+
+static void dmm_asm_panel_jac(dmm_instance *inst, const dmm_panel *p,
+                              const float grad[8], const float hess[64])
+{
+    int r, c;
+    for (r = 0; r < 8; r++) {
+        if (p->unk[r] < 0) {
+            continue;
+        }
+        for (c = 0; c < 8; c++) {
+            dmm_asm_add(inst, p->unk[r], p->unk[c], hess[8 * r + c]);
+        }
+        dmm_asm_add(inst, p->unk[r], p->lam, grad[r]);
+        dmm_asm_add(inst, p->lam, p->unk[r], grad[r]);
+    }
+}
+
+static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
+                                  float *constraint)
+{
+    const dmm_model *m = inst->model;
+    float hess[64];
+    uint32_t k;
+    int c;
+    *constraint = 0.0f;
+    for (k = 0; k < m->n_panels; k++) {
+        const dmm_panel *p = &m->panel[k];
+        float lam = inst->lams[k];
+        float x[8], sine;
+        dmm_panel_geom g;
+        dmm_asm_panel_coords(inst, p, x);
+        if (dmm_panel_eval(x, &g, want_jac ? hess : 0, lam) != 0) {
+            return DMM_COLLAPSED;
+        }
+        sine = g.sine * p->orient;
+        if (!(sine > 0.0f) || !(sine < DMM_ASM_SINE_MAX)) {
+            return DMM_COLLAPSED;
+        }
+        for (c = 0; c < 8; c++) {
+            if (p->unk[c] >= 0) {
+                inst->rhs[p->unk[c]] -= lam * g.grad[c];
+            }
+        }
+        inst->rhs[p->lam] = -(g.vol - p->vol0);
+        *constraint = dmm_maxf(*constraint, dmm_absf(g.vol / p->vol0 - 1.0f));
+        if (want_jac) {
+            dmm_asm_panel_jac(inst, p, g.grad, hess);
+        }
+    }
+    return DMM_CONVERGED;
+}
+
+static float dmm_asm_residual_norm(const dmm_instance *inst)
+{
+    const dmm_model *m = inst->model;
+    float big = 0.0f;
+    uint32_t d;
+    for (d = 0; d < 2u * m->n_nodes; d++) {
+        int16_t q = m->unk[d];
+        if (q >= 0) {
+            float x = dmm_absf(inst->rhs[q]);
+            if (!(x <= big)) {
+                big = x; /* keeps a NaN */
+            }
+        }
+    }
+    return big;
+}
+
+dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
+                         dmm_asm_norms *norms)
+{
+    dmm_outcome o;
+    dmm_asm_trial_velocity(inst);
+    dmm_asm_clear(inst, want_jac);
+    o = dmm_asm_bars(inst, act, want_jac);
+    if (o != DMM_CONVERGED) {
+        return o;
+    }
+    dmm_asm_nodes(inst, want_jac);
+    o = dmm_asm_panels(inst, want_jac, &norms->constraint);
+    if (o != DMM_CONVERGED) {
+        return o;
+    }
+    norms->residual = dmm_asm_residual_norm(inst);
+    if (!dmm_isfinite(norms->residual) || !dmm_isfinite(norms->constraint)) {
+        return DMM_NONFINITE;
+    }
+    return DMM_CONVERGED;
+}

@@ -1,0 +1,41 @@
+/*
+ * dmm_assemble.h - the discrete residual [R; c] of SPEC.md sections 5-6 at
+ * the solve-point iterate (inst->us, inst->lams) and its exact Jacobian
+ * (section 7).
+ *
+ *   R = f_int(u_s, v_s) + M a_s - F + sum_p lambda_p grad V_p   (N)
+ *   c = V_p(u_s) - V_p(0)                                       (mm^3)
+ *
+ * The multiplier unknown is the thesis's lambda (N/mm^2) and the
+ * constraint row is V - V0: the same Newton iterates as the normalised
+ * g = V/V0 - 1 with multiplier lambda V0, but a Jacobian whose constraint
+ * rows and columns are of the size of the stiffness entries.
+ */
+#ifndef DMM_ASSEMBLE_H
+#define DMM_ASSEMBLE_H
+
+#include "dmm.h"
+
+typedef struct {
+    float residual;   /* max |R| over the free DOFs (N) */
+    float constraint; /* max |V/V0 - 1| over the panels */
+} dmm_asm_norms;
+
+/* Fills inst->vs, inst->rhs = -[R; c] and, if want_jac, inst->jac.
+ * act: activation at the solve point.  Returns DMM_CONVERGED (0) when
+ * everything evaluated, DMM_COLLAPSED or DMM_NONFINITE otherwise. */
+dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
+                         dmm_asm_norms *norms);
+
+/* Index of Jacobian entry (row r, column c) in inst->jac. */
+static inline uint32_t dmm_asm_jac_index(const dmm_model *m, uint32_t r,
+                                         uint32_t c)
+{
+    return r * m->n_unknowns + c;
+}
+
+/* A panel's sine (times its orientation) must stay in (0, 1): beyond it the
+ * pinnation angle has reached 0 or 90 degrees. */
+#define DMM_ASM_SINE_MAX 0.99999f
+
+#endif /* DMM_ASSEMBLE_H */

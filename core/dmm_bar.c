@@ -1,0 +1,72 @@
+/*
+ * dmm_bar.c - bar kinematics, force and tangent.
+ */
+#include "dmm_bar.h"
+
+#include "dmm_law.h"
+#include "dmm_math.h"
+
+/* N = sigma_max A (a f_L(lambda) f_V(r) + f_P(lambda)), lambda = l / l_opt,
+ * r = rate / (vmax l_opt). */
+static void dmm_bar_fibre(const dmm_bar *b, dmm_force_length fl, float act,
+                          int use_fv, dmm_bar_state *s)
+{
+    float lam = s->len * b->inv_lopt;
+    float dfl, dfp, dfv;
+    float fl_val = dmm_law_active(fl, lam, &dfl);
+    float fp_val = dmm_law_passive(lam, &dfp);
+    float fv_val = 1.0f;
+    dfv = 0.0f;
+    if (use_fv) {
+        fv_val = dmm_law_velocity(s->rate * b->inv_vmax, &dfv);
+    }
+    s->force = b->stiff * (act * fl_val * fv_val + fp_val);
+    s->k_len = b->stiff * (act * dfl * fv_val + dfp) * b->inv_lopt;
+    s->k_rate = b->stiff * act * fl_val * dfv * b->inv_vmax;
+}
+
+int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const float *u,
+                 const float *v, float act, int use_fv, dmm_bar_state *s)
+{
+    uint32_t i = 2u * b->node[0];
+    uint32_t j = 2u * b->node[1];
+    float dx = b->d0[0] + (u[j] - u[i]);
+    float dy = b->d0[1] + (u[j + 1] - u[i + 1]);
+    float len = sqrtf(dx * dx + dy * dy);
+    float inv;
+
+    if (!(len > 1.0e-6f * b->len0) || !dmm_isfinite(len)) {
+        return 1;
+    }
+    inv = 1.0f / len;
+    s->len = len;
+    s->n[0] = dx * inv;
+    s->n[1] = dy * inv;
+    s->dv[0] = v[j] - v[i];
+    s->dv[1] = v[j + 1] - v[i + 1];
+    s->rate = s->n[0] * s->dv[0] + s->n[1] * s->dv[1];
+    if (b->type == (uint8_t)DMM_BAR_FIBRE) {
+        dmm_bar_fibre(b, fl, act, use_fv, s);
+    } else {
+        s->force = b->stiff * (len - b->len0);
+        s->k_len = b->stiff;
+        s->k_rate = 0.0f;
+    }
+    return 0;
+}
+
+void dmm_bar_tangent(const dmm_bar_state *s, float c_v, float kb[4])
+{
+    float nx = s->n[0];
+    float ny = s->n[1];
+    float inv = 1.0f / s->len;
+    float geo = s->force * inv;
+    float wx = (s->dv[0] - nx * s->rate) * inv + c_v * nx;
+    float wy = (s->dv[1] - ny * s->rate) * inv + c_v * ny;
+    float kl = s->k_len - geo; /* k_len n n' + geo (I - n n') */
+
+    kb[0] = kl * nx * nx + geo + s->k_rate * nx * wx;
+    kb[1] = kl * nx * ny + s->k_rate * nx * wy;
+    kb[2] = kl * ny * nx + s->k_rate * ny * wx;
+    kb[3] = kl * ny * ny + geo + s->k_rate * ny * wy;
+}

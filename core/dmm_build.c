@@ -1,0 +1,421 @@
+/*
+ * dmm_build.c - model description -> dmm_model: validation, derived
+ * constants (SPEC.md sections 1, 3, 5) and a banded unknown ordering.
+ */
+#include "dmm_build.h"
+
+#include "dmm_math.h"
+#include "dmm_order.h"
+#include "dmm_panel.h"
+
+#define DMM_PI 3.14159265358979f
+
+dmm_material dmm_material_default(void)
+{
+    dmm_material m;
+    m.e_sheath = 600.0f;
+    m.e_tendon = 1200.0f;
+    m.sigma_max = 0.4f;
+    m.vmax = 8.0f;
+    m.density = 1.0e-9f;
+    m.optimum_muscle_length = 0.0f;
+    m.force_length = (uint8_t)DMM_FL_PARABOLA;
+    m.origin = -1;
+    m.insertion = -1;
+    return m;
+}
+
+static dmm_build_error dmm_build_fail(dmm_build_report *r, dmm_build_error e,
+                                      int32_t item, int32_t other,
+                                      const char *what)
+{
+    if (r != 0) {
+        r->error = e;
+        r->item = item;
+        r->other = other;
+        r->what = what;
+    }
+    return e;
+}
+
+static int dmm_build_positive(float x)
+{
+    return x > 0.0f && dmm_isfinite(x);
+}
+
+static dmm_build_error dmm_build_check_counts(const dmm_desc *d,
+                                              dmm_build_report *r)
+{
+    if (d->n_nodes < 2u || d->n_nodes > (uint32_t)DMM_MAX_NODES) {
+        return dmm_build_fail(r, DMM_BUILD_TOO_MANY_NODES, (int32_t)d->n_nodes,
+                              DMM_MAX_NODES, "node count outside 2..DMM_MAX_NODES");
+    }
+    if (d->n_bars < 1u || d->n_bars > (uint32_t)DMM_MAX_BARS) {
+        return dmm_build_fail(r, DMM_BUILD_TOO_MANY_BARS, (int32_t)d->n_bars,
+                              DMM_MAX_BARS, "bar count outside 1..DMM_MAX_BARS");
+    }
+    if (d->n_panels > (uint32_t)DMM_MAX_PANELS) {
+        return dmm_build_fail(r, DMM_BUILD_TOO_MANY_PANELS, (int32_t)d->n_panels,
+                              DMM_MAX_PANELS, "panel count above DMM_MAX_PANELS");
+    }
+    return DMM_BUILD_OK;
+}
+
+static dmm_build_error dmm_build_check_material(const dmm_material *m,
+                                                dmm_build_report *r)
+{
+    if (!dmm_build_positive(m->e_sheath) || !dmm_build_positive(m->e_tendon) ||
+        !dmm_build_positive(m->vmax) || !(m->sigma_max >= 0.0f) ||
+        !dmm_isfinite(m->sigma_max) || !(m->density >= 0.0f) ||
+        !dmm_isfinite(m->density) || !dmm_isfinite(m->optimum_muscle_length) ||
+        m->force_length > (uint8_t)DMM_FL_PIECEWISE) {
+        return dmm_build_fail(r, DMM_BUILD_MATERIAL, 0, 0,
+                              "material constant out of range");
+    }
+    return DMM_BUILD_OK;
+}
+
+static dmm_build_error dmm_build_check_nodes(const dmm_desc *d,
+                                             dmm_build_report *r)
+{
+    uint32_t k;
+    for (k = 0; k < d->n_nodes; k++) {
+        if (!dmm_isfinite(d->xy[2 * k]) || !dmm_isfinite(d->xy[2 * k + 1])) {
+            return dmm_build_fail(r, DMM_BUILD_BAD_COORDINATE, (int32_t)k, 0,
+                                  "coordinate is not a finite number");
+        }
+    }
+    for (k = 0; d->force != 0 && k < 2u * d->n_nodes; k++) {
+        if (!dmm_isfinite(d->force[k])) {
+            return dmm_build_fail(r, DMM_BUILD_BAD_FORCE, (int32_t)k, 0,
+                                  "force is not a finite number");
+        }
+    }
+    return DMM_BUILD_OK;
+}
+
+/* Largest coordinate magnitude: the length scale of "zero length". */
+static float dmm_build_size(const dmm_desc *d)
+{
+    float big = 0.0f;
+    uint32_t k;
+    for (k = 0; k < 2u * d->n_nodes; k++) {
+        big = dmm_maxf(big, dmm_absf(d->xy[k]));
+    }
+    return big > 0.0f ? big : 1.0f;
+}
+
+static int dmm_build_same_bar(const dmm_desc_bar *a, const dmm_desc_bar *b)
+{
+    return (a->node[0] == b->node[0] && a->node[1] == b->node[1]) ||
+           (a->node[0] == b->node[1] && a->node[1] == b->node[0]);
+}
+
+static dmm_build_error dmm_build_check_bar(const dmm_desc *d, uint32_t k,
+                                           float tiny, dmm_build_report *r)
+{
+    const dmm_desc_bar *b = &d->bar[k];
+    uint32_t i = b->node[0];
+    uint32_t j = b->node[1];
+    uint32_t m;
+    float dx, dy;
+    if (i >= d->n_nodes || j >= d->n_nodes) {
+        return dmm_build_fail(r, DMM_BUILD_BAR_NODE, (int32_t)k, 0,
+                              "bar refers to a node that does not exist");
+    }
+    if (b->type < 1u || b->type > 3u) {
+        return dmm_build_fail(r, DMM_BUILD_BAR_TYPE, (int32_t)k, 0,
+                              "bar type must be 1 (fibre), 2 (sheath) or 3 (tendon)");
+    }
+    if (!dmm_build_positive(b->diameter) || !dmm_build_positive(b->depth)) {
+        return dmm_build_fail(r, DMM_BUILD_BAR_SIZE, (int32_t)k, 0,
+                              "bar diameter and depth must be positive");
+    }
+    dx = d->xy[2 * j] - d->xy[2 * i];
+    dy = d->xy[2 * j + 1] - d->xy[2 * i + 1];
+    if (i == j || !(sqrtf(dx * dx + dy * dy) > tiny)) {
+        return dmm_build_fail(r, DMM_BUILD_BAR_ZERO_LENGTH, (int32_t)k, 0,
+                              "bar has zero length");
+    }
+    for (m = 0; m < k; m++) {
+        if (dmm_build_same_bar(&d->bar[m], b)) {
+            return dmm_build_fail(r, DMM_BUILD_BAR_DUPLICATE, (int32_t)k,
+                                  (int32_t)m, "bar repeats an earlier bar");
+        }
+    }
+    return DMM_BUILD_OK;
+}
+
+/* Is there a bar of the given type between nodes a and b? */
+static int dmm_build_has_bar(const dmm_desc *d, uint32_t a, uint32_t b,
+                             uint8_t type)
+{
+    uint32_t k;
+    for (k = 0; k < d->n_bars; k++) {
+        const dmm_desc_bar *x = &d->bar[k];
+        int joins = (x->node[0] == a && x->node[1] == b) ||
+                    (x->node[0] == b && x->node[1] == a);
+        if (joins && x->type == type) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static void dmm_build_panel_coords(const dmm_desc *d, const uint16_t node[4],
+                                   float p[8])
+{
+    int k;
+    for (k = 0; k < 4; k++) {
+        p[2 * k] = d->xy[2u * node[k]];
+        p[2 * k + 1] = d->xy[2u * node[k] + 1];
+    }
+}
+
+static dmm_build_error dmm_build_check_panel_geometry(const dmm_desc *d,
+                                                      uint32_t k,
+                                                      dmm_build_report *r)
+{
+    dmm_panel_geom g;
+    float p[8];
+    int c;
+    dmm_build_panel_coords(d, d->panel[k].node, p);
+    if (dmm_panel_eval(p, &g, 0, 0.0f) != 0 || !(g.vol > 0.0f) ||
+        !(dmm_absf(g.sine) > 1.0e-3f)) {
+        return dmm_build_fail(r, DMM_BUILD_PANEL_DEGENERATE, (int32_t)k, 0,
+                              "panel is degenerate (zero volume or zero pinnation)");
+    }
+    for (c = 0; c < 4; c++) {
+        if (!(g.s[c] * g.sine > 0.0f)) {
+            return dmm_build_fail(r, DMM_BUILD_PANEL_TWISTED, (int32_t)k, c,
+                                  "panel is twisted: its corner sines differ in sign");
+        }
+    }
+    return DMM_BUILD_OK;
+}
+
+static dmm_build_error dmm_build_check_panel(const dmm_desc *d, uint32_t k,
+                                             dmm_build_report *r)
+{
+    static const uint8_t edge[4][3] = {
+        {0, 1, DMM_BAR_FIBRE}, {2, 3, DMM_BAR_FIBRE},
+        {0, 2, DMM_BAR_SHEATH}, {1, 3, DMM_BAR_SHEATH}};
+    const uint16_t *n = d->panel[k].node;
+    int a, b;
+    for (a = 0; a < 4; a++) {
+        if (n[a] >= d->n_nodes) {
+            return dmm_build_fail(r, DMM_BUILD_PANEL_NODE, (int32_t)k, a,
+                                  "panel refers to a node that does not exist");
+        }
+        for (b = 0; b < a; b++) {
+            if (n[a] == n[b]) {
+                return dmm_build_fail(r, DMM_BUILD_PANEL_NODE, (int32_t)k, a,
+                                      "panel uses the same node twice");
+            }
+        }
+    }
+    for (a = 0; a < 4; a++) {
+        if (!dmm_build_has_bar(d, n[edge[a][0]], n[edge[a][1]], edge[a][2])) {
+            return dmm_build_fail(r, DMM_BUILD_PANEL_EDGE, (int32_t)k, a,
+                                  "panel edge is not the bar SPEC.md requires");
+        }
+    }
+    return dmm_build_check_panel_geometry(d, k, r);
+}
+
+static dmm_build_error dmm_build_check_muscle(const dmm_desc *d,
+                                              uint32_t *origin,
+                                              uint32_t *insertion,
+                                              dmm_build_report *r)
+{
+    int32_t o = d->mat.origin < 0 ? 0 : d->mat.origin;
+    int32_t s = d->mat.insertion < 0 ? (int32_t)d->n_nodes - 1 : d->mat.insertion;
+    if (o >= (int32_t)d->n_nodes || s >= (int32_t)d->n_nodes || o == s) {
+        return dmm_build_fail(r, DMM_BUILD_MUSCLE_NODES, o, s,
+                              "origin and insertion must be two existing nodes");
+    }
+    if (!(d->xy[2 * s] != d->xy[2 * o])) {
+        return dmm_build_fail(r, DMM_BUILD_MUSCLE_LENGTH, o, s,
+                              "insertion and origin have the same x coordinate");
+    }
+    *origin = (uint32_t)o;
+    *insertion = (uint32_t)s;
+    return DMM_BUILD_OK;
+}
+
+static dmm_build_error dmm_build_validate(const dmm_desc *d, uint32_t *origin,
+                                          uint32_t *insertion,
+                                          dmm_build_report *r)
+{
+    dmm_build_error e = dmm_build_check_counts(d, r);
+    float tiny;
+    uint32_t k;
+    if (e == DMM_BUILD_OK) {
+        e = dmm_build_check_material(&d->mat, r);
+    }
+    if (e == DMM_BUILD_OK) {
+        e = dmm_build_check_nodes(d, r);
+    }
+    if (e != DMM_BUILD_OK) {
+        return e;
+    }
+    tiny = 1.0e-6f * dmm_build_size(d);
+    for (k = 0; k < d->n_bars && e == DMM_BUILD_OK; k++) {
+        e = dmm_build_check_bar(d, k, tiny, r);
+    }
+    for (k = 0; k < d->n_panels && e == DMM_BUILD_OK; k++) {
+        e = dmm_build_check_panel(d, k, r);
+    }
+    if (e == DMM_BUILD_OK) {
+        e = dmm_build_check_muscle(d, origin, insertion, r);
+    }
+    return e;
+}
+
+/* Bars: reference geometry, stiffness, fibre optimum length; node masses. */
+static void dmm_build_bars(const dmm_desc *d, float lambda0,
+                           dmm_model_store *s)
+{
+    const dmm_material *m = &d->mat;
+    uint32_t k;
+    for (k = 0; k < d->n_nodes; k++) {
+        s->mass[k] = 0.0f;
+    }
+    for (k = 0; k < d->n_bars; k++) {
+        const dmm_desc_bar *b = &d->bar[k];
+        dmm_bar *o = &s->bar[k];
+        uint32_t i = b->node[0];
+        uint32_t j = b->node[1];
+        float area, len, half;
+        o->node[0] = b->node[0];
+        o->node[1] = b->node[1];
+        o->type = b->type;
+        o->d0[0] = d->xy[2 * j] - d->xy[2 * i];
+        o->d0[1] = d->xy[2 * j + 1] - d->xy[2 * i + 1];
+        len = sqrtf(o->d0[0] * o->d0[0] + o->d0[1] * o->d0[1]);
+        o->len0 = len;
+        if (b->type == (uint8_t)DMM_BAR_FIBRE) {
+            float lopt = len / lambda0;
+            area = 0.25f * DMM_PI * b->diameter * b->diameter;
+            o->stiff = m->sigma_max * area;
+            o->inv_lopt = 1.0f / lopt;
+            o->inv_vmax = 1.0f / (m->vmax * lopt);
+        } else {
+            float e = b->type == (uint8_t)DMM_BAR_SHEATH ? m->e_sheath : m->e_tendon;
+            area = b->diameter * b->depth;
+            o->stiff = e * area / len;
+            o->inv_lopt = 0.0f;
+            o->inv_vmax = 0.0f;
+        }
+        half = 0.5f * m->density * area * len;
+        s->mass[i] += half;
+        s->mass[j] += half;
+    }
+}
+
+static float dmm_build_force_scale(const dmm_desc *d, const dmm_model_store *s)
+{
+    float big = 0.0f;
+    uint32_t k;
+    for (k = 0; k < d->n_bars; k++) {
+        const dmm_bar *b = &s->bar[k];
+        float f = b->type == (uint8_t)DMM_BAR_FIBRE ? b->stiff
+                                                    : 0.01f * b->stiff * b->len0;
+        big = dmm_maxf(big, f);
+    }
+    for (k = 0; k < 2u * d->n_nodes; k++) {
+        big = dmm_maxf(big, dmm_absf(s->force[k]));
+    }
+    return big > 0.0f ? big : 1.0f;
+}
+
+static void dmm_build_panels(const dmm_desc *d, dmm_model_store *s)
+{
+    uint32_t k;
+    for (k = 0; k < d->n_panels; k++) {
+        dmm_panel *o = &s->panel[k];
+        dmm_panel_geom g;
+        float p[8];
+        int c;
+        for (c = 0; c < 4; c++) {
+            o->node[c] = d->panel[k].node[c];
+        }
+        dmm_build_panel_coords(d, o->node, p);
+        (void)dmm_panel_eval(p, &g, 0, 0.0f);
+        o->vol0 = g.vol;
+        o->orient = g.sine > 0.0f ? 1.0f : -1.0f;
+    }
+}
+
+/* Copies each bar's and panel's unknown indices out of the DOF map. */
+static void dmm_build_unknown_refs(const dmm_desc *d, dmm_model_store *s)
+{
+    uint32_t k;
+    int c;
+    for (k = 0; k < d->n_bars; k++) {
+        dmm_bar *b = &s->bar[k];
+        for (c = 0; c < 2; c++) {
+            b->unk[2 * c] = s->unk[2u * b->node[c]];
+            b->unk[2 * c + 1] = s->unk[2u * b->node[c] + 1];
+        }
+    }
+    for (k = 0; k < d->n_panels; k++) {
+        dmm_panel *p = &s->panel[k];
+        for (c = 0; c < 4; c++) {
+            p->unk[2 * c] = s->unk[2u * p->node[c]];
+            p->unk[2 * c + 1] = s->unk[2u * p->node[c] + 1];
+        }
+    }
+}
+
+dmm_build_error dmm_build(const dmm_desc *d, dmm_model_store *s,
+                          dmm_model *m, dmm_build_report *r)
+{
+    uint32_t origin = 0, insertion = 0, k;
+    float lm0, lambda0;
+    dmm_order_result ord;
+    dmm_build_error e = dmm_build_validate(d, &origin, &insertion, r);
+    if (e != DMM_BUILD_OK) {
+        return e;
+    }
+    lm0 = d->xy[2 * insertion] - d->xy[2 * origin];
+    lambda0 = d->mat.optimum_muscle_length > 0.0f
+                  ? dmm_absf(lm0) / d->mat.optimum_muscle_length
+                  : 1.0f;
+    for (k = 0; k < 2u * d->n_nodes; k++) {
+        s->x0[k] = d->xy[k];
+        s->force[k] = d->force != 0 ? d->force[k] : 0.0f;
+    }
+    dmm_build_bars(d, lambda0, s);
+    dmm_build_panels(d, s);
+    dmm_order_unknowns(d, origin, s->panel, s->unk, &ord);
+    dmm_build_unknown_refs(d, s);
+
+    m->n_nodes = (uint16_t)d->n_nodes;
+    m->n_bars = (uint16_t)d->n_bars;
+    m->n_panels = (uint16_t)d->n_panels;
+    m->n_unknowns = (uint16_t)ord.n_unknowns;
+    m->origin = (uint16_t)origin;
+    m->insertion = (uint16_t)insertion;
+    m->force_length = d->mat.force_length;
+    m->jac_kind = (uint8_t)DMM_JAC_DENSE;
+    m->band_lower = (uint16_t)ord.band;
+    m->band_upper = (uint16_t)ord.band;
+    m->jac_len = ord.n_unknowns * ord.n_unknowns;
+    m->muscle_len0 = lm0;
+    m->lambda0 = lambda0;
+    m->force_scale = dmm_build_force_scale(d, s);
+    m->x0 = s->x0;
+    m->unk = s->unk;
+    m->mass = s->mass;
+    m->force = s->force;
+    m->bar = s->bar;
+    m->panel = s->panel;
+    if (r != 0) {
+        r->error = DMM_BUILD_OK;
+        r->item = -1;
+        r->other = -1;
+        r->what = "ok";
+    }
+    return DMM_BUILD_OK;
+}

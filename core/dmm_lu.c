@@ -1,0 +1,103 @@
+/*
+ * dmm_lu.c - dense LU with partial pivoting, right-looking, row-major.
+ */
+#include "dmm_lu.h"
+
+#include "dmm_math.h"
+
+float dmm_lu_scale(const float *a, uint32_t len)
+{
+    float big = 0.0f;
+    uint32_t i;
+    for (i = 0; i < len; i++) {
+        float x = dmm_absf(a[i]);
+        if (!(x <= big)) {
+            big = x; /* also takes NaN, which then stays */
+            if (!(x == x)) {
+                return x;
+            }
+        }
+    }
+    return big;
+}
+
+static void dmm_lu_swap_rows(float *a, uint32_t n, uint32_t r, uint32_t s)
+{
+    float *x = a + r * n;
+    float *y = a + s * n;
+    uint32_t j;
+    for (j = 0; j < n; j++) {
+        float t = x[j];
+        x[j] = y[j];
+        y[j] = t;
+    }
+}
+
+uint32_t dmm_lu_factor(float *a, uint32_t n, uint16_t *piv)
+{
+    float thr = DMM_LU_PIVOT_TOL * dmm_lu_scale(a, n * n);
+    uint32_t k, i, j;
+
+    if (!dmm_isfinite(thr)) {
+        return 1;
+    }
+    for (k = 0; k < n; k++) {
+        uint32_t p = k;
+        float big = dmm_absf(a[k * n + k]);
+        float inv;
+        for (i = k + 1; i < n; i++) {
+            float x = dmm_absf(a[i * n + k]);
+            if (x > big) {
+                big = x;
+                p = i;
+            }
+        }
+        if (!(big > thr)) {
+            return k + 1;
+        }
+        piv[k] = (uint16_t)p;
+        if (p != k) {
+            dmm_lu_swap_rows(a, n, k, p);
+        }
+        inv = 1.0f / a[k * n + k];
+        for (i = k + 1; i < n; i++) {
+            float *ri = a + i * n;
+            const float *rk = a + k * n;
+            float l = ri[k] * inv;
+            ri[k] = l;
+            for (j = k + 1; j < n; j++) {
+                ri[j] -= l * rk[j];
+            }
+        }
+    }
+    return 0;
+}
+
+void dmm_lu_solve(const float *lu, uint32_t n, const uint16_t *piv, float *b)
+{
+    uint32_t k, j;
+    for (k = 0; k < n; k++) {
+        uint32_t p = piv[k];
+        if (p != k) {
+            float t = b[k];
+            b[k] = b[p];
+            b[p] = t;
+        }
+    }
+    for (k = 1; k < n; k++) {
+        const float *r = lu + k * n;
+        float s = b[k];
+        for (j = 0; j < k; j++) {
+            s -= r[j] * b[j];
+        }
+        b[k] = s;
+    }
+    for (k = n; k-- > 0;) {
+        const float *r = lu + k * n;
+        float s = b[k];
+        for (j = k + 1; j < n; j++) {
+            s -= r[j] * b[j];
+        }
+        b[k] = s / r[k];
+    }
+}

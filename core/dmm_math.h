@@ -1,0 +1,37 @@
+/*
+ * dmm_math.h - the few elementary functions the core needs, written here so
+ * that the host and the Cortex-M4F compute bit-identical results (glibc's
+ * and newlib's expf differ in the last bit).  Only sqrtf comes from the C
+ * library: IEEE 754 requires it to be correctly rounded everywhere.
+ */
+#ifndef DMM_MATH_H
+#define DMM_MATH_H
+
+#include <math.h>
+
+/* Nonzero when x is neither NaN nor +-Inf (no libm call). */
+static inline int dmm_isfinite(float x)
+{
+    return (x - x) == 0.0f;
+}
+
+static inline float dmm_absf(float x)
+{
+    return x < 0.0f ? -x : x;
+}
+
+static inline float dmm_maxf(float a, float b)
+{
+    return a > b ? a : b;
+}
+
+/* e^x with ~1 ulp error; 0 below -87, FLT_MAX above 88. */
+float dmm_expf(float x);
+
+/* asin(x) in radians for x in [-1, 1] (clamped), ~1 ulp error. */
+float dmm_asinf(float x);
+
+/* Degrees in one radian. */
+#define DMM_DEG_PER_RAD 57.2957795f
+
+#endif /* DMM_MATH_H */

@@ -1,0 +1,21 @@
+/*
+ * dmm_order.h - numbering of the unknowns so that the Jacobian is banded:
+ * nodes in Cuthill-McKee order from a pseudo-peripheral node, their free
+ * DOFs in that order, and each panel's multiplier right after the last of
+ * its four nodes.
+ */
+#ifndef DMM_ORDER_H
+#define DMM_ORDER_H
+
+#include "dmm_build.h"
+
+typedef struct {
+    uint32_t n_unknowns; /* free DOFs + panels */
+    uint32_t band;       /* max |row - column| over structural nonzeros */
+} dmm_order_result;
+
+/* Fills unk[2 n_nodes] (unknown index or DMM_FIXED) and panel[k].lam. */
+void dmm_order_unknowns(const dmm_desc *d, uint32_t start, dmm_panel *panel,
+                        int16_t *unk, dmm_order_result *res);
+
+#endif /* DMM_ORDER_H */

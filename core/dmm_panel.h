@@ -1,0 +1,31 @@
+/*
+ * dmm_panel.h - the constant-volume panel of SPEC.md section 4: its volume,
+ * mean sine, and the exact gradient and Hessian of the volume with respect
+ * to the eight coordinates of its four nodes.
+ *
+ * With unit edge vectors f1^, f2^ (fibres n1->n2, n3->n4) and s1^, s2^
+ * (sheaths n1->n3, n2->n4), the four corner sines of SPEC.md are the cross
+ * products s^ x f^, so that
+ *   mean sine  S_ = (s1^ + s2^) x (f1^ + f2^) / 4,
+ *   volume     V  = (f1 + f2) (f3 + f4)^2 S_^2 / 8.
+ * V is a function of the four edge lengths and the four edge angles; the
+ * derivatives are taken in those polar variables and turned to Cartesian
+ * ones edge by edge (see docs/model.md).
+ */
+#ifndef DMM_PANEL_H
+#define DMM_PANEL_H
+
+typedef struct {
+    float vol;      /* V (mm^3) */
+    float sine;     /* mean sine of the pinnation angle */
+    float s[4];     /* corner sines s1..s4 of SPEC.md */
+    float grad[8];  /* dV/d(x1, y1, x2, y2, x3, y3, x4, y4) (mm^2) */
+} dmm_panel_geom;
+
+/* Evaluates the panel at node coordinates p = (x1, y1, ..., x4, y4).  If
+ * hess is not NULL it receives hscale * d2V/dp2, 8x8 row-major (mm).
+ * Returns 0, or 1 if an edge has zero length or a value is not finite. */
+int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
+                   float hscale);
+
+#endif /* DMM_PANEL_H */

@@ -1,0 +1,60 @@
+/*
+ * dmm_run.c - time grid and activation history.
+ */
+#include "dmm_run.h"
+
+uint32_t dmm_run_steps(const dmm_schedule *s)
+{
+    float q = (s->duration - s->start_time) / s->dt;
+    if (!(q > 0.5f)) {
+        return 0u;
+    }
+    if (q > 4.0e9f) {
+        return 4000000000u;
+    }
+    return (uint32_t)(q + 0.5f);
+}
+
+float dmm_run_time(const dmm_schedule *s, uint32_t k)
+{
+    return s->start_time + (float)k * s->dt;
+}
+
+static float dmm_run_table(const dmm_schedule *s, float t)
+{
+    uint32_t lo = 0, hi = s->table_len - 1u;
+    float w;
+    if (t <= s->table_t[0]) {
+        return s->table_a[0];
+    }
+    if (t >= s->table_t[hi]) {
+        return s->table_a[hi];
+    }
+    while (hi - lo > 1u) { /* table_t[lo] < t < table_t[hi] */
+        uint32_t mid = lo + (hi - lo) / 2u;
+        if (s->table_t[mid] <= t) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    w = (t - s->table_t[lo]) / (s->table_t[hi] - s->table_t[lo]);
+    return s->table_a[lo] + w * (s->table_a[hi] - s->table_a[lo]);
+}
+
+float dmm_run_activation(const dmm_schedule *s, uint32_t k)
+{
+    float elapsed, f;
+    if (s->table_a != 0 && s->table_len > 0u) {
+        return dmm_run_table(s, dmm_run_time(s, k));
+    }
+    if (k == 0u) {
+        return 0.0f;
+    }
+    if (!(s->ramp_time > 0.0f)) {
+        return s->activation;
+    }
+    elapsed = (float)k * s->dt;
+    f = elapsed / s->ramp_time;
+    return f < 1.0f ? s->activation * f : s->activation;
+}

@@ -1,0 +1,32 @@
+/*
+ * dmm_run.h - the time grid and activation history of a run (SPEC.md
+ * section 6), shared by the host CLI and the firmware so that both feed
+ * the core the same activations at the same times.
+ */
+#ifndef DMM_RUN_H
+#define DMM_RUN_H
+
+#include <stdint.h>
+
+typedef struct {
+    float start_time; /* s */
+    float duration;   /* end time (s) */
+    float dt;         /* s */
+    float activation; /* ramp target in [0, 1] */
+    float ramp_time;  /* s; 0: a step to `activation` right after start */
+    const float *table_t; /* activation file times (strictly increasing) */
+    const float *table_a; /* activation file values; NULL: use the ramp */
+    uint32_t table_len;
+} dmm_schedule;
+
+/* round((duration - start_time) / dt). */
+uint32_t dmm_run_steps(const dmm_schedule *s);
+
+/* t_k = start_time + k dt. */
+float dmm_run_time(const dmm_schedule *s, uint32_t k);
+
+/* a(t_k): the ramp activation * min(1, k dt / ramp_time), or the table
+ * interpolated linearly and held before its first and after its last time. */
+float dmm_run_activation(const dmm_schedule *s, uint32_t k);
+
+#endif /* DMM_RUN_H */

@@ -1,0 +1,451 @@
+/*
+ * dmm_step.c - instance set-up, the Newton iteration of one time step
+ * (SPEC.md section 7), the integrators' update (section 6) and the outputs
+ * at the committed state (section 8).
+ */
+#include "dmm.h"
+
+#include "dmm_assemble.h"
+#include "dmm_bar.h"
+#include "dmm_lu.h"
+#include "dmm_math.h"
+#include "dmm_panel.h"
+
+#define DMM_DEFAULT_MAX_ITER 50u
+#define DMM_DEFAULT_TOL_R 1.0e-5f /* times the model's force scale */
+#define DMM_DEFAULT_TOL_G 2.0e-6f
+
+dmm_config dmm_config_default(float dt)
+{
+    dmm_config c;
+    c.dt = dt;
+    c.theta = 1.4f;
+    c.beta = 0.25f;
+    c.gamma = 0.5f;
+    c.integrator = (uint8_t)DMM_WILSON;
+    c.velocity_dependence = 1u;
+    c.iterations = 0u;
+    c.max_iterations = 0u;
+    c.tol_residual = 0.0f;
+    c.tol_constraint = 0.0f;
+    return c;
+}
+
+static int dmm_config_valid(const dmm_config *c)
+{
+    return c->dt > 0.0f && dmm_isfinite(c->dt) && c->theta >= 1.0f &&
+           dmm_isfinite(c->theta) && c->beta > 0.0f && dmm_isfinite(c->beta) &&
+           c->gamma >= 0.0f && dmm_isfinite(c->gamma) &&
+           c->integrator <= (uint8_t)DMM_STATIC && c->tol_residual >= 0.0f &&
+           dmm_isfinite(c->tol_residual) && c->tol_constraint >= 0.0f &&
+           dmm_isfinite(c->tol_constraint);
+}
+
+/* v_s = c_v (u_s - u) + kv_v v + kv_a a and a_s likewise (SPEC.md s. 6). */
+static void dmm_step_constants(dmm_instance *s)
+{
+    const dmm_config *c = &s->cfg;
+    float dt = c->dt;
+    s->h = dt;
+    s->c_v = s->kv_v = s->kv_a = 0.0f;
+    s->c_a = s->ka_v = s->ka_a = 0.0f;
+    if (c->integrator == (uint8_t)DMM_WILSON) {
+        float h = c->theta * dt;
+        s->h = h;
+        s->c_a = 6.0f / (h * h);
+        s->ka_v = -6.0f / h;
+        s->ka_a = -2.0f;
+        s->c_v = 3.0f / h;
+        s->kv_v = -2.0f;
+        s->kv_a = -0.5f * h;
+    } else if (c->integrator == (uint8_t)DMM_NEWMARK) {
+        float b = c->beta;
+        float g = c->gamma;
+        s->c_a = 1.0f / (b * dt * dt);
+        s->ka_v = -1.0f / (b * dt);
+        s->ka_a = -(0.5f / b - 1.0f);
+        s->c_v = g / (b * dt);
+        s->kv_v = 1.0f - g / b;
+        s->kv_a = dt * (1.0f - 0.5f * g / b);
+    } else if (c->integrator == (uint8_t)DMM_VELOCITY) {
+        s->c_v = 1.0f / dt;
+    }
+    s->use_fv = (uint8_t)(c->velocity_dependence != 0u &&
+                          c->integrator != (uint8_t)DMM_STATIC);
+    s->tol_r = c->tol_residual > 0.0f ? c->tol_residual
+                                      : DMM_DEFAULT_TOL_R * s->model->force_scale;
+    s->tol_g = c->tol_constraint > 0.0f ? c->tol_constraint : DMM_DEFAULT_TOL_G;
+}
+
+static float *dmm_take(float **cursor, uint32_t n)
+{
+    float *p = *cursor;
+    *cursor += n;
+    return p;
+}
+
+static void dmm_carve_outputs(dmm_outputs *o, float **cur, const dmm_model *m)
+{
+    o->muscle_force = 0.0f;
+    o->muscle_length = 1.0f;
+    o->bar_force = dmm_take(cur, m->n_bars);
+    o->bar_length = dmm_take(cur, m->n_bars);
+    o->bar_rate = dmm_take(cur, m->n_bars);
+    o->panel_alpha = dmm_take(cur, m->n_panels);
+    o->panel_volume = dmm_take(cur, m->n_panels);
+}
+
+static void dmm_carve(dmm_instance *s, float *mem, uint16_t *piv)
+{
+    const dmm_model *m = s->model;
+    uint32_t nd = 2u * m->n_nodes;
+    float *cur = mem;
+    s->u = dmm_take(&cur, nd);
+    s->v = dmm_take(&cur, nd);
+    s->a = dmm_take(&cur, nd);
+    s->un = dmm_take(&cur, nd);
+    s->vn = dmm_take(&cur, nd);
+    s->an = dmm_take(&cur, nd);
+    s->us = dmm_take(&cur, nd);
+    s->vs = dmm_take(&cur, nd);
+    s->lambda = dmm_take(&cur, m->n_panels);
+    s->lams = dmm_take(&cur, m->n_panels);
+    s->rhs = dmm_take(&cur, m->n_unknowns);
+    s->jac = dmm_take(&cur, m->jac_len);
+    dmm_carve_outputs(&s->out, &cur, m);
+    dmm_carve_outputs(&s->next, &cur, m);
+    s->piv = piv;
+}
+
+/* Outputs at the candidate state (un, vn, lams) and activation act into
+ * s->next.  Returns DMM_CONVERGED or the fault that prevents them. */
+static dmm_outcome dmm_outputs_eval(dmm_instance *s, float act)
+{
+    const dmm_model *m = s->model;
+    dmm_outputs *o = &s->next;
+    uint32_t ins = 2u * m->insertion;
+    uint32_t org = 2u * m->origin;
+    float fx = 0.0f;
+    uint32_t k;
+    int c;
+    for (k = 0; k < m->n_bars; k++) {
+        const dmm_bar *b = &m->bar[k];
+        dmm_bar_state st;
+        if (dmm_bar_eval(b, (dmm_force_length)m->force_length, s->un, s->vn, act,
+                         s->use_fv, &st) != 0) {
+            return DMM_COLLAPSED;
+        }
+        o->bar_force[k] = st.force;
+        o->bar_length[k] = st.len;
+        o->bar_rate[k] = st.rate;
+        if (b->node[1] == m->insertion) {
+            fx += st.force * st.n[0];
+        } else if (b->node[0] == m->insertion) {
+            fx -= st.force * st.n[0];
+        }
+    }
+    for (k = 0; k < m->n_panels; k++) {
+        const dmm_panel *p = &m->panel[k];
+        dmm_panel_geom g;
+        float x[8];
+        for (c = 0; c < 4; c++) {
+            uint32_t q = 2u * p->node[c];
+            x[2 * c] = m->x0[q] + s->un[q];
+            x[2 * c + 1] = m->x0[q + 1] + s->un[q + 1];
+        }
+        if (dmm_panel_eval(x, &g, 0, 0.0f) != 0) {
+            return DMM_COLLAPSED;
+        }
+        o->panel_volume[k] = g.vol / p->vol0;
+        o->panel_alpha[k] = DMM_DEG_PER_RAD * dmm_asinf(g.sine);
+        for (c = 0; c < 4; c++) {
+            if (p->node[c] == m->insertion) {
+                fx += s->lams[k] * g.grad[2 * c];
+            }
+        }
+    }
+    o->muscle_force = m->muscle_len0 > 0.0f ? fx : -fx;
+    o->muscle_length = ((m->x0[ins] + s->un[ins]) - (m->x0[org] + s->un[org])) /
+                       m->muscle_len0;
+    return dmm_isfinite(o->muscle_force) && dmm_isfinite(o->muscle_length)
+               ? DMM_CONVERGED
+               : DMM_NONFINITE;
+}
+
+static void dmm_swap(float **a, float **b)
+{
+    float *t = *a;
+    *a = *b;
+    *b = t;
+}
+
+/* Publishes the candidate state and outputs. */
+static void dmm_commit(dmm_instance *s, float act)
+{
+    dmm_outputs t = s->out;
+    dmm_swap(&s->u, &s->un);
+    dmm_swap(&s->v, &s->vn);
+    dmm_swap(&s->a, &s->an);
+    dmm_swap(&s->lambda, &s->lams);
+    s->out = s->next;
+    s->next = t;
+    s->activation = act;
+}
+
+dmm_status dmm_reset(dmm_instance *s, float activation)
+{
+    const dmm_model *m;
+    uint32_t k;
+    if (s == 0 || s->model == 0 || !(activation >= 0.0f && activation <= 1.0f)) {
+        return DMM_ERR_ARGUMENT;
+    }
+    m = s->model;
+    for (k = 0; k < 2u * m->n_nodes; k++) {
+        s->u[k] = s->v[k] = s->a[k] = 0.0f;
+        s->un[k] = s->vn[k] = s->an[k] = 0.0f;
+        s->us[k] = s->vs[k] = 0.0f;
+    }
+    for (k = 0; k < m->n_panels; k++) {
+        s->lambda[k] = s->lams[k] = 0.0f;
+    }
+    s->t = 0.0f;
+    s->info.outcome = (uint8_t)DMM_CONVERGED;
+    s->info.iterations = 0u;
+    s->info.failed_unknown = -1;
+    s->info.residual = 0.0f;
+    s->info.constraint = 0.0f;
+    s->info.steps = 0u;
+    s->info.failed_steps = 0u;
+    if (dmm_outputs_eval(s, activation) != DMM_CONVERGED) {
+        return DMM_ERR_MODEL;
+    }
+    dmm_commit(s, activation);
+    return DMM_OK;
+}
+
+dmm_status dmm_init(dmm_instance *s, const dmm_model *model,
+                    const dmm_config *cfg, float *mem, uint32_t mem_len,
+                    uint16_t *piv, uint32_t piv_len)
+{
+    if (s == 0 || model == 0 || cfg == 0 || mem == 0 || piv == 0) {
+        return DMM_ERR_ARGUMENT;
+    }
+    if (!dmm_config_valid(cfg)) {
+        return DMM_ERR_ARGUMENT;
+    }
+    if (dmm_model_check(model) != DMM_OK) {
+        return DMM_ERR_MODEL;
+    }
+    if (mem_len < DMM_MEM_LEN(model->n_nodes, model->n_bars, model->n_panels,
+                              model->n_unknowns, model->jac_len) ||
+        piv_len < DMM_PIV_LEN(model->n_unknowns)) {
+        return DMM_ERR_MEMORY;
+    }
+    s->model = model;
+    s->cfg = *cfg;
+    dmm_step_constants(s);
+    dmm_carve(s, mem, piv);
+    return dmm_reset(s, 0.0f);
+}
+
+/* Solves J dz = -[R; c] with the Jacobian just assembled and applies dz. */
+static dmm_outcome dmm_newton_update(dmm_instance *s)
+{
+    const dmm_model *m = s->model;
+    uint32_t bad = dmm_lu_factor(s->jac, m->n_unknowns, s->piv);
+    uint32_t k;
+    if (bad != 0u) {
+        s->info.failed_unknown = (int16_t)(bad - 1u);
+        return DMM_SINGULAR;
+    }
+    dmm_lu_solve(s->jac, m->n_unknowns, s->piv, s->rhs);
+    for (k = 0; k < 2u * m->n_nodes; k++) {
+        int16_t q = m->unk[k];
+        if (q >= 0) {
+            s->us[k] += s->rhs[q];
+        }
+    }
+    for (k = 0; k < m->n_panels; k++) {
+        s->lams[k] += s->rhs[m->panel[k].lam];
+    }
+    return DMM_CONVERGED;
+}
+
+static dmm_outcome dmm_classify(const dmm_instance *s, const dmm_asm_norms *n)
+{
+    if (n->residual <= s->tol_r && n->constraint <= s->tol_g) {
+        return DMM_CONVERGED;
+    }
+    if (n->residual <= 10.0f * s->tol_r && n->constraint <= 10.0f * s->tol_g) {
+        return DMM_INACCURATE;
+    }
+    return DMM_NOT_CONVERGED;
+}
+
+/* Exactly cfg.iterations updates, then the residual at the last iterate. */
+static dmm_outcome dmm_newton_fixed(dmm_instance *s, float act, dmm_asm_norms *n)
+{
+    uint32_t k;
+    dmm_outcome o;
+    for (k = 0; k < s->cfg.iterations; k++) {
+        o = dmm_asm_eval(s, act, 1, n);
+        if (o == DMM_CONVERGED) {
+            o = dmm_newton_update(s);
+        }
+        if (o != DMM_CONVERGED) {
+            return o;
+        }
+        s->info.iterations = (uint16_t)(k + 1u);
+    }
+    o = dmm_asm_eval(s, act, 0, n);
+    return o == DMM_CONVERGED ? dmm_classify(s, n) : o;
+}
+
+/* Updates until within tolerance, at most max_iterations. */
+static dmm_outcome dmm_newton_converge(dmm_instance *s, float act,
+                                       dmm_asm_norms *n)
+{
+    uint32_t cap = s->cfg.max_iterations != 0u ? s->cfg.max_iterations
+                                               : DMM_DEFAULT_MAX_ITER;
+    uint32_t k;
+    dmm_outcome o;
+    for (k = 0;; k++) {
+        o = dmm_asm_eval(s, act, 1, n);
+        if (o != DMM_CONVERGED) {
+            return o;
+        }
+        if (dmm_classify(s, n) == DMM_CONVERGED || k == cap) {
+            return dmm_classify(s, n);
+        }
+        o = dmm_newton_update(s);
+        if (o != DMM_CONVERGED) {
+            return o;
+        }
+        s->info.iterations = (uint16_t)(k + 1u);
+    }
+}
+
+/* The integrator's state at t + dt from the solve point (SPEC.md s. 6). */
+static void dmm_advance(dmm_instance *s)
+{
+    const dmm_config *c = &s->cfg;
+    float dt = c->dt;
+    uint32_t d;
+    for (d = 0; d < 2u * s->model->n_nodes; d++) {
+        float du = s->us[d] - s->u[d];
+        float acc = s->c_a * du + s->ka_v * s->v[d] + s->ka_a * s->a[d];
+        if (c->integrator == (uint8_t)DMM_WILSON) {
+            float an = s->a[d] + (acc - s->a[d]) / c->theta;
+            s->an[d] = an;
+            s->un[d] = s->u[d] + dt * s->v[d] +
+                       (dt * dt / 6.0f) * (an + 2.0f * s->a[d]);
+            s->vn[d] = s->v[d] + 0.5f * dt * (an + s->a[d]);
+        } else if (c->integrator == (uint8_t)DMM_NEWMARK) {
+            s->an[d] = acc;
+            s->un[d] = s->us[d];
+            s->vn[d] = s->v[d] + dt * ((1.0f - c->gamma) * s->a[d] + c->gamma * acc);
+        } else {
+            s->an[d] = 0.0f;
+            s->un[d] = s->us[d];
+            s->vn[d] = c->integrator == (uint8_t)DMM_VELOCITY ? du / dt : 0.0f;
+        }
+    }
+}
+
+static int dmm_activation_valid(float a)
+{
+    return a >= 0.0f && a <= 1.0f; /* false for NaN */
+}
+
+/* Starts the solve point at the committed state: u_s = u, lambda_s = lambda. */
+static float dmm_solve_start(dmm_instance *s, float act_next)
+{
+    uint32_t k;
+    for (k = 0; k < 2u * s->model->n_nodes; k++) {
+        s->us[k] = s->u[k];
+    }
+    for (k = 0; k < s->model->n_panels; k++) {
+        s->lams[k] = s->lambda[k];
+    }
+    s->info.iterations = 0u;
+    s->info.failed_unknown = -1;
+    if (s->cfg.integrator == (uint8_t)DMM_WILSON) {
+        return s->activation + s->cfg.theta * (act_next - s->activation);
+    }
+    return act_next;
+}
+
+dmm_status dmm_step(dmm_instance *s, float activation)
+{
+    dmm_asm_norms n = {0.0f, 0.0f};
+    dmm_outcome o;
+    float act_s;
+    if (s == 0 || s->model == 0 || !dmm_activation_valid(activation)) {
+        return DMM_ERR_ARGUMENT;
+    }
+    act_s = dmm_solve_start(s, activation);
+    o = s->cfg.iterations != 0u ? dmm_newton_fixed(s, act_s, &n)
+                                : dmm_newton_converge(s, act_s, &n);
+    s->info.residual = n.residual;
+    s->info.constraint = n.constraint;
+    if (o == DMM_CONVERGED || o == DMM_INACCURATE) {
+        dmm_advance(s);
+        {
+            dmm_outcome oo = dmm_outputs_eval(s, activation);
+            if (oo != DMM_CONVERGED) {
+                o = oo;
+            }
+        }
+    }
+    s->info.outcome = (uint8_t)o;
+    if (o != DMM_CONVERGED && o != DMM_INACCURATE) {
+        s->info.failed_steps++;
+        return DMM_ERR_STEP_FAILED;
+    }
+    dmm_commit(s, activation);
+    s->t += s->cfg.dt;
+    s->info.steps++;
+    return DMM_OK;
+}
+
+dmm_status dmm_probe_jacobian(dmm_instance *s, float activation)
+{
+    dmm_asm_norms n;
+    dmm_outcome o;
+    float act_s;
+    uint32_t bad;
+    if (s == 0 || s->model == 0 || !dmm_activation_valid(activation)) {
+        return DMM_ERR_ARGUMENT;
+    }
+    act_s = dmm_solve_start(s, activation);
+    o = dmm_asm_eval(s, act_s, 1, &n);
+    if (o == DMM_CONVERGED) {
+        bad = dmm_lu_factor(s->jac, s->model->n_unknowns, s->piv);
+        if (bad != 0u) {
+            s->info.failed_unknown = (int16_t)(bad - 1u);
+            o = DMM_SINGULAR;
+        }
+    }
+    s->info.outcome = (uint8_t)o;
+    return o == DMM_CONVERGED ? DMM_OK : DMM_ERR_STEP_FAILED;
+}
+
+int dmm_unknown_describe(const dmm_model *m, int unknown, int *node, int *dir)
+{
+    uint32_t k;
+    for (k = 0; k < 2u * m->n_nodes; k++) {
+        if (m->unk[k] == unknown) {
+            *node = (int)(k >> 1);
+            *dir = (int)(k & 1u);
+            return 0;
+        }
+    }
+    for (k = 0; k < m->n_panels; k++) {
+        if (m->panel[k].lam == unknown) {
+            *node = (int)k;
+            *dir = 0;
+            return 1;
+        }
+    }
+    return -1;
+}

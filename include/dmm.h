@@ -1,0 +1,255 @@
+/*
+ * dmm.h - the dynamic muscle model core: public runtime API.
+ *
+ * A muscle is a plane truss of fibre bundles, tendon sheaths and tendons
+ * whose quadrilateral panels keep their volume through Lagrange multipliers
+ * (SPEC.md sections 1-7).  The core advances it in time one step per call.
+ *
+ * Ownership (nothing is allocated, nothing is global):
+ *   dmm_model     topology and derived constants; read-only, may live in
+ *                 flash (generated tables) or be built on the host from files
+ *                 with dmm_build() (dmm_build.h).
+ *   dmm_instance  the state of one simulated muscle: it points into one
+ *                 caller-owned float array (state, solver workspace, outputs)
+ *                 and one caller-owned index array (LU pivots), both sized
+ *                 with DMM_MEM_LEN() / DMM_PIV_LEN().
+ * Several instances, of the same or of different models, run side by side.
+ *
+ * Units: mm, N, s, tonne (1 N = 1 t mm/s^2); stresses N/mm^2.
+ * Precision: single (float) throughout; no double anywhere in the core.
+ */
+#ifndef DMM_H
+#define DMM_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------ */
+/* Results                                                             */
+/* ------------------------------------------------------------------ */
+
+/* Was the call valid and did it do its job?  0 = yes. */
+typedef enum {
+    DMM_OK = 0,
+    DMM_ERR_ARGUMENT,   /* NULL pointer, bad configuration value, or an
+                           activation that is not finite or outside [0, 1] */
+    DMM_ERR_MODEL,      /* the model fails dmm_model_check() */
+    DMM_ERR_MEMORY,     /* caller storage smaller than DMM_MEM_LEN/PIV_LEN */
+    DMM_ERR_STEP_FAILED /* the step ran but did not succeed: see
+                           dmm_instance.info.outcome; state not committed */
+} dmm_status;
+
+/* What the last step concluded (dmm_instance.info.outcome). */
+typedef enum {
+    DMM_CONVERGED = 0,   /* residual and constraint within tolerance */
+    DMM_INACCURATE,      /* within 10x tolerance: committed, but flagged */
+    DMM_NOT_CONVERGED,   /* beyond 10x tolerance: not committed */
+    DMM_SINGULAR,        /* a Jacobian pivot failed the scaled test */
+    DMM_NONFINITE,       /* a NaN or Inf appeared in an iterate */
+    DMM_COLLAPSED        /* a bar length, panel edge or panel sine reached
+                            zero (or the pinnation angle 90 degrees) */
+} dmm_outcome;
+
+/* ------------------------------------------------------------------ */
+/* Model (read-only at run time)                                       */
+/* ------------------------------------------------------------------ */
+
+typedef enum {
+    DMM_BAR_FIBRE = 1,  /* active fibre bundle, A = pi D^2 / 4 */
+    DMM_BAR_SHEATH = 2, /* tendon sheath (aponeurosis), A = D h, linear */
+    DMM_BAR_TENDON = 3  /* tendon, A = D h, linear */
+} dmm_bar_type;
+
+typedef enum {
+    DMM_FL_PARABOLA = 0, /* thesis ch. 7.3 (Woittiez), the default */
+    DMM_FL_PIECEWISE = 1 /* thesis appendix A listing */
+} dmm_force_length;
+
+/* Unknown index of a DOF or multiplier that is not an unknown (fixed DOF). */
+#define DMM_FIXED (-1)
+
+typedef struct {
+    uint16_t node[2];  /* node i, node j (0-based) */
+    int16_t unk[4];    /* unknown index of u_ix, u_iy, u_jx, u_jy or DMM_FIXED */
+    uint8_t type;      /* dmm_bar_type */
+    float d0[2];       /* reference vector X_j - X_i (mm) */
+    float len0;        /* reference length |d0| (mm) */
+    float stiff;       /* sheath/tendon: E A / len0 (N/mm); fibre: sigma_max A (N) */
+    float inv_lopt;    /* fibre: 1 / l_opt (1/mm); 0 otherwise */
+    float inv_vmax;    /* fibre: 1 / (vmax l_opt) (s/mm); 0 otherwise */
+} dmm_bar;
+
+typedef struct {
+    uint16_t node[4];  /* n1..n4: fibres n1-n2, n3-n4; sheaths n1-n3, n2-n4 */
+    int16_t unk[8];    /* unknown index of x1,y1,..,x4,y4 or DMM_FIXED */
+    int16_t lam;       /* unknown index of this panel's multiplier */
+    float vol0;        /* reference volume V(0) (mm^3) */
+    float orient;      /* +1 or -1: sign of the reference mean sine */
+} dmm_panel;
+
+/* Ways of storing and factoring the Jacobian. */
+typedef enum {
+    DMM_JAC_DENSE = 0, /* n x n row-major, dense LU with partial pivoting */
+    DMM_JAC_BAND = 1   /* band storage, band LU with partial pivoting */
+} dmm_jac_kind;
+
+typedef struct {
+    uint16_t n_nodes;
+    uint16_t n_bars;
+    uint16_t n_panels;
+    uint16_t n_unknowns; /* free DOFs + panels */
+    uint16_t origin;     /* origin node (0-based) */
+    uint16_t insertion;  /* insertion node (0-based) */
+    uint8_t force_length;  /* dmm_force_length */
+    uint8_t jac_kind;      /* dmm_jac_kind */
+    uint16_t band_lower;   /* Jacobian lower bandwidth (band storage) */
+    uint16_t band_upper;   /* Jacobian upper bandwidth (band storage) */
+    uint32_t jac_len;      /* floats of Jacobian storage */
+    float muscle_len0;     /* reference insertion-origin x distance (mm) */
+    float lambda0;         /* reference fibre length / optimum length */
+    float force_scale;     /* N: scale of the residual tolerance */
+    const float *x0;       /* [2 n_nodes] reference coordinates (mm) */
+    const int16_t *unk;    /* [2 n_nodes] unknown index of each DOF */
+    const float *mass;     /* [n_nodes] lumped nodal mass (t) */
+    const float *force;    /* [2 n_nodes] external nodal force (N) */
+    const dmm_bar *bar;    /* [n_bars] */
+    const dmm_panel *panel;/* [n_panels] */
+} dmm_model;
+
+/* Checks counts, indices and values of a model (a cheap, arithmetic-free
+ * audit for tables of unknown origin).  Returns DMM_OK or DMM_ERR_MODEL. */
+dmm_status dmm_model_check(const dmm_model *model);
+
+/* ------------------------------------------------------------------ */
+/* Run configuration                                                   */
+/* ------------------------------------------------------------------ */
+
+typedef enum {
+    DMM_WILSON = 0,  /* Wilson-theta, solve at t + theta dt (the default) */
+    DMM_NEWMARK = 1, /* Newmark (beta, gamma), solve at t + dt */
+    DMM_VELOCITY = 2,/* no inertia, v = (u - u_t) / dt */
+    DMM_STATIC = 3   /* no inertia, v = 0, f_V = 1 */
+} dmm_integrator;
+
+typedef struct {
+    float dt;                /* time step (s), > 0 */
+    float theta;             /* Wilson theta, >= 1 (1.4) */
+    float beta;              /* Newmark beta, > 0 (0.25) */
+    float gamma;             /* Newmark gamma, >= 0 (0.5) */
+    uint8_t integrator;      /* dmm_integrator */
+    uint8_t velocity_dependence; /* 1: apply f_V; 0: f_V = 1 */
+    uint16_t iterations;     /* Newton iterations per step, exactly; 0 = to
+                                convergence, at most max_iterations */
+    uint16_t max_iterations; /* cap when iterations == 0 (0 -> 50) */
+    float tol_residual;      /* N; 0 -> 1e-5 * model force_scale */
+    float tol_constraint;    /* max |V/V0 - 1|; 0 -> 2e-6 */
+} dmm_config;
+
+/* A configuration with the SPEC.md defaults for time step dt. */
+dmm_config dmm_config_default(float dt);
+
+/* ------------------------------------------------------------------ */
+/* Instance                                                            */
+/* ------------------------------------------------------------------ */
+
+/* Floats of caller storage for a model with the given dimensions, where
+ * jac_len is dmm_model.jac_len (n_unknowns^2 for a dense Jacobian). */
+#define DMM_MEM_LEN(n_nodes, n_bars, n_panels, n_unknowns, jac_len)          \
+    (16u * (uint32_t)(n_nodes) + 6u * (uint32_t)(n_bars) +                   \
+     6u * (uint32_t)(n_panels) + (uint32_t)(n_unknowns) + (uint32_t)(jac_len))
+/* Pivot indices of caller storage. */
+#define DMM_PIV_LEN(n_unknowns) ((uint32_t)(n_unknowns))
+
+/* Values at the committed state, recomputed after every successful step.
+ * They are double-buffered: read them through dmm_instance.out after each
+ * step (the arrays swap), never through a pointer kept from before. */
+typedef struct {
+    float muscle_force;   /* N, positive when pulling insertion to origin */
+    float muscle_length;  /* current / reference insertion-origin x distance */
+    float *bar_force;     /* [n_bars] axial force, tension positive (N) */
+    float *bar_length;    /* [n_bars] current length (mm) */
+    float *bar_rate;      /* [n_bars] elongation rate (mm/s) */
+    float *panel_alpha;   /* [n_panels] pinnation angle asin(mean sine) (deg) */
+    float *panel_volume;  /* [n_panels] V / V0 */
+} dmm_outputs;
+
+/* What the last step did. */
+typedef struct {
+    uint8_t outcome;         /* dmm_outcome */
+    uint16_t iterations;     /* Newton updates made */
+    int16_t failed_unknown;  /* DMM_SINGULAR: the unknown whose pivot failed,
+                                else -1 */
+    float residual;          /* max |R| (N) at the solve point after the step */
+    float constraint;        /* max |V/V0 - 1| at the solve point */
+    uint32_t steps;          /* steps committed since init/reset */
+    uint32_t failed_steps;   /* steps that failed since init/reset */
+} dmm_step_info;
+
+typedef struct {
+    const dmm_model *model;
+    dmm_config cfg;
+    /* step constants derived from cfg (dmm_init) */
+    float h;              /* solve point offset: theta dt or dt (s) */
+    float c_v, kv_v, kv_a;/* v_s = c_v (u_s - u) + kv_v v + kv_a a */
+    float c_a, ka_v, ka_a;/* a_s = c_a (u_s - u) + ka_v v + ka_a a */
+    float tol_r, tol_g;   /* tolerances in use (N, -) */
+    uint8_t use_fv;       /* force-velocity law applied */
+    /* committed state */
+    float t;              /* time since init (s) */
+    float activation;     /* a(t) */
+    float *u, *v, *a;     /* [2 n_nodes] displacement, velocity, accel. */
+    float *lambda;        /* [n_panels] multipliers, thesis units N/mm^2 */
+    /* candidate state, swapped in when a step succeeds */
+    float *un, *vn, *an;  /* [2 n_nodes] */
+    /* solve-point iterate */
+    float *us, *vs;       /* [2 n_nodes] */
+    float *lams;          /* [n_panels] */
+    /* solver workspace */
+    float *jac;           /* [model->jac_len] */
+    float *rhs;           /* [n_unknowns] */
+    uint16_t *piv;        /* [n_unknowns] */
+    dmm_outputs out;      /* published outputs */
+    dmm_outputs next;     /* candidate outputs */
+    dmm_step_info info;
+} dmm_instance;
+
+/* Wires an instance to its model and storage and puts it at rest
+ * (u = v = a = 0, lambda = 0, t = 0, activation = 0).
+ * mem: DMM_MEM_LEN(...) floats; piv: DMM_PIV_LEN(n_unknowns) entries.
+ * Returns DMM_OK, DMM_ERR_ARGUMENT (NULL, or a configuration value out of
+ * range: dt <= 0, theta < 1, beta <= 0, gamma < 0), DMM_ERR_MODEL or
+ * DMM_ERR_MEMORY. */
+dmm_status dmm_init(dmm_instance *inst, const dmm_model *model,
+                    const dmm_config *cfg, float *mem, uint32_t mem_len,
+                    uint16_t *piv, uint32_t piv_len);
+
+/* Back to rest at t = 0 with the given activation a(0) in [0, 1]. */
+dmm_status dmm_reset(dmm_instance *inst, float activation);
+
+/* Advances from t to t + dt; activation is a(t + dt), in [0, 1].
+ * DMM_OK: committed (info.outcome CONVERGED or INACCURATE), outputs updated.
+ * DMM_ERR_STEP_FAILED: state, time and outputs are those before the call.
+ * DMM_ERR_ARGUMENT: activation not finite or outside [0, 1]; nothing done. */
+dmm_status dmm_step(dmm_instance *inst, float activation);
+
+/* Assembles and factors the Jacobian of the next step's first iteration
+ * without changing the state: DMM_OK, or DMM_ERR_STEP_FAILED with
+ * info.outcome SINGULAR and info.failed_unknown set (a mechanism), or
+ * COLLAPSED / NONFINITE. */
+dmm_status dmm_probe_jacobian(dmm_instance *inst, float activation);
+
+/* Unknown index -> what it is: sets *node (0-based) and *dir (0 = x,
+ * 1 = y) for a displacement DOF and returns 0; sets *node to the panel
+ * (0-based) and returns 1 for a multiplier; returns -1 if out of range. */
+int dmm_unknown_describe(const dmm_model *model, int unknown, int *node,
+                         int *dir);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DMM_H */

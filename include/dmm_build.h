@@ -1,0 +1,107 @@
+/*
+ * dmm_build.h - turn a model description (what the thesis data files say)
+ * into a dmm_model: validation, derived constants and the unknown ordering.
+ *
+ * Used on the host by the file reader, the table generator and the tests;
+ * it is freestanding like the rest of the core (no allocation, no I/O), so
+ * a target may also build a model at start-up.  The result points into a
+ * caller-owned dmm_model_store sized by dmm_config.h.
+ */
+#ifndef DMM_BUILD_H
+#define DMM_BUILD_H
+
+#include "dmm.h"
+#include "dmm_config.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    uint16_t node[2]; /* 0-based node numbers */
+    uint8_t type;     /* 1 fibre, 2 sheath, 3 tendon (anything else: error) */
+    float diameter;   /* D (mm) */
+    float depth;      /* h (mm) */
+} dmm_desc_bar;
+
+typedef struct {
+    uint16_t node[4]; /* 0-based n1..n4 */
+} dmm_desc_panel;
+
+/* Material and muscle constants (PARAMS.DAT keys of the same names). */
+typedef struct {
+    float e_sheath;   /* N/mm^2 (600) */
+    float e_tendon;   /* N/mm^2 (1200) */
+    float sigma_max;  /* N/mm^2 (0.4) */
+    float vmax;       /* 1/s, in optimum fibre lengths per second (8) */
+    float density;    /* t/mm^3 (1e-9) */
+    float optimum_muscle_length; /* L_opt (mm); <= 0: L_m0, so lambda0 = 1 */
+    uint8_t force_length;        /* dmm_force_length */
+    int32_t origin;   /* 0-based node; -1: first node */
+    int32_t insertion;/* 0-based node; -1: last node */
+} dmm_material;
+
+/* Defaults of SPEC.md section 3 and 8. */
+dmm_material dmm_material_default(void);
+
+typedef struct {
+    uint32_t n_nodes, n_bars, n_panels;
+    const float *xy;          /* [2 n_nodes] reference coordinates (mm) */
+    const uint8_t *fixed;     /* [2 n_nodes] nonzero: the DOF is supported */
+    const float *force;       /* [2 n_nodes] external force (N), or NULL */
+    const dmm_desc_bar *bar;  /* [n_bars] */
+    const dmm_desc_panel *panel; /* [n_panels] */
+    dmm_material mat;
+} dmm_desc;
+
+/* Storage a built model points into (host-sized, see dmm_config.h). */
+typedef struct {
+    float x0[DMM_MAX_DOFS];
+    int16_t unk[DMM_MAX_DOFS];
+    float mass[DMM_MAX_NODES];
+    float force[DMM_MAX_DOFS];
+    dmm_bar bar[DMM_MAX_BARS];
+    dmm_panel panel[DMM_MAX_PANELS];
+} dmm_model_store;
+
+/* Why a description was refused.  item (and other) say where. */
+typedef enum {
+    DMM_BUILD_OK = 0,
+    DMM_BUILD_TOO_MANY_NODES,   /* n_nodes > DMM_MAX_NODES (or < 2) */
+    DMM_BUILD_TOO_MANY_BARS,    /* n_bars > DMM_MAX_BARS (or 0) */
+    DMM_BUILD_TOO_MANY_PANELS,  /* n_panels > DMM_MAX_PANELS */
+    DMM_BUILD_BAD_COORDINATE,   /* node item: coordinate not finite */
+    DMM_BUILD_BAD_FORCE,        /* DOF item: force not finite */
+    DMM_BUILD_BAR_NODE,         /* bar item: node out of range */
+    DMM_BUILD_BAR_TYPE,         /* bar item: type not 1, 2 or 3 */
+    DMM_BUILD_BAR_SIZE,         /* bar item: diameter or depth <= 0 */
+    DMM_BUILD_BAR_ZERO_LENGTH,  /* bar item: its nodes coincide */
+    DMM_BUILD_BAR_DUPLICATE,    /* bar item repeats bar other */
+    DMM_BUILD_PANEL_NODE,       /* panel item: node out of range or repeated */
+    DMM_BUILD_PANEL_EDGE,       /* panel item: edge other (0: fibre n1-n2,
+                                   1: fibre n3-n4, 2: sheath n1-n3,
+                                   3: sheath n2-n4) is not such a bar */
+    DMM_BUILD_PANEL_DEGENERATE, /* panel item: zero volume or mean sine */
+    DMM_BUILD_PANEL_TWISTED,    /* panel item: corner sines disagree in sign */
+    DMM_BUILD_MATERIAL,         /* a material constant out of range */
+    DMM_BUILD_MUSCLE_NODES,     /* origin/insertion out of range or equal */
+    DMM_BUILD_MUSCLE_LENGTH     /* insertion and origin share an x */
+} dmm_build_error;
+
+typedef struct {
+    dmm_build_error error;
+    int32_t item;   /* the node, bar, panel or DOF concerned (0-based) */
+    int32_t other;  /* a second index (duplicate bar, panel edge) */
+    const char *what; /* one-line explanation, static string */
+} dmm_build_report;
+
+/* Validates d and builds *model into *store.  Returns DMM_BUILD_OK or the
+ * first problem found (also in *report, if not NULL). */
+dmm_build_error dmm_build(const dmm_desc *d, dmm_model_store *store,
+                          dmm_model *model, dmm_build_report *report);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DMM_BUILD_H */

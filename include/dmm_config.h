@@ -1,0 +1,34 @@
+/*
+ * dmm_config.h - compile-time capacity of the host-side model storage.
+ *
+ * The core itself never allocates: every array it touches is owned by the
+ * caller and sized from the model's own dimensions.  These limits size the
+ * static storage of the host tools (the CLI, the table generator and the
+ * tests), which must hold any model read from files; a model that does not
+ * fit is refused with an error naming the limit.  Override any of them on
+ * the compiler command line, e.g. -DDMM_MAX_NODES=512.
+ */
+#ifndef DMM_CONFIG_H
+#define DMM_CONFIG_H
+
+#ifndef DMM_MAX_NODES
+#define DMM_MAX_NODES 160 /* nodes in one model */
+#endif
+
+#ifndef DMM_MAX_BARS
+#define DMM_MAX_BARS 480 /* bars (fibres, sheaths, tendons) in one model */
+#endif
+
+#ifndef DMM_MAX_PANELS
+#define DMM_MAX_PANELS 80 /* constant-volume panels in one model */
+#endif
+
+/* Unknowns: two displacement DOFs per node plus one multiplier per panel. */
+#define DMM_MAX_DOFS (2 * DMM_MAX_NODES)
+#define DMM_MAX_UNKNOWNS (DMM_MAX_DOFS + DMM_MAX_PANELS)
+
+#if DMM_MAX_UNKNOWNS > 32000
+#error "DMM_MAX_UNKNOWNS must fit the core's 16-bit indices"
+#endif
+
+#endif /* DMM_CONFIG_H */

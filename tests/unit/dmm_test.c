@@ -1,0 +1,71 @@
+/*
+ * dmm_test.c - shared helpers of the CMocka suites.
+ */
+#include "dmm_test.h"
+
+#include <math.h>
+
+int dmm_test_close(double actual, double expected, double abs_tol,
+                   double rel_tol)
+{
+    if (!isfinite(actual) || !isfinite(expected)) {
+        return 0;
+    }
+    return fabs(actual - expected) <= abs_tol + rel_tol * fabs(expected);
+}
+
+void dmm_test_assert_close(double actual, double expected, double abs_tol,
+                           double rel_tol, const char *expr, const char *file,
+                           int line)
+{
+    if (!dmm_test_close(actual, expected, abs_tol, rel_tol)) {
+        print_error("%s = %.9g, expected %.9g (abs tol %.3g, rel tol %.3g, "
+                    "|diff| %.3g)\n",
+                    expr, actual, expected, abs_tol, rel_tol,
+                    fabs(actual - expected));
+        _fail(file, line);
+    }
+}
+
+void dmm_test_appendix_b(dmm_model_store *store, dmm_model *model)
+{
+    static const float xy[8] = {0.0f, 0.0f, 10.686f, 3.288f,
+                                19.728f, -3.288f, 30.414f, 0.0f};
+    static const uint8_t fixed[8] = {1, 1, 0, 0, 0, 0, 1, 1};
+    static const dmm_desc_bar bars[4] = {{{0, 1}, 1, 14.2f, 14.2f},
+                                         {{0, 2}, 2, 0.1f, 14.2f},
+                                         {{1, 3}, 2, 0.1f, 14.2f},
+                                         {{2, 3}, 1, 14.2f, 14.2f}};
+    static const dmm_desc_panel panel[1] = {{{0, 1, 2, 3}}};
+    dmm_desc d;
+    dmm_build_report r;
+    d.n_nodes = 4;
+    d.n_bars = 4;
+    d.n_panels = 1;
+    d.xy = xy;
+    d.fixed = fixed;
+    d.force = NULL;
+    d.bar = bars;
+    d.panel = panel;
+    d.mat = dmm_material_default();
+    assert_int_equal(dmm_build(&d, store, model, &r), DMM_BUILD_OK);
+}
+
+void dmm_test_init(dmm_instance *inst, const dmm_model *model,
+                   const dmm_config *cfg, dmm_test_storage *s)
+{
+    assert_int_equal(dmm_init(inst, model, cfg, s->mem,
+                              (uint32_t)(sizeof s->mem / sizeof s->mem[0]), s->piv,
+                              DMM_MAX_UNKNOWNS),
+                     DMM_OK);
+}
+
+double dmm_test_uniform(uint32_t *state, double lo, double hi)
+{
+    uint32_t x = *state;
+    x ^= x << 13;
+    x ^= x >> 17;
+    x ^= x << 5;
+    *state = x;
+    return lo + (hi - lo) * ((double)x / 4294967296.0);
+}
