@@ -24,14 +24,16 @@ SANITIZE := -fsanitize=address,undefined,float-divide-by-zero,float-cast-overflo
             -fno-sanitize-recover=all -fno-omit-frame-pointer
 SANFLAGS := $(if $(SAN),$(SANITIZE))
 
-CPPFLAGS := -Iinclude -Icore -Iport/host
+CPPFLAGS := -Iinclude -Icore -Iport/common -Iport/host
 CFLAGS := $(OPT) $(WARN) $(WERROR) $(SANFLAGS)
 # Host tools and tests may use POSIX (directories, rename, isatty).
-HOST_CFLAGS := $(CFLAGS) -D_POSIX_C_SOURCE=200809L
+# snprintf truncates long paths safely; the host code does not need the warning.
+HOST_CFLAGS := $(CFLAGS) -D_POSIX_C_SOURCE=200809L -Wno-format-truncation
 LDLIBS := -lm
 
 CORE_SRC := $(wildcard core/*.c)
-HOST_SRC := $(filter-out port/host/dmm_main.c,$(wildcard port/host/*.c))
+HOST_SRC := $(filter-out port/host/dmm_main.c,$(wildcard port/host/*.c)) \
+            $(wildcard port/common/*.c)
 CORE_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC))
 HOST_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(HOST_SRC))
 LIBCORE := $(BUILD)/libdmm.a
@@ -44,7 +46,7 @@ $(BUILD)/obj/core/%.o: core/%.c $(wildcard include/*.h core/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 
-$(BUILD)/obj/%.o: %.c $(wildcard include/*.h core/*.h port/host/*.h)
+$(BUILD)/obj/%.o: %.c $(wildcard include/*.h core/*.h port/*/*.h)
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(HOST_CFLAGS) -c $< -o $@
 

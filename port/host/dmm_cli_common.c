@@ -1,0 +1,120 @@
+/*
+ * dmm_cli_common.c - what the commands share: loading a model with its
+ * --set overrides, instance storage, the mechanism check.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "dmm_cli.h"
+
+#define DMM_CLI_MAX_SETS 64
+
+int dmm_cli_load(int argc, char **argv, const char *cmd, dmm_input *in,
+                 char **rest, int *n_rest)
+{
+    const char *sets[DMM_CLI_MAX_SETS];
+    const char *dir = NULL;
+    int n_sets = 0, i;
+    dmm_err e;
+    *n_rest = 0;
+    for (i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--set") == 0 || strncmp(argv[i], "--set=", 6) == 0) {
+            const char *kv = argv[i][5] == '=' ? argv[i] + 6 : (i + 1 < argc ? argv[++i] : NULL);
+            if (kv == NULL) {
+                fprintf(stderr, "dmm %s: --set needs key=value\n", cmd);
+                return DMM_EXIT_INPUT;
+            }
+            if (n_sets == DMM_CLI_MAX_SETS) {
+                fprintf(stderr, "dmm %s: more than %d --set options\n", cmd,
+                        DMM_CLI_MAX_SETS);
+                return DMM_EXIT_INPUT;
+            }
+            sets[n_sets++] = kv;
+        } else if (argv[i][0] != '-' && dir == NULL) {
+            dir = argv[i];
+        } else {
+            rest[(*n_rest)++] = argv[i];
+        }
+    }
+    if (dir == NULL) {
+        fprintf(stderr, "dmm %s: no MODEL_DIR given (see dmm --help)\n", cmd);
+        return DMM_EXIT_INPUT;
+    }
+    if (dmm_read_model(dir, sets, n_sets, in, &e) != 0) {
+        fprintf(stderr, "dmm %s: %s\n", cmd, e.msg);
+        return DMM_EXIT_INPUT;
+    }
+    return DMM_EXIT_OK;
+}
+
+static float dmm_cli_mem[DMM_MEM_LEN(DMM_MAX_NODES, DMM_MAX_BARS, DMM_MAX_PANELS,
+                                     DMM_MAX_UNKNOWNS,
+                                     DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)];
+static uint16_t dmm_cli_piv[DMM_MAX_UNKNOWNS];
+
+int dmm_cli_instance(const dmm_input *in, dmm_instance *inst)
+{
+    dmm_status st = dmm_init(inst, &in->model, &in->p.cfg, dmm_cli_mem,
+                             (uint32_t)(sizeof dmm_cli_mem / sizeof dmm_cli_mem[0]),
+                             dmm_cli_piv, DMM_MAX_UNKNOWNS);
+    if (st == DMM_OK) {
+        st = dmm_reset(inst, dmm_run_activation(&in->p.sched, 0));
+    }
+    if (st != DMM_OK) {
+        fprintf(stderr, "dmm: %s: the model cannot be set up (status %d)\n", in->dir,
+                (int)st);
+        return DMM_EXIT_INPUT;
+    }
+    return DMM_EXIT_OK;
+}
+
+void dmm_cli_unknown_name(const dmm_model *m, int unknown, char *buf, size_t cap)
+{
+    int node = 0, dir = 0;
+    int kind = dmm_unknown_describe(m, unknown, &node, &dir);
+    if (kind == 0) {
+        snprintf(buf, cap, "node %d %c (u%d%c)", node + 1, dir ? 'y' : 'x', node + 1,
+                 dir ? 'y' : 'x');
+    } else if (kind == 1) {
+        snprintf(buf, cap, "the volume constraint of panel %d", node + 1);
+    } else {
+        snprintf(buf, cap, "unknown %d", unknown);
+    }
+}
+
+const char *dmm_cli_outcome_name(int outcome)
+{
+    static const char *const names[] = {"converged", "inaccurate", "not converged",
+                                        "singular Jacobian", "non-finite value",
+                                        "collapsed bar or panel"};
+    return outcome >= 0 && outcome <= 5 ? names[outcome] : "unknown outcome";
+}
+
+int dmm_cli_probe(const dmm_input *in, dmm_instance *inst)
+{
+    char what[128];
+    float a1 = dmm_run_activation(&in->p.sched, 1);
+    if (dmm_probe_jacobian(inst, a1) == DMM_OK) {
+        return DMM_EXIT_OK;
+    }
+    if (inst->info.outcome == (uint8_t)DMM_SINGULAR) {
+        dmm_cli_unknown_name(&in->model, inst->info.failed_unknown, what, sizeof what);
+        if (strncmp(what, "node", 4) == 0) {
+            fprintf(stderr,
+                    "dmm: %s: the structure is a mechanism: %s is unrestrained "
+                    "(the Jacobian of the first %s step is singular; add a "
+                    "support or a bar)\n",
+                    in->support_path, what,
+                    dmm_integrator_name(in->p.cfg.integrator));
+        } else {
+            fprintf(stderr,
+                    "dmm: %s: %s cannot act: the Jacobian of the first step is "
+                    "singular at its multiplier (are all its nodes fixed?)\n",
+                    in->panel_path, what);
+        }
+    } else {
+        fprintf(stderr, "dmm: %s: the initial state cannot be evaluated: %s\n",
+                in->dir, dmm_cli_outcome_name(inst->info.outcome));
+    }
+    return DMM_EXIT_INPUT;
+}

@@ -1,0 +1,225 @@
+/*
+ * dmm_cli_run.c - `dmm run`: simulate a model and write its result table.
+ *
+ * The table is written to a temporary file next to the destination and
+ * renamed when the whole run has succeeded (for stdout, it is copied out at
+ * the end): a failed run leaves no file and prints nothing on stdout.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "dmm_cli.h"
+#include "dmm_csv.h"
+
+typedef struct {
+    const char *dest;   /* NULL or "-": stdout */
+    int sto;            /* OpenSim storage format */
+    int quiet;          /* no progress */
+    char tmp[DMM_TEXT_PATH + 32];
+    FILE *f;
+} dmm_run_out;
+
+static dmm_input dmm_run_in;
+
+static void dmm_run_put(void *ctx, const char *s, size_t n)
+{
+    fwrite(s, 1, n, (FILE *)ctx);
+}
+
+static int dmm_run_options(char **rest, int n, dmm_run_out *o)
+{
+    int i;
+    memset(o, 0, sizeof *o);
+    for (i = 0; i < n; i++) {
+        if (strcmp(rest[i], "-o") == 0 && i + 1 < n) {
+            o->dest = rest[++i];
+        } else if (strcmp(rest[i], "-") == 0 && i > 0 && strcmp(rest[i - 1], "-o") == 0) {
+            o->dest = rest[i];
+        } else if (strcmp(rest[i], "--format") == 0 && i + 1 < n) {
+            i++;
+            if (strcmp(rest[i], "sto") == 0) {
+                o->sto = 1;
+            } else if (strcmp(rest[i], "csv") != 0) {
+                fprintf(stderr, "dmm run: --format '%s': use csv or sto\n", rest[i]);
+                return DMM_EXIT_INPUT;
+            }
+        } else if (strcmp(rest[i], "--quiet") == 0 || strcmp(rest[i], "-q") == 0) {
+            o->quiet = 1;
+        } else {
+            fprintf(stderr, "dmm run: unknown or incomplete option '%s'\n", rest[i]);
+            return DMM_EXIT_INPUT;
+        }
+    }
+    return DMM_EXIT_OK;
+}
+
+static int dmm_run_to_stdout(const dmm_run_out *o)
+{
+    return o->dest == NULL || strcmp(o->dest, "-") == 0;
+}
+
+static int dmm_run_open(dmm_run_out *o)
+{
+    int fd;
+    if (dmm_run_to_stdout(o)) {
+        o->f = tmpfile();
+    } else {
+        snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", o->dest);
+        fd = mkstemp(o->tmp);
+        o->f = fd >= 0 ? fdopen(fd, "w+") : NULL;
+    }
+    if (o->f == NULL) {
+        fprintf(stderr, "dmm run: %s: cannot create the output file: %s\n",
+                dmm_run_to_stdout(o) ? "(temporary file)" : o->dest, strerror(errno));
+        return DMM_EXIT_INPUT;
+    }
+    return DMM_EXIT_OK;
+}
+
+static void dmm_run_discard(dmm_run_out *o)
+{
+    if (o->f != NULL) {
+        fclose(o->f);
+        o->f = NULL;
+    }
+    if (o->tmp[0] != '\0') {
+        remove(o->tmp);
+    }
+}
+
+static int dmm_run_finish(dmm_run_out *o)
+{
+    int bad = fflush(o->f) != 0 || ferror(o->f);
+    if (!bad && dmm_run_to_stdout(o)) {
+        char buf[65536];
+        size_t n;
+        rewind(o->f);
+        while ((n = fread(buf, 1, sizeof buf, o->f)) > 0) {
+            if (fwrite(buf, 1, n, stdout) != n) {
+                bad = 1;
+                break;
+            }
+        }
+        bad = bad || fflush(stdout) != 0;
+    }
+    if (fclose(o->f) != 0) {
+        bad = 1;
+    }
+    o->f = NULL;
+    if (!bad && !dmm_run_to_stdout(o) && rename(o->tmp, o->dest) != 0) {
+        bad = 1;
+    }
+    if (bad) {
+        fprintf(stderr, "dmm run: %s: cannot write the output: %s\n",
+                dmm_run_to_stdout(o) ? "stdout" : o->dest, strerror(errno));
+        if (o->tmp[0] != '\0') {
+            remove(o->tmp);
+        }
+        return DMM_EXIT_INPUT;
+    }
+    return DMM_EXIT_OK;
+}
+
+static void dmm_run_sto_header(FILE *f, const dmm_input *in)
+{
+    fprintf(f, "%s\nversion=1\nnRows=%u\nnColumns=%u\ninDegrees=yes\n", in->dir,
+            (unsigned)in->p.steps + 1u, dmm_csv_columns(&in->model));
+    fprintf(f, "# DMM dynamic muscle model: units mm, N, s; alpha in degrees,\n"
+               "# lambda in N/mm^2, volume = V/V0.\nendheader\n");
+}
+
+static void dmm_run_progress(const dmm_run_out *o, uint32_t k, uint32_t n, float t)
+{
+    uint32_t every = n / 200u + 1u;
+    if (o->quiet || n < 2000u || !isatty(STDERR_FILENO)) {
+        return;
+    }
+    if (k == n) {
+        fputs("\r\033[K", stderr);
+    } else if (k % every == 0u) {
+        fprintf(stderr, "\rdmm run: t = %.4g s, step %u of %u (%u%%)", (double)t,
+                (unsigned)k, (unsigned)n, (unsigned)(100.0 * k / n));
+    }
+}
+
+static void dmm_run_failure(const dmm_input *in, const dmm_instance *s, uint32_t k)
+{
+    const dmm_params *p = &in->p;
+    char extra[200] = "";
+    if (s->info.outcome == (uint8_t)DMM_SINGULAR) {
+        char what[96];
+        dmm_cli_unknown_name(&in->model, s->info.failed_unknown, what, sizeof what);
+        snprintf(extra, sizeof extra, " (pivot of %s)", what);
+    }
+    fprintf(stderr,
+            "dmm run: %s: step %u of %u (t = %g s) failed: %s%s after %u "
+            "iteration(s)%s; max |R| = %.3g N (tolerance %.3g N), max |V/V0 - 1| = "
+            "%.3g (tolerance %.3g); no output written\n",
+            in->dir, (unsigned)k, (unsigned)p->steps,
+            (double)dmm_run_time(&p->sched, k), dmm_cli_outcome_name(s->info.outcome),
+            extra, (unsigned)s->info.iterations,
+            p->cfg.iterations != 0u ? " (fixed count)" : "", (double)s->info.residual,
+            (double)s->tol_r, (double)s->info.constraint, (double)s->tol_g);
+}
+
+static int dmm_run_steps_write(const dmm_input *in, dmm_instance *s,
+                               const dmm_csv *w, const dmm_run_out *o)
+{
+    const dmm_schedule *sc = &in->p.sched;
+    uint32_t k;
+    dmm_csv_row(w, s, dmm_run_time(sc, 0));
+    for (k = 1; k <= in->p.steps; k++) {
+        if (dmm_step(s, dmm_run_activation(sc, k)) != DMM_OK) {
+            dmm_run_progress(o, in->p.steps, in->p.steps, 0.0f);
+            dmm_run_failure(in, s, k);
+            return DMM_EXIT_FAILED;
+        }
+        dmm_csv_row(w, s, dmm_run_time(sc, k));
+        dmm_run_progress(o, k, in->p.steps, dmm_run_time(sc, k));
+    }
+    return DMM_EXIT_OK;
+}
+
+int dmm_cli_run(int argc, char **argv)
+{
+    dmm_input *in = &dmm_run_in;
+    char *rest[64];
+    int n_rest = 0, rc;
+    dmm_run_out o;
+    dmm_instance s;
+    dmm_csv w;
+    if (argc > 64) {
+        fprintf(stderr, "dmm run: too many arguments\n");
+        return DMM_EXIT_INPUT;
+    }
+    rc = dmm_cli_load(argc, argv, "run", in, rest, &n_rest);
+    if (rc == DMM_EXIT_OK) {
+        rc = dmm_run_options(rest, n_rest, &o);
+    }
+    if (rc == DMM_EXIT_OK) {
+        rc = dmm_cli_instance(in, &s);
+    }
+    if (rc == DMM_EXIT_OK) {
+        rc = dmm_cli_probe(in, &s);
+    }
+    if (rc != DMM_EXIT_OK || dmm_run_open(&o) != DMM_EXIT_OK) {
+        return rc != DMM_EXIT_OK ? rc : DMM_EXIT_INPUT;
+    }
+    w.put = dmm_run_put;
+    w.ctx = o.f;
+    w.sep = o.sto ? '\t' : ',';
+    w.time = o.sto ? "time" : "t";
+    if (o.sto) {
+        dmm_run_sto_header(o.f, in);
+    }
+    dmm_csv_header(&w, &in->model);
+    rc = dmm_run_steps_write(in, &s, &w, &o);
+    if (rc != DMM_EXIT_OK) {
+        dmm_run_discard(&o);
+        return rc;
+    }
+    return dmm_run_finish(&o);
+}

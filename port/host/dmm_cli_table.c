@@ -1,0 +1,156 @@
+/*
+ * dmm_cli_table.c - `dmm table`: a short, readable table of a result CSV:
+ * time, activation, muscle force, one node's x displacement, one panel's
+ * pinnation angle and volume ratio, at evenly spaced rows.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dmm_cli.h"
+
+#define DMM_TABLE_COLS 6
+#define DMM_TABLE_MAX_ROWS 2000000
+
+typedef struct {
+    const char *file;
+    int node, panel, rows;
+    char name[DMM_TABLE_COLS][24];
+    int col[DMM_TABLE_COLS];
+} dmm_table;
+
+static int dmm_table_options(int argc, char **argv, dmm_table *t)
+{
+    int i;
+    memset(t, 0, sizeof *t);
+    t->node = 0;
+    t->panel = 1;
+    t->rows = 11;
+    for (i = 0; i < argc; i++) {
+        if (strcmp(argv[i], "--node") == 0 && i + 1 < argc) {
+            t->node = atoi(argv[++i]);
+        } else if (strcmp(argv[i], "--panel") == 0 && i + 1 < argc) {
+            t->panel = atoi(argv[++i]);
+        } else if (strcmp(argv[i], "--rows") == 0 && i + 1 < argc) {
+            t->rows = atoi(argv[++i]);
+        } else if (argv[i][0] != '-' && t->file == NULL) {
+            t->file = argv[i];
+        } else {
+            fprintf(stderr, "dmm table: unknown or incomplete option '%s'\n", argv[i]);
+            return DMM_EXIT_INPUT;
+        }
+    }
+    if (t->file == NULL || t->rows < 2) {
+        fprintf(stderr, "usage: dmm table RESULT.csv [--node K] [--panel P] [--rows N>=2]\n");
+        return DMM_EXIT_INPUT;
+    }
+    return DMM_EXIT_OK;
+}
+
+/* Finds the wanted columns in the header line. */
+static int dmm_table_columns(dmm_table *t, char *header)
+{
+    char *tok, *save = NULL;
+    int idx = 0, c;
+    snprintf(t->name[0], sizeof t->name[0], "t");
+    snprintf(t->name[1], sizeof t->name[1], "activation");
+    snprintf(t->name[2], sizeof t->name[2], "muscle_force");
+    snprintf(t->name[3], sizeof t->name[3], "u%dx", t->node);
+    snprintf(t->name[4], sizeof t->name[4], "alpha%d", t->panel);
+    snprintf(t->name[5], sizeof t->name[5], "volume%d", t->panel);
+    for (c = 0; c < DMM_TABLE_COLS; c++) {
+        t->col[c] = -1;
+    }
+    header[strcspn(header, "\r\n")] = '\0';
+    for (tok = strtok_r(header, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
+        for (c = 0; c < DMM_TABLE_COLS; c++) {
+            if (strcmp(tok, t->name[c]) == 0) {
+                t->col[c] = idx;
+            }
+        }
+        idx++;
+    }
+    for (c = 0; c < DMM_TABLE_COLS; c++) {
+        if (t->col[c] < 0) {
+            fprintf(stderr, "dmm table: %s: no column '%s'\n", t->file, t->name[c]);
+            return DMM_EXIT_INPUT;
+        }
+    }
+    return DMM_EXIT_OK;
+}
+
+static void dmm_table_print_row(const dmm_table *t, char *line)
+{
+    double v[DMM_TABLE_COLS] = {0, 0, 0, 0, 0, 0};
+    char *tok, *save = NULL;
+    int idx = 0, c;
+    for (tok = strtok_r(line, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
+        for (c = 0; c < DMM_TABLE_COLS; c++) {
+            if (t->col[c] == idx) {
+                v[c] = strtod(tok, NULL);
+            }
+        }
+        idx++;
+    }
+    printf("%8.3f %10.3f %14.3f %12.4f %11.3f %12.6f\n", v[0], v[1], v[2], v[3], v[4],
+           v[5]);
+}
+
+static long dmm_table_count(FILE *f)
+{
+    long n = 0;
+    int ch, last = '\n';
+    while ((ch = getc(f)) != EOF) {
+        if (ch == '\n') {
+            n++;
+        }
+        last = ch;
+    }
+    if (last != '\n') {
+        n++;
+    }
+    rewind(f);
+    return n - 1; /* data rows */
+}
+
+int dmm_cli_table(int argc, char **argv)
+{
+    dmm_table t;
+    static char line[1 << 20];
+    FILE *f;
+    long rows, r = 0, next = 0, shown = 0;
+    if (dmm_table_options(argc, argv, &t) != DMM_EXIT_OK) {
+        return DMM_EXIT_INPUT;
+    }
+    f = fopen(t.file, "r");
+    if (f == NULL) {
+        fprintf(stderr, "dmm table: %s: cannot open\n", t.file);
+        return DMM_EXIT_INPUT;
+    }
+    rows = dmm_table_count(f);
+    if (rows < 1 || fgets(line, sizeof line, f) == NULL) {
+        fclose(f);
+        fprintf(stderr, "dmm table: %s: no data rows\n", t.file);
+        return DMM_EXIT_INPUT;
+    }
+    if (t.node == 0) {
+        t.node = 3;
+    }
+    if (dmm_table_columns(&t, line) != DMM_EXIT_OK) {
+        fclose(f);
+        return DMM_EXIT_INPUT;
+    }
+    printf("%8s %10s %14s %12s %11s %12s\n", "t (s)", "activation", "force (N)",
+           t.name[3], t.name[4], t.name[5]);
+    printf("%8s %10s %14s %12s %11s %12s\n", "", "", "muscle", "(mm)", "(deg)", "V/V0");
+    while (fgets(line, sizeof line, f) != NULL) {
+        if (r == next || r == rows - 1) {
+            dmm_table_print_row(&t, line);
+            shown++;
+            next = (shown * (rows - 1)) / (t.rows - 1);
+        }
+        r++;
+    }
+    fclose(f);
+    return DMM_EXIT_OK;
+}

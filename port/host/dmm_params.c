@@ -1,0 +1,452 @@
+/*
+ * dmm_params.c - PARAMS.DAT keys (SPEC.md section 8), their defaults and
+ * ranges, --set overrides, and the activation file.
+ */
+#include "dmm_params.h"
+
+#include <ctype.h>
+#include <stdio.h>
+#include <string.h>
+
+const char *const dmm_key_name[DMM_KEY_COUNT] = {
+    "e_sheath", "e_tendon", "sigma_max", "vmax", "density", "activation",
+    "start_time", "duration", "dt", "ramp_time", "activation_file",
+    "integrator", "theta", "beta", "gamma", "velocity_dependence",
+    "force_length", "optimum_muscle_length", "origin_node", "insertion_node",
+    "iterations"};
+
+static const char *const dmm_integrators[4] = {"wilson", "newmark", "velocity",
+                                               "static"};
+
+const char *dmm_integrator_name(int integrator)
+{
+    return integrator >= 0 && integrator < 4 ? dmm_integrators[integrator] : "?";
+}
+
+/* Raw "key = value" strings, before they are parsed. */
+typedef struct {
+    char value[DMM_KEY_COUNT][DMM_TEXT_PATH];
+} dmm_raw;
+
+static char *dmm_trim(char *s)
+{
+    char *end;
+    while (isspace((unsigned char)*s)) {
+        s++;
+    }
+    end = s + strlen(s);
+    while (end > s && isspace((unsigned char)end[-1])) {
+        *--end = '\0';
+    }
+    return s;
+}
+
+static int dmm_key_find(const char *name)
+{
+    int k;
+    for (k = 0; k < DMM_KEY_COUNT; k++) {
+        if (dmm_text_ieq(name, dmm_key_name[k])) {
+            return k;
+        }
+    }
+    return -1;
+}
+
+/* Splits "key = value"; stores it as coming from path:line. */
+static int dmm_params_assign(dmm_input *in, dmm_raw *raw, char *text,
+                             const char *path, uint32_t line, int is_set,
+                             dmm_err *e)
+{
+    char *eq = strchr(text, '=');
+    char *key, *val;
+    int k;
+    if (eq == NULL) {
+        dmm_err_set(e, path, line, "expected 'key = value', found '%s'", text);
+        return -1;
+    }
+    *eq = '\0';
+    key = dmm_trim(text);
+    val = dmm_trim(eq + 1);
+    k = dmm_key_find(key);
+    if (k < 0) {
+        dmm_err_set(e, path, line,
+                    "unknown key '%s' (known: e_sheath, e_tendon, sigma_max, vmax, "
+                    "density, activation, start_time, duration, dt, ramp_time, "
+                    "activation_file, integrator, theta, beta, gamma, "
+                    "velocity_dependence, force_length, optimum_muscle_length, "
+                    "origin_node, insertion_node, iterations)",
+                    key);
+        return -1;
+    }
+    if (val[0] == '\0') {
+        dmm_err_set(e, path, line, "%s has no value", dmm_key_name[k]);
+        return -1;
+    }
+    if (!is_set && in->p.given[k]) {
+        dmm_err_set(e, path, line, "%s is already set on line %u", dmm_key_name[k],
+                    (unsigned)in->p.src[k].line);
+        return -1;
+    }
+    in->p.given[k] = 1;
+    snprintf(in->p.src[k].path, sizeof in->p.src[k].path, "%s", path);
+    in->p.src[k].line = line;
+    snprintf(in->p.src[k].text, sizeof in->p.src[k].text, "%s = %s", dmm_key_name[k], val);
+    snprintf(raw->value[k], sizeof raw->value[k], "%s", val);
+    return 0;
+}
+
+static int dmm_params_file(dmm_input *in, dmm_raw *raw, dmm_err *e)
+{
+    dmm_text t;
+    char *line;
+    int rc = 0;
+    if (in->params_path[0] == '\0') {
+        return 0;
+    }
+    if (dmm_text_open(&t, in->params_path, e) != 0) {
+        return -1;
+    }
+    while (rc == 0 && (line = dmm_text_next(&t)) != NULL) {
+        rc = dmm_params_assign(in, raw, line, in->params_path, t.line, 0, e);
+    }
+    dmm_text_close(&t);
+    return rc;
+}
+
+static int dmm_params_sets(dmm_input *in, dmm_raw *raw, const char *const *sets,
+                           int n_sets, dmm_err *e)
+{
+    int i;
+    for (i = 0; i < n_sets; i++) {
+        char buf[DMM_TEXT_PATH];
+        char where[DMM_TEXT_PATH + 16];
+        snprintf(buf, sizeof buf, "%s", sets[i]);
+        snprintf(where, sizeof where, "--set '%s'", sets[i]);
+        if (dmm_params_assign(in, raw, buf, where, 0, 1, e) != 0) {
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- values */
+
+typedef struct {
+    dmm_input *in;
+    dmm_raw *raw;
+    dmm_err *e;
+} dmm_pctx;
+
+static const dmm_param_src *dmm_src(const dmm_pctx *c, int k)
+{
+    return &c->in->p.src[k];
+}
+
+/* A float key: parsed when given, else left at its default. */
+static int dmm_pfloat(const dmm_pctx *c, int k, float *out)
+{
+    if (!c->in->p.given[k]) {
+        return 0;
+    }
+    return dmm_text_float(c->raw->value[k], dmm_key_name[k], dmm_src(c, k)->path,
+                          dmm_src(c, k)->line, out, c->e);
+}
+
+static int dmm_pint(const dmm_pctx *c, int k, long lo, long hi, long *out)
+{
+    if (!c->in->p.given[k]) {
+        return 0;
+    }
+    return dmm_text_int(c->raw->value[k], dmm_key_name[k], dmm_src(c, k)->path,
+                        dmm_src(c, k)->line, lo, hi, out, c->e);
+}
+
+/* A word key: the index of the value among words[n]. */
+static int dmm_pword(const dmm_pctx *c, int k, const char *const *words, int n,
+                     int *out)
+{
+    int i;
+    if (!c->in->p.given[k]) {
+        return 0;
+    }
+    for (i = 0; i < n; i++) {
+        if (dmm_text_ieq(c->raw->value[k], words[i])) {
+            *out = i;
+            return 0;
+        }
+    }
+    dmm_err_set(c->e, dmm_src(c, k)->path, dmm_src(c, k)->line,
+                "%s '%s' is not one of: %s%s%s%s%s%s%s", dmm_key_name[k],
+                c->raw->value[k], words[0], n > 1 ? ", " : "", n > 1 ? words[1] : "",
+                n > 2 ? ", " : "", n > 2 ? words[2] : "", n > 3 ? ", " : "",
+                n > 3 ? words[3] : "");
+    return -1;
+}
+
+/* A range failure on key k: "path:line: key = value: must be ...". */
+static int dmm_prange(const dmm_pctx *c, int k, int ok, const char *rule)
+{
+    if (ok) {
+        return 0;
+    }
+    if (!c->in->p.given[k]) {
+        dmm_err_set(c->e, c->in->params_path, 0, "%s (default): %s",
+                    dmm_key_name[k], rule);
+    } else {
+        dmm_err_set(c->e, dmm_src(c, k)->path, dmm_src(c, k)->line, "%s: %s",
+                    dmm_src(c, k)->text, rule);
+    }
+    return -1;
+}
+
+static int dmm_params_material(const dmm_pctx *c)
+{
+    dmm_material *m = &c->in->p.mat;
+    int fl = 0;
+    if (dmm_pfloat(c, DMM_KEY_E_SHEATH, &m->e_sheath) != 0 ||
+        dmm_pfloat(c, DMM_KEY_E_TENDON, &m->e_tendon) != 0 ||
+        dmm_pfloat(c, DMM_KEY_SIGMA_MAX, &m->sigma_max) != 0 ||
+        dmm_pfloat(c, DMM_KEY_VMAX, &m->vmax) != 0 ||
+        dmm_pfloat(c, DMM_KEY_DENSITY, &m->density) != 0 ||
+        dmm_pfloat(c, DMM_KEY_OPTIMUM_MUSCLE_LENGTH, &m->optimum_muscle_length) != 0) {
+        return -1;
+    }
+    {
+        static const char *const words[2] = {"parabola", "piecewise"};
+        if (dmm_pword(c, DMM_KEY_FORCE_LENGTH, words, 2, &fl) != 0) {
+            return -1;
+        }
+        m->force_length = (uint8_t)fl;
+    }
+    if (dmm_prange(c, DMM_KEY_E_SHEATH, m->e_sheath > 0.0f, "must be > 0") ||
+        dmm_prange(c, DMM_KEY_E_TENDON, m->e_tendon > 0.0f, "must be > 0") ||
+        dmm_prange(c, DMM_KEY_SIGMA_MAX, m->sigma_max >= 0.0f, "must be >= 0") ||
+        dmm_prange(c, DMM_KEY_VMAX, m->vmax > 0.0f, "must be > 0") ||
+        dmm_prange(c, DMM_KEY_DENSITY, m->density >= 0.0f, "must be >= 0") ||
+        dmm_prange(c, DMM_KEY_OPTIMUM_MUSCLE_LENGTH,
+                   !c->in->p.given[DMM_KEY_OPTIMUM_MUSCLE_LENGTH] ||
+                       m->optimum_muscle_length > 0.0f,
+                   "must be > 0")) {
+        return -1;
+    }
+    return 0;
+}
+
+static int dmm_params_nodes(const dmm_pctx *c)
+{
+    dmm_material *m = &c->in->p.mat;
+    long hi = (long)c->in->n_nodes;
+    long o = 1, s = hi;
+    if (dmm_pint(c, DMM_KEY_ORIGIN_NODE, 1, hi, &o) != 0 ||
+        dmm_pint(c, DMM_KEY_INSERTION_NODE, 1, hi, &s) != 0) {
+        return -1;
+    }
+    if (o == s) {
+        return dmm_prange(c, c->in->p.given[DMM_KEY_INSERTION_NODE]
+                                 ? DMM_KEY_INSERTION_NODE
+                                 : DMM_KEY_ORIGIN_NODE,
+                          0, "origin and insertion must be different nodes");
+    }
+    m->origin = (int32_t)(o - 1);
+    m->insertion = (int32_t)(s - 1);
+    return 0;
+}
+
+static int dmm_params_solver(const dmm_pctx *c)
+{
+    dmm_config *cfg = &c->in->p.cfg;
+    static const char *const onoff[8] = {"on", "off", "yes", "no", "true", "false",
+                                         "1", "0"};
+    int integ = 0, vd = 0;
+    long it = 0;
+    if (dmm_pfloat(c, DMM_KEY_DT, &cfg->dt) != 0 ||
+        dmm_pfloat(c, DMM_KEY_THETA, &cfg->theta) != 0 ||
+        dmm_pfloat(c, DMM_KEY_BETA, &cfg->beta) != 0 ||
+        dmm_pfloat(c, DMM_KEY_GAMMA, &cfg->gamma) != 0 ||
+        dmm_pword(c, DMM_KEY_INTEGRATOR, dmm_integrators, 4, &integ) != 0 ||
+        dmm_pword(c, DMM_KEY_VELOCITY_DEPENDENCE, onoff, 8, &vd) != 0 ||
+        dmm_pint(c, DMM_KEY_ITERATIONS, -2147483647L, 2147483647L, &it) != 0) {
+        return -1;
+    }
+    cfg->integrator = (uint8_t)integ;
+    cfg->velocity_dependence = (uint8_t)((vd % 2) == 0);
+    if (dmm_prange(c, DMM_KEY_DT, cfg->dt > 0.0f, "must be > 0") ||
+        dmm_prange(c, DMM_KEY_THETA, cfg->theta >= 1.0f, "must be >= 1") ||
+        dmm_prange(c, DMM_KEY_BETA, cfg->beta > 0.0f, "must be > 0") ||
+        dmm_prange(c, DMM_KEY_GAMMA, cfg->gamma >= 0.0f, "must be >= 0") ||
+        dmm_prange(c, DMM_KEY_ITERATIONS,
+                   !c->in->p.given[DMM_KEY_ITERATIONS] || (it >= 1 && it <= 1000),
+                   "must be a whole number from 1 to 1000")) {
+        return -1;
+    }
+    cfg->iterations = (uint16_t)it;
+    return 0;
+}
+
+static int dmm_params_schedule(const dmm_pctx *c)
+{
+    dmm_schedule *s = &c->in->p.sched;
+    dmm_params *p = &c->in->p;
+    s->dt = p->cfg.dt;
+    if (dmm_pfloat(c, DMM_KEY_ACTIVATION, &s->activation) != 0 ||
+        dmm_pfloat(c, DMM_KEY_START_TIME, &s->start_time) != 0 ||
+        dmm_pfloat(c, DMM_KEY_DURATION, &s->duration) != 0) {
+        return -1;
+    }
+    s->ramp_time = 40.0f * s->dt; /* the thesis program's history() */
+    if (dmm_pfloat(c, DMM_KEY_RAMP_TIME, &s->ramp_time) != 0) {
+        return -1;
+    }
+    if (dmm_prange(c, DMM_KEY_ACTIVATION, s->activation >= 0.0f && s->activation <= 1.0f,
+                   "must be within [0, 1]") ||
+        dmm_prange(c, DMM_KEY_RAMP_TIME, s->ramp_time >= 0.0f, "must be >= 0") ||
+        dmm_prange(c, DMM_KEY_DURATION, s->duration > s->start_time,
+                   "must be later than start_time")) {
+        return -1;
+    }
+    p->steps = dmm_run_steps(s);
+    if (dmm_prange(c, DMM_KEY_DURATION, p->steps >= 1u,
+                   "(duration - start_time) / dt rounds to zero steps") ||
+        dmm_prange(c, DMM_KEY_DT, p->steps <= 100000000u,
+                   "more than 10^8 steps from start_time to duration")) {
+        return -1;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------- activation file */
+
+/* The activation file named in PARAMS.DAT: relative to the model
+ * directory, matched without regard to case like the model's own files. */
+static int dmm_actfile_locate(dmm_input *in, const char *name, char *path,
+                              dmm_err *e)
+{
+    const dmm_param_src *src = &in->p.src[DMM_KEY_ACTIVATION_FILE];
+    char dir[DMM_TEXT_PATH];
+    const char *base;
+    FILE *f;
+    if (name[0] == '/') {
+        snprintf(path, DMM_TEXT_PATH, "%s", name);
+    } else {
+        snprintf(path, DMM_TEXT_PATH, "%s/%s", in->dir, name);
+    }
+    f = fopen(path, "rb");
+    if (f != NULL) {
+        fclose(f);
+        return 0;
+    }
+    base = strrchr(path, '/');
+    snprintf(dir, sizeof dir, "%.*s", (int)(base - path), path);
+    if (dmm_text_find(dir, base + 1, path, DMM_TEXT_PATH, e) == 1) {
+        return 0;
+    }
+    dmm_err_set(e, src->path, src->line, "activation_file '%s' is missing (no %s/%s)",
+                name, dir, base + 1);
+    return -1;
+}
+
+static int dmm_actfile_sample(dmm_input *in, char *line, const char *path,
+                              uint32_t ln, dmm_err *e)
+{
+    char *f[DMM_TEXT_MAX_FIELDS];
+    uint32_t k = in->n_act;
+    int n = dmm_text_fields(line, 1, f);
+    if (n != 2) {
+        dmm_err_set(e, path, ln, "expected 2 fields (time activation), found %d", n);
+        return -1;
+    }
+    if (k >= (uint32_t)DMM_READER_MAX_SAMPLES) {
+        dmm_err_set(e, path, ln, "more than %d samples", DMM_READER_MAX_SAMPLES);
+        return -1;
+    }
+    if (dmm_text_float(f[0], "time", path, ln, &in->act_t[k], e) != 0 ||
+        dmm_text_float(f[1], "activation", path, ln, &in->act_a[k], e) != 0) {
+        return -1;
+    }
+    if (!(in->act_a[k] >= 0.0f && in->act_a[k] <= 1.0f)) {
+        dmm_err_set(e, path, ln, "activation %s is outside [0, 1]", f[1]);
+        return -1;
+    }
+    if (k > 0u && !(in->act_t[k] > in->act_t[k - 1u])) {
+        dmm_err_set(e, path, ln,
+                    "time %s does not increase (previous sample at %g); times "
+                    "must be strictly increasing",
+                    f[0], (double)in->act_t[k - 1u]);
+        return -1;
+    }
+    in->n_act++;
+    return 0;
+}
+
+static int dmm_actfile_read(dmm_input *in, const char *name, dmm_err *e)
+{
+    dmm_text t;
+    char *line;
+    int rc = 0;
+    if (dmm_actfile_locate(in, name, in->p.activation_file, e) != 0 ||
+        dmm_text_open(&t, in->p.activation_file, e) != 0) {
+        return -1;
+    }
+    while (rc == 0 && (line = dmm_text_next(&t)) != NULL) {
+        rc = dmm_actfile_sample(in, line, t.path, t.line, e);
+    }
+    dmm_text_close(&t);
+    if (rc == 0 && in->n_act == 0u) {
+        dmm_err_set(e, in->p.activation_file, 0, "no samples (lines 'time activation')");
+        rc = -1;
+    }
+    in->p.sched.table_t = in->act_t;
+    in->p.sched.table_a = in->act_a;
+    in->p.sched.table_len = in->n_act;
+    return rc;
+}
+
+static void dmm_params_defaults(dmm_params *p)
+{
+    p->mat = dmm_material_default();
+    p->cfg = dmm_config_default(0.025f);
+    p->sched.start_time = 0.0f;
+    p->sched.duration = 1.0f;
+    p->sched.dt = 0.025f;
+    p->sched.activation = 1.0f;
+    p->sched.ramp_time = 0.0f;
+    p->sched.table_t = NULL;
+    p->sched.table_a = NULL;
+    p->sched.table_len = 0u;
+}
+
+int dmm_params_read(dmm_input *in, const char *const *sets, int n_sets,
+                    dmm_err *e)
+{
+    dmm_raw raw; /* 21 KiB of stack */
+    dmm_pctx c;
+    memset(&raw, 0, sizeof raw);
+    c.in = in;
+    c.raw = &raw;
+    c.e = e;
+    dmm_params_defaults(&in->p);
+    if (dmm_params_file(in, &raw, e) != 0 || dmm_params_sets(in, &raw, sets, n_sets, e) != 0 ||
+        dmm_params_material(&c) != 0 || dmm_params_nodes(&c) != 0 ||
+        dmm_params_solver(&c) != 0 || dmm_params_schedule(&c) != 0) {
+        return -1;
+    }
+    if (in->p.given[DMM_KEY_ACTIVATION_FILE]) {
+        return dmm_actfile_read(in, raw.value[DMM_KEY_ACTIVATION_FILE], e);
+    }
+    return 0;
+}
+
+int dmm_params_build_error(const dmm_input *in, const dmm_build_report *r,
+                           dmm_err *e)
+{
+    if (r->error == DMM_BUILD_MUSCLE_LENGTH) {
+        dmm_err_set(e, in->nodes_path, in->node_line[r->other],
+                    "the insertion (node %d) and the origin (node %d) have the same "
+                    "x coordinate: the muscle has no length along x (set "
+                    "origin_node / insertion_node in PARAMS.DAT)",
+                    r->other + 1, r->item + 1);
+    } else {
+        dmm_err_set(e, in->dir, 0, "%s (item %d)", r->what, r->item + 1);
+    }
+    return -1;
+}

@@ -1,0 +1,269 @@
+/*
+ * dmm_text.c - host text input: files, lines, fields, strict numbers.
+ */
+#include "dmm_text.h"
+
+#include <ctype.h>
+#include <dirent.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DMM_TEXT_MAX_SIZE (64u * 1024u * 1024u)
+
+void dmm_err_set(dmm_err *e, const char *path, uint32_t line, const char *fmt,
+                 ...)
+{
+    char what[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(what, sizeof what, fmt, ap);
+    va_end(ap);
+    if (path == NULL || path[0] == '\0') {
+        snprintf(e->msg, sizeof e->msg, "%s", what);
+    } else if (line == 0u) {
+        snprintf(e->msg, sizeof e->msg, "%s: %s", path, what);
+    } else {
+        snprintf(e->msg, sizeof e->msg, "%s:%u: %s", path, (unsigned)line, what);
+    }
+}
+
+int dmm_text_ieq(const char *a, const char *b)
+{
+    while (*a != '\0' && *b != '\0') {
+        if (tolower((unsigned char)*a) != tolower((unsigned char)*b)) {
+            return 0;
+        }
+        a++;
+        b++;
+    }
+    return *a == *b;
+}
+
+static void dmm_text_join(const char *dir, const char *name, char *out,
+                          size_t cap)
+{
+    size_t n = strlen(dir);
+    if (n > 0 && dir[n - 1] == '/') {
+        snprintf(out, cap, "%s%s", dir, name);
+    } else {
+        snprintf(out, cap, "%s/%s", dir, name);
+    }
+}
+
+int dmm_text_find(const char *dir, const char *name, char *out, size_t cap,
+                  dmm_err *e)
+{
+    DIR *d = opendir(dir);
+    struct dirent *ent;
+    char found[256] = "";
+    int count = 0;
+    if (d == NULL) {
+        dmm_err_set(e, dir, 0, "cannot open the model directory: %s",
+                    strerror(errno));
+        return -1;
+    }
+    while ((ent = readdir(d)) != NULL) {
+        if (dmm_text_ieq(ent->d_name, name)) {
+            if (count > 0) {
+                dmm_err_set(e, dir, 0, "both '%s' and '%s' exist; keep one",
+                            found, ent->d_name);
+                closedir(d);
+                return -1;
+            }
+            snprintf(found, sizeof found, "%s", ent->d_name);
+            count++;
+        }
+    }
+    closedir(d);
+    if (count == 0) {
+        return 0;
+    }
+    dmm_text_join(dir, found, out, cap);
+    return 1;
+}
+
+int dmm_text_open(dmm_text *t, const char *path, dmm_err *e)
+{
+    FILE *f = fopen(path, "rb");
+    size_t cap = 65536, n = 0;
+    char *buf;
+    char *eof;
+    memset(t, 0, sizeof *t);
+    snprintf(t->path, sizeof t->path, "%s", path);
+    if (f == NULL) {
+        dmm_err_set(e, path, 0, "cannot open: %s", strerror(errno));
+        return -1;
+    }
+    buf = malloc(cap + 1);
+    while (buf != NULL) {
+        size_t got = fread(buf + n, 1, cap - n, f);
+        n += got;
+        if (n < cap) {
+            break;
+        }
+        if (cap >= DMM_TEXT_MAX_SIZE) {
+            fclose(f);
+            free(buf);
+            dmm_err_set(e, path, 0, "file is larger than 64 MiB");
+            return -1;
+        }
+        cap *= 2;
+        {
+            char *nb = realloc(buf, cap + 1);
+            if (nb == NULL) {
+                free(buf);
+            }
+            buf = nb;
+        }
+    }
+    if (buf == NULL || ferror(f)) {
+        fclose(f);
+        free(buf);
+        dmm_err_set(e, path, 0, "cannot read: %s", strerror(errno));
+        return -1;
+    }
+    fclose(f);
+    buf[n] = '\0';
+    eof = memchr(buf, 0x1A, n); /* DOS end-of-file: the rest is not data */
+    if (eof != NULL) {
+        *eof = '\0';
+        n = (size_t)(eof - buf);
+    }
+    if (memchr(buf, '\0', n) != NULL) {
+        free(buf);
+        dmm_err_set(e, path, 0, "not a text file (contains a NUL byte)");
+        return -1;
+    }
+    t->data = buf;
+    t->size = n;
+    t->cursor = buf;
+    return 0;
+}
+
+void dmm_text_close(dmm_text *t)
+{
+    free(t->data);
+    t->data = NULL;
+    t->cursor = NULL;
+}
+
+static int dmm_text_blank(const char *s)
+{
+    while (*s != '\0') {
+        if (!isspace((unsigned char)*s)) {
+            return 0;
+        }
+        s++;
+    }
+    return 1;
+}
+
+char *dmm_text_next(dmm_text *t)
+{
+    while (t->cursor != NULL && *t->cursor != '\0') {
+        char *line = t->cursor;
+        char *end = strchr(line, '\n');
+        char *hash;
+        if (end != NULL) {
+            *end = '\0';
+            t->cursor = end + 1;
+        } else {
+            t->cursor = line + strlen(line);
+        }
+        t->line++;
+        hash = strchr(line, '#');
+        if (hash != NULL) {
+            *hash = '\0';
+        }
+        {
+            size_t n = strlen(line);
+            while (n > 0 && (line[n - 1] == '\r' || line[n - 1] == ' ' ||
+                             line[n - 1] == '\t')) {
+                line[--n] = '\0';
+            }
+        }
+        if (!dmm_text_blank(line)) {
+            return line;
+        }
+    }
+    return NULL;
+}
+
+static int dmm_text_sep(char c, int commas)
+{
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f' ||
+           (commas && c == ',');
+}
+
+int dmm_text_fields(char *line, int commas, char *field[DMM_TEXT_MAX_FIELDS])
+{
+    int n = 0;
+    char *p = line;
+    for (;;) {
+        while (*p != '\0' && dmm_text_sep(*p, commas)) {
+            p++;
+        }
+        if (*p == '\0') {
+            return n;
+        }
+        if (n == DMM_TEXT_MAX_FIELDS) {
+            return DMM_TEXT_MAX_FIELDS + 1;
+        }
+        field[n++] = p;
+        while (*p != '\0' && !dmm_text_sep(*p, commas)) {
+            p++;
+        }
+        if (*p != '\0') {
+            *p++ = '\0';
+        }
+    }
+}
+
+int dmm_text_float(const char *field, const char *what, const char *path,
+                   uint32_t line, float *out, dmm_err *e)
+{
+    char *end = NULL;
+    float x;
+    errno = 0;
+    x = strtof(field, &end);
+    if (end == field || *end != '\0') {
+        dmm_err_set(e, path, line, "%s '%s' is not a number", what, field);
+        return -1;
+    }
+    if (!isfinite(x)) {
+        dmm_err_set(e, path, line, "%s '%s' is not a finite number", what,
+                    field);
+        return -1;
+    }
+    if (errno == ERANGE && fabsf(x) >= 1.0f) {
+        dmm_err_set(e, path, line, "%s '%s' is out of range for a float", what,
+                    field);
+        return -1;
+    }
+    *out = x;
+    return 0;
+}
+
+int dmm_text_int(const char *field, const char *what, const char *path,
+                 uint32_t line, long lo, long hi, long *out, dmm_err *e)
+{
+    float x;
+    if (dmm_text_float(field, what, path, line, &x, e) != 0) {
+        return -1;
+    }
+    if (x != floorf(x)) {
+        dmm_err_set(e, path, line, "%s '%s' is not a whole number", what, field);
+        return -1;
+    }
+    if (x < (float)lo || x > (float)hi) {
+        dmm_err_set(e, path, line, "%s %s is outside %ld..%ld", what, field, lo,
+                    hi);
+        return -1;
+    }
+    *out = (long)x;
+    return 0;
+}
