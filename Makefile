@@ -75,9 +75,11 @@ DEMO_MODEL := examples/appendix-b
 DEMO_CSV := $(BUILD)/demo/appendix-b.csv
 demo: $(BUILD)/dmm
 	@mkdir -p $(BUILD)/demo
+	@echo "DMM demo: the single panel of thesis appendix B ($(DEMO_MODEL)),"
+	@echo "Wilson-theta with inertia and velocity dependence, activation 0 -> 1 in 40 steps."
 	@./$(BUILD)/dmm run $(DEMO_MODEL) -o $(DEMO_CSV)
-	@./$(BUILD)/dmm table $(DEMO_CSV) --node 3
-	@echo "Full results ($(words $(shell cat $(DEMO_CSV) | wc -l)) lines incl. header): $(DEMO_CSV)"
+	@./$(BUILD)/dmm table $(DEMO_CSV) --node 3 --panel 1
+	@echo "Full results ($$(($$(wc -l < $(DEMO_CSV)) - 1)) rows, $$(head -1 $(DEMO_CSV) | tr ',' '\n' | wc -l) columns): $(DEMO_CSV)"
 
 # ---------------------------------------------------------------- tests
 UNIT_SRC := $(wildcard tests/unit/test_*.c)

@@ -201,3 +201,29 @@ dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
     }
     return DMM_CONVERGED;
 }
+
+dmm_outcome dmm_asm_rigidity(dmm_instance *inst)
+{
+    const dmm_model *m = inst->model;
+    dmm_asm_norms n;
+    uint32_t k;
+    dmm_asm_clear(inst, 1);
+    for (k = 0; k < m->n_bars; k++) {
+        const dmm_bar *b = &m->bar[k];
+        dmm_bar_state s;
+        float kb[4], c;
+        if (dmm_bar_eval(b, (dmm_force_length)m->force_length, inst->us, inst->u, 0.0f,
+                         0, &s) != 0) {
+            return DMM_COLLAPSED;
+        }
+        c = b->type == (uint8_t)DMM_BAR_FIBRE ? b->stiff * b->inv_lopt : b->stiff;
+        kb[0] = c * s.n[0] * s.n[0];
+        kb[1] = kb[2] = c * s.n[0] * s.n[1];
+        kb[3] = c * s.n[1] * s.n[1];
+        dmm_asm_bar_jac(inst, b, kb);
+    }
+    for (k = 0; k < m->n_panels; k++) {
+        inst->lams[k] = 0.0f; /* no lambda Hessian */
+    }
+    return dmm_asm_panels(inst, 1, &n.constraint);
+}

@@ -27,6 +27,16 @@ typedef struct {
 dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
                          dmm_asm_norms *norms);
 
+/* The rigidity matrix of the structure at the iterate: every bar a spring
+ * of its axial stiffness at rest (sheath and tendon E A / l0, fibre
+ * sigma_max A / l_opt) along its current direction, plus the constraint
+ * rows and columns grad V; no mass, no stress, no velocity terms.  It is
+ * singular exactly when the truss with its volume constraints is a
+ * mechanism (SPEC.md: "a singular first Jacobian"), whatever the
+ * integrator, whose mass terms would otherwise hide a free rigid motion.
+ * Into inst->jac; returns DMM_CONVERGED or DMM_COLLAPSED. */
+dmm_outcome dmm_asm_rigidity(dmm_instance *inst);
+
 /* Index of Jacobian entry (row r, column c) in inst->jac. */
 static inline uint32_t dmm_asm_jac_index(const dmm_model *m, uint32_t r,
                                          uint32_t c)

@@ -408,17 +408,15 @@ dmm_status dmm_step(dmm_instance *s, float activation)
     return DMM_OK;
 }
 
-dmm_status dmm_probe_jacobian(dmm_instance *s, float activation)
+dmm_status dmm_probe_mechanism(dmm_instance *s)
 {
-    dmm_asm_norms n;
     dmm_outcome o;
-    float act_s;
     uint32_t bad;
-    if (s == 0 || s->model == 0 || !dmm_activation_valid(activation)) {
+    if (s == 0 || s->model == 0) {
         return DMM_ERR_ARGUMENT;
     }
-    act_s = dmm_solve_start(s, activation);
-    o = dmm_asm_eval(s, act_s, 1, &n);
+    (void)dmm_solve_start(s, s->activation);
+    o = dmm_asm_rigidity(s);
     if (o == DMM_CONVERGED) {
         bad = dmm_lu_factor(s->jac, s->model->n_unknowns, s->piv);
         if (bad != 0u) {

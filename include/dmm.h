@@ -236,11 +236,13 @@ dmm_status dmm_reset(dmm_instance *inst, float activation);
  * DMM_ERR_ARGUMENT: activation not finite or outside [0, 1]; nothing done. */
 dmm_status dmm_step(dmm_instance *inst, float activation);
 
-/* Assembles and factors the Jacobian of the next step's first iteration
- * without changing the state: DMM_OK, or DMM_ERR_STEP_FAILED with
- * info.outcome SINGULAR and info.failed_unknown set (a mechanism), or
- * COLLAPSED / NONFINITE. */
-dmm_status dmm_probe_jacobian(dmm_instance *inst, float activation);
+/* Is the structure a mechanism?  Assembles and factors its rigidity
+ * matrix at the committed state (each bar a spring of its axial stiffness,
+ * the panel constraint gradients; no mass, stress or velocity terms) without
+ * changing the state.  DMM_OK: rigid.  DMM_ERR_STEP_FAILED with
+ * info.outcome DMM_SINGULAR and info.failed_unknown naming an unrestrained
+ * unknown (see dmm_unknown_describe), or DMM_COLLAPSED. */
+dmm_status dmm_probe_mechanism(dmm_instance *inst);
 
 /* Unknown index -> what it is: sets *node (0-based) and *dir (0 = x,
  * 1 = y) for a displacement DOF and returns 0; sets *node to the panel

@@ -93,8 +93,7 @@ const char *dmm_cli_outcome_name(int outcome)
 int dmm_cli_probe(const dmm_input *in, dmm_instance *inst)
 {
     char what[128];
-    float a1 = dmm_run_activation(&in->p.sched, 1);
-    if (dmm_probe_jacobian(inst, a1) == DMM_OK) {
+    if (dmm_probe_mechanism(inst) == DMM_OK) {
         return DMM_EXIT_OK;
     }
     if (inst->info.outcome == (uint8_t)DMM_SINGULAR) {
@@ -102,14 +101,13 @@ int dmm_cli_probe(const dmm_input *in, dmm_instance *inst)
         if (strncmp(what, "node", 4) == 0) {
             fprintf(stderr,
                     "dmm: %s: the structure is a mechanism: %s is unrestrained "
-                    "(the Jacobian of the first %s step is singular; add a "
-                    "support or a bar)\n",
-                    in->support_path, what,
-                    dmm_integrator_name(in->p.cfg.integrator));
+                    "(the first Jacobian, bars and volume constraints without "
+                    "inertia, is singular; add a support or a bar)\n",
+                    in->support_path, what);
         } else {
             fprintf(stderr,
-                    "dmm: %s: %s cannot act: the Jacobian of the first step is "
-                    "singular at its multiplier (are all its nodes fixed?)\n",
+                    "dmm: %s: %s cannot act: the first Jacobian is singular at "
+                    "its multiplier (are all its nodes fixed?)\n",
                     in->panel_path, what);
         }
     } else {

@@ -591,13 +591,20 @@ def solve_step(m, ctx, u_guess, lam_guess, log=None):
     u = u_guess.copy()
     lam = lam_guess.copy()
     hist = []
+    polished = False
+    best = None
     for it in range(MAX_IT + 1):
         R, g, gV = residual(m, ctx, u[None], lam)
         rn = float(np.abs(R[0, fi]).max()) if nf else 0.0
         gn = float(np.abs(g[0]).max()) if P else 0.0
         hist.append((rn, gn))
         if rn <= tolR and gn <= GTOL:
-            return u, lam, rn, gn, hist
+            if polished or it == MAX_IT:
+                return u, lam, rn, gn, hist
+            polished = True        # converged: one more Newton step to reach round-off
+            best = (u, lam, rn, gn, list(hist))
+        elif polished:
+            return best
         if it == MAX_IT:
             break
         # Jacobian: central differences in u (free DOFs), exact in lambda (linear)

@@ -1,0 +1,215 @@
+#!/bin/sh
+# Every kind of malformed model must be refused by `dmm run` and `dmm check`:
+# exit status 2, a message on stderr naming the file (and line) and the
+# problem, nothing on stdout and no output file.  Prints TAP.
+# usage: test_bad_input.sh BUILD_DIR
+set -u
+DMM="$1/dmm"
+BASE="$(dirname "$0")/../../examples/appendix-b"
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+n=0
+fails=0
+
+# fresh copy of the appendix-B model in $TMP/$1, without PARAMS.DAT's run
+# length (short runs keep the suite fast)
+model() {
+    rm -rf "${TMP:?}/$1"
+    mkdir -p "$TMP/$1"
+    cp "$BASE"/* "$TMP/$1/"
+    printf 'dt = 0.025\nduration = 0.1\n' >"$TMP/$1/PARAMS.DAT"
+    echo "$TMP/$1"
+}
+
+# refuse NAME PATTERN [extra dmm args...]: the model in $TMP/NAME must be
+# refused with a message matching the extended regex PATTERN.
+refuse() {
+    name=$1
+    pattern=$2
+    shift 2
+    for cmd in run check; do
+        n=$((n + 1))
+        out="$TMP/$name.out.csv"
+        rm -f "$out"
+        if [ "$cmd" = run ]; then
+            "$DMM" run "$TMP/$name" -o "$out" "$@" >"$TMP/stdout" 2>"$TMP/stderr"
+        else
+            "$DMM" check "$TMP/$name" "$@" >"$TMP/stdout" 2>"$TMP/stderr"
+        fi
+        rc=$?
+        why=""
+        [ "$rc" -eq 2 ] || why="exit status $rc, expected 2"
+        grep -Eq -- "$pattern" "$TMP/stderr" || why="$why; stderr does not match /$pattern/"
+        [ -s "$TMP/stdout" ] && why="$why; stdout not empty"
+        [ -e "$out" ] && why="$why; output file written"
+        ls "$TMP"/"$name".out.csv.tmp* >/dev/null 2>&1 && why="$why; temporary file left"
+        if [ -z "$why" ]; then
+            echo "ok $n - $cmd refuses $name"
+        else
+            echo "not ok $n - $cmd refuses $name: $why"
+            sed 's/^/# stderr: /' "$TMP/stderr"
+            fails=$((fails + 1))
+        fi
+    done
+}
+
+# ---------------------------------------------------------------- files
+m=$(model no-nodes); rm "$m/N2.DAT"
+refuse no-nodes 'NODES\.DAT: missing'
+m=$(model no-connect); rm "$m/CONNECT.DAT"
+refuse no-connect 'CONNECT\.DAT: missing'
+m=$(model no-support); rm "$m/SUPPORT.DAT"
+refuse no-support 'SUPPORT\.DAT: missing'
+m=$(model two-nodes-files); cp "$m/N2.DAT" "$m/NODES.DAT"
+refuse two-nodes-files 'both .*NODES\.DAT.* and .*N2\.DAT'
+m=$(model two-cases); cp "$m/CONNECT.DAT" "$m/connect.dat"
+refuse two-cases "both 'CONNECT\.DAT' and 'connect\.dat'|both 'connect\.dat' and 'CONNECT\.DAT'"
+refuse no-such-dir 'no-such-dir: cannot open the model directory'
+
+# -------------------------------------------------------------- numbers
+m=$(model nan-coord); printf '1 0 0\n2 nan 3.288\n3 19.728 -3.288\n4 30.414 0\n' >"$m/N2.DAT"
+refuse nan-coord "N2\.DAT:2: x coordinate 'nan' is not a finite number"
+m=$(model inf-coord); printf '1 0 0\n2 10.686 inf\n3 19.728 -3.288\n4 30.414 0\n' >"$m/N2.DAT"
+refuse inf-coord "N2\.DAT:2: y coordinate 'inf' is not a finite number"
+m=$(model huge-coord); printf '1 0 0\n2 1e999 3.288\n3 19.728 -3.288\n4 30.414 0\n' >"$m/N2.DAT"
+refuse huge-coord "N2\.DAT:2: x coordinate '1e999' is not a finite number"
+m=$(model junk-number); printf '1 0 0\n2 10.686 3.288\n3 19.7x28 -3.288\n4 30.414 0\n' >"$m/N2.DAT"
+refuse junk-number "N2\.DAT:3: x coordinate '19\.7x28' is not a number"
+m=$(model junk-diameter); printf '1 2 14.2 1 14.2\n1 3 .1. 2 14.2\n2 4 .1 2 14.2\n3 4 14.2 1 14.2\n' >"$m/CONNECT.DAT"
+refuse junk-diameter "CONNECT\.DAT:2: diameter '\.1\.' is not a number"
+m=$(model frac-node); printf '1 2 14.2 1 14.2\n1 3 .1 2 14.2\n2.5 4 .1 2 14.2\n3 4 14.2 1 14.2\n' >"$m/CONNECT.DAT"
+refuse frac-node "CONNECT\.DAT:3: node '2\.5' is not a whole number"
+m=$(model short-line); printf '1 0 0\n2 10.686\n3 19.728 -3.288\n4 30.414 0\n' >"$m/N2.DAT"
+refuse short-line 'N2\.DAT:2: expected 3 fields \(node x y\), found 2'
+m=$(model long-line); printf '1 2 14.2 1 14.2 7\n' >"$m/CONNECT.DAT"
+refuse long-line 'CONNECT\.DAT:1: expected 5 fields .*found 6'
+m=$(model short-support); printf '1 1 0\n1 2\n4 1 0\n4 2 0\n' >"$m/SUPPORT.DAT"
+refuse short-support 'SUPPORT\.DAT:2: expected 3 fields'
+
+# ---------------------------------------------------------------- nodes
+m=$(model node-gap); printf '1 0 0\n2 10.686 3.288\n4 19.728 -3.288\n5 30.414 0\n' >"$m/N2.DAT"
+refuse node-gap 'N2\.DAT:3: node 4 where node 3 was expected'
+m=$(model node-dup); printf '1 0 0\n2 10.686 3.288\n2 19.728 -3.288\n3 30.414 0\n' >"$m/N2.DAT"
+refuse node-dup 'N2\.DAT:3: node 2 where node 3 was expected'
+m=$(model unknown-node-bar); printf '1 2 14.2 1 14.2\n1 3 .1 2 14.2\n2 7 .1 2 14.2\n3 4 14.2 1 14.2\n' >"$m/CONNECT.DAT"
+refuse unknown-node-bar 'CONNECT\.DAT:3: node 7 does not exist'
+m=$(model unknown-node-support); printf '1 1 0\n1 2 0\n9 1 0\n4 2 0\n' >"$m/SUPPORT.DAT"
+refuse unknown-node-support 'SUPPORT\.DAT:3: node 9 does not exist'
+m=$(model unknown-node-force); printf '5 1 3\n' >"$m/FORCE.DAT"
+refuse unknown-node-force 'FORCE\.DAT:1: node 5 does not exist'
+m=$(model unknown-node-panel); printf '1 1 2 3 6\n' >"$m/PANEL.DAT"
+refuse unknown-node-panel 'PANEL\.DAT:1: node n4 6 does not exist'
+
+# ----------------------------------------------------------------- bars
+m=$(model zero-length); printf '1 0 0\n2 10.686 3.288\n3 19.728 -3.288\n4 30.414 0\n5 30.414 0\n' >"$m/N2.DAT"
+printf '1 2 14.2 1 14.2\n1 3 .1 2 14.2\n2 4 .1 2 14.2\n3 4 14.2 1 14.2\n4 5 1 3 1\n' >"$m/CONNECT.DAT"
+refuse zero-length 'CONNECT\.DAT:5: bar 5 has zero length'
+m=$(model self-bar); printf '1 2 14.2 1 14.2\n1 3 .1 2 14.2\n2 4 .1 2 14.2\n3 4 14.2 1 14.2\n2 2 1 3 1\n' >"$m/CONNECT.DAT"
+refuse self-bar 'CONNECT\.DAT:5: bar 5 has zero length'
+m=$(model dup-bar); printf '1 2 14.2 1 14.2\n1 3 .1 2 14.2\n2 4 .1 2 14.2\n3 4 14.2 1 14.2\n2 1 1 3 1\n' >"$m/CONNECT.DAT"
+refuse dup-bar 'CONNECT\.DAT:5: bar 5 joins nodes 2 and 1 again \(bar 1 on line 1\)'
+m=$(model bar-type); printf '1 2 14.2 1 14.2\n1 3 .1 4 14.2\n2 4 .1 2 14.2\n3 4 14.2 1 14.2\n' >"$m/CONNECT.DAT"
+refuse bar-type 'CONNECT\.DAT:2: bar type 4 is unknown'
+m=$(model bar-type0); printf '1 2 14.2 0 14.2\n1 3 .1 2 14.2\n2 4 .1 2 14.2\n3 4 14.2 1 14.2\n' >"$m/CONNECT.DAT"
+refuse bar-type0 'CONNECT\.DAT:1: bar type 0 is unknown'
+m=$(model zero-diameter); printf '1 2 14.2 1 14.2\n1 3 0 2 14.2\n2 4 .1 2 14.2\n3 4 14.2 1 14.2\n' >"$m/CONNECT.DAT"
+refuse zero-diameter 'CONNECT\.DAT:2: bar 2: diameter \(0\) and depth \(14\.2\) must be positive'
+m=$(model neg-depth); printf '1 2 14.2 1 14.2\n1 3 .1 2 14.2\n2 4 .1 2 -1\n3 4 14.2 1 14.2\n' >"$m/CONNECT.DAT"
+refuse neg-depth 'CONNECT\.DAT:3: bar 3: diameter .* must be positive'
+
+# ------------------------------------------------------ supports, forces
+m=$(model support-dir); printf '1 1 0\n1 3 0\n4 1 0\n4 2 0\n' >"$m/SUPPORT.DAT"
+refuse support-dir 'SUPPORT\.DAT:2: direction 3 is not 1 \(x\) or 2 \(y\)'
+m=$(model support-value); printf '1 1 0\n1 2 2\n4 1 0\n4 2 0\n' >"$m/SUPPORT.DAT"
+refuse support-value 'SUPPORT\.DAT:2: support value 2 is not 0 \(fixed\) or 1 \(free\)'
+m=$(model support-conflict); printf '1 1 0\n1 2 0\n4 1 0\n4 2 0\n1 1 1\n' >"$m/SUPPORT.DAT"
+refuse support-conflict 'SUPPORT\.DAT:5: node 1 direction 1 is also given, differently, on line 1'
+m=$(model force-dir); printf '3 0 5\n' >"$m/FORCE.DAT"
+refuse force-dir 'FORCE\.DAT:1: direction 0 is not 1 \(x\) or 2 \(y\)'
+m=$(model force-dup); printf '3 1 5\n3 1 6\n' >"$m/FORCE.DAT"
+refuse force-dup 'FORCE\.DAT:2: force on node 3 direction 1 is already given on line 1'
+
+# --------------------------------------------------------------- panels
+m=$(model panel-order); printf '1 1 3 2 4\n' >"$m/PANEL.DAT"
+refuse panel-order 'PANEL\.DAT:1: panel 1: its fibre n1-n2 edge \(nodes 1-3\) is not a fibre'
+m=$(model panel-sheath); printf '1 2 14.2 1 14.2\n1 3 .1 3 14.2\n2 4 .1 2 14.2\n3 4 14.2 1 14.2\n' >"$m/CONNECT.DAT"
+refuse panel-sheath 'PANEL\.DAT:1: panel 1: its sheath n1-n3 edge \(nodes 1-3\) is not a tendon sheath'
+m=$(model panel-missing-bar); printf '1 2 14.2 1 14.2\n1 3 .1 2 14.2\n2 4 .1 2 14.2\n' >"$m/CONNECT.DAT"
+refuse panel-missing-bar 'PANEL\.DAT:1: panel 1: its fibre n3-n4 edge \(nodes 3-4\)'
+m=$(model panel-repeat); printf '1 1 2 2 4\n' >"$m/PANEL.DAT"
+refuse panel-repeat 'PANEL\.DAT:1: panel 1 uses node 2 twice'
+m=$(model panel-number); printf '2 1 2 3 4\n' >"$m/PANEL.DAT"
+refuse panel-number 'PANEL\.DAT:1: panel 2 where panel 1 was expected'
+m=$(model panel-flat); printf '1 0 0\n2 10 0\n3 20 0\n4 30 0\n' >"$m/N2.DAT"
+refuse panel-flat 'PANEL\.DAT:1: panel 1 is degenerate'
+m=$(model panel-twisted); printf '1 0 0\n2 10.686 3.288\n3 19.728 -3.288\n4 8 0\n' >"$m/N2.DAT"
+refuse panel-twisted 'PANEL\.DAT:1: panel 1 is twisted'
+
+# --------------------------------------------------------------- params
+m=$(model unknown-key); printf 'dtt = 0.01\n' >>"$m/PARAMS.DAT"
+refuse unknown-key "PARAMS\.DAT:3: unknown key 'dtt'"
+m=$(model no-equals); printf 'dt 0.01\n' >"$m/PARAMS.DAT"
+refuse no-equals "PARAMS\.DAT:1: expected 'key = value'"
+m=$(model dup-key); printf 'dt = 0.01\n' >>"$m/PARAMS.DAT"
+refuse dup-key 'PARAMS\.DAT:3: dt is already set on line 1'
+m=$(model dt-zero); printf 'dt = 0\n' >"$m/PARAMS.DAT"
+refuse dt-zero 'PARAMS\.DAT:1: dt = 0: must be > 0'
+m=$(model dt-neg); printf 'dt = -0.01\n' >"$m/PARAMS.DAT"
+refuse dt-neg 'PARAMS\.DAT:1: dt = -0\.01: must be > 0'
+m=$(model theta-low); printf 'theta = 0.9\n' >"$m/PARAMS.DAT"
+refuse theta-low 'PARAMS\.DAT:1: theta = 0\.9: must be >= 1'
+m=$(model act-high); printf 'activation = 1.5\n' >"$m/PARAMS.DAT"
+refuse act-high 'PARAMS\.DAT:1: activation = 1\.5: must be within \[0, 1\]'
+m=$(model act-neg); printf 'activation = -0.1\n' >"$m/PARAMS.DAT"
+refuse act-neg 'PARAMS\.DAT:1: activation = -0\.1: must be within \[0, 1\]'
+m=$(model iter-zero); printf 'iterations = 0\n' >"$m/PARAMS.DAT"
+refuse iter-zero 'PARAMS\.DAT:1: iterations = 0: must be a whole number'
+m=$(model iter-frac); printf 'iterations = 2.5\n' >"$m/PARAMS.DAT"
+refuse iter-frac "PARAMS\.DAT:1: iterations '2\.5' is not a whole number"
+m=$(model integrator); printf 'integrator = euler\n' >"$m/PARAMS.DAT"
+refuse integrator "PARAMS\.DAT:1: integrator 'euler' is not one of: wilson, newmark, velocity, static"
+m=$(model vdep); printf 'velocity_dependence = maybe\n' >"$m/PARAMS.DAT"
+refuse vdep "PARAMS\.DAT:1: velocity_dependence 'maybe' is not one of"
+m=$(model fl); printf 'force_length = cubic\n' >"$m/PARAMS.DAT"
+refuse fl "PARAMS\.DAT:1: force_length 'cubic' is not one of: parabola, piecewise"
+m=$(model duration); printf 'start_time = 2\nduration = 1\n' >"$m/PARAMS.DAT"
+refuse duration 'PARAMS\.DAT:2: duration = 1: must be later than start_time'
+m=$(model same-ends); printf 'origin_node = 2\ninsertion_node = 2\n' >"$m/PARAMS.DAT"
+refuse same-ends 'PARAMS\.DAT:2: insertion_node = 2: origin and insertion must be different'
+m=$(model origin-range); printf 'origin_node = 9\n' >"$m/PARAMS.DAT"
+refuse origin-range 'PARAMS\.DAT:1: origin_node 9 is outside 1\.\.4'
+m=$(model neg-modulus); printf 'e_sheath = -600\n' >"$m/PARAMS.DAT"
+refuse neg-modulus 'PARAMS\.DAT:1: e_sheath = -600: must be > 0'
+m=$(model nan-param); printf 'theta = nan\n' >"$m/PARAMS.DAT"
+refuse nan-param "PARAMS\.DAT:1: theta 'nan' is not a finite number"
+m=$(model set-unknown)
+refuse set-unknown "--set 'foo=1': unknown key 'foo'" --set foo=1
+m=$(model set-range)
+refuse set-range "--set 'activation=2': activation = 2: must be within" --set activation=2
+
+# ------------------------------------------------------ activation file
+m=$(model act-missing); printf 'activation_file = act.txt\n' >>"$m/PARAMS.DAT"
+refuse act-missing "PARAMS\.DAT:3: activation_file 'act\.txt' is missing"
+m=$(model act-order); printf 'activation_file = act.txt\n' >>"$m/PARAMS.DAT"
+printf '0 0\n0.05 0.5\n0.05 0.6\n0.1 1\n' >"$m/act.txt"
+refuse act-order 'act\.txt:3: time 0\.05 does not increase'
+m=$(model act-range); printf 'activation_file = act.txt\n' >>"$m/PARAMS.DAT"
+printf '0, 0\n0.05, 1.2\n' >"$m/act.txt"
+refuse act-range 'act\.txt:2: activation 1\.2 is outside \[0, 1\]'
+m=$(model act-empty); printf 'activation_file = act.txt\n' >>"$m/PARAMS.DAT"
+printf '# nothing\n' >"$m/act.txt"
+refuse act-empty 'act\.txt: no samples'
+
+# ------------------------------------------------------------- capacity
+m=$(model too-many-nodes)
+awk 'BEGIN { for (i = 1; i <= 161; i++) printf "%d %d 0\n", i, i }' >"$m/N2.DAT"
+refuse too-many-nodes 'N2\.DAT:161: more than DMM_MAX_NODES = 160 nodes'
+
+# ------------------------------------------------------------ mechanism
+m=$(model loose-node); printf '1 0 0\n2 10.686 3.288\n3 19.728 -3.288\n4 30.414 0\n5 40 0\n' >"$m/N2.DAT"
+refuse loose-node 'SUPPORT\.DAT: the structure is a mechanism: node 5 x \(u5x\) is unrestrained'
+m=$(model static-mechanism); printf '1 1 0\n1 2 0\n' >"$m/SUPPORT.DAT"; printf 'integrator = static\n' >>"$m/PARAMS.DAT"
+refuse static-mechanism 'SUPPORT\.DAT: the structure is a mechanism: node [0-9] [xy] \(u[0-9][xy]\) is unrestrained'
+
+echo "1..$n"
+[ "$fails" -eq 0 ]

@@ -1,0 +1,118 @@
+#!/bin/sh
+# What SPEC.md section 8 allows must be accepted, and must not change the
+# result: the appendix-B model written with CRLF line ends and a DOS EOF
+# byte, lower-case names, NODES.DAT for N2.DAT, comments and blank lines,
+# numbers spelled differently - every variant gives byte-identical CSV.
+# Also: stdout equals -o FILE, the .sto format, and a failing run leaves
+# no file behind.  Prints TAP.  usage: test_formats.sh BUILD_DIR
+set -u
+DMM="$1/dmm"
+BASE="$(dirname "$0")/../../examples/appendix-b"
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+n=0
+fails=0
+
+ok() {
+    n=$((n + 1))
+    if [ "$1" -eq 0 ]; then
+        echo "ok $n - $2"
+    else
+        echo "not ok $n - $2"
+        fails=$((fails + 1))
+    fi
+}
+
+copy() {
+    rm -rf "${TMP:?}/$1"
+    mkdir -p "$TMP/$1"
+    cp "$BASE"/* "$TMP/$1/"
+    echo "$TMP/$1"
+}
+
+"$DMM" run "$BASE" -o "$TMP/ref.csv" 2>"$TMP/err"
+ok $? "the thesis appendix-B files run as printed"
+
+same() {
+    "$DMM" run "$TMP/$1" -o "$TMP/$1.csv" 2>"$TMP/err"
+    rc=$?
+    cmp -s "$TMP/ref.csv" "$TMP/$1.csv"
+    r2=$?
+    [ $rc -eq 0 ] && [ $r2 -eq 0 ]
+    ok $? "$2"
+    [ $rc -eq 0 ] || sed 's/^/# /' "$TMP/err"
+}
+
+m=$(copy crlf)
+for f in "$m"/*; do
+    sed 's/$/\r/' "$f" >"$f.x" && printf '\032' >>"$f.x" && mv "$f.x" "$f"
+done
+same crlf "CRLF line ends and a trailing DOS EOF byte give the same result"
+
+m=$(copy lower)
+for f in "$m"/*; do
+    mv "$f" "$(dirname "$f")/$(basename "$f" | tr 'A-Z' 'a-z')"
+done
+same lower "lower-case file names give the same result"
+
+m=$(copy mixed)
+mv "$m/N2.DAT" "$m/Nodes.Dat"
+mv "$m/PARAMS.DAT" "$m/params.DAT"
+same mixed "NODES.DAT (mixed case) in place of N2.DAT gives the same result"
+
+m=$(copy comments)
+{
+    echo "# node   x        y       (thesis appendix B)"
+    echo ""
+    printf '1   0.0    0.0   # origin\n'
+    printf '  2\t10.686\t 3.288\n\n'
+    printf '3 19.728 -3.288\t\t\n'
+    printf '4 30.414 0 # insertion\n'
+} >"$m/N2.DAT"
+printf '# type: 1 fibre, 2 sheath\n1.0 2 1.42e1 1 14.2\n1 3 0.1 2.0 14.20\n2 4 1e-1 2 14.2\n3 4 14.2 1 142e-1\n' >"$m/CONNECT.DAT"
+printf 'INTEGRATOR = Wilson  # the default\nDt=0.025\nduration = 1.0\n\n  activation=1\n' >"$m/PARAMS.DAT"
+same comments "comments, blank lines, spacing, spellings of numbers and key case give the same result"
+
+m=$(copy noforce)
+rm "$m/FORCE.DAT"
+same noforce "FORCE.DAT is optional (all zero)"
+
+"$DMM" run "$BASE" >"$TMP/stdout.csv" 2>"$TMP/err"
+cmp -s "$TMP/ref.csv" "$TMP/stdout.csv"
+ok $? "without -o the CSV goes to stdout, identical"
+"$DMM" run "$BASE" -o - >"$TMP/dash.csv" 2>"$TMP/err"
+cmp -s "$TMP/ref.csv" "$TMP/dash.csv"
+ok $? "-o - writes to stdout"
+
+head -1 "$TMP/ref.csv" | grep -q '^t,activation,muscle_length,muscle_force,u1x,u1y,u2x,u2y,u3x,u3y,u4x,u4y,alpha1,lambda1,volume1,force1,force2,force3,force4,residual,constraint$'
+ok $? "CSV header names the SPEC.md columns in order"
+[ "$(wc -l <"$TMP/ref.csv")" -eq 42 ]
+ok $? "41 rows: the initial state and 40 steps"
+
+"$DMM" run "$BASE" --format sto -o "$TMP/r.sto" 2>"$TMP/err"
+rc=$?
+grep -q '^endheader$' "$TMP/r.sto" && grep -q '^nRows=41$' "$TMP/r.sto" &&
+    grep -q '^nColumns=21$' "$TMP/r.sto" && grep -q '^inDegrees=yes$' "$TMP/r.sto" &&
+    grep -q "^time	activation	muscle_length" "$TMP/r.sto"
+r2=$?
+sed '1,/^endheader$/d' "$TMP/r.sto" | tail -n +2 | tr '\t' ',' >"$TMP/sto.body"
+tail -n +2 "$TMP/ref.csv" | cmp -s - "$TMP/sto.body"
+r3=$?
+[ $rc -eq 0 ] && [ $r2 -eq 0 ] && [ $r3 -eq 0 ]
+ok $? "--format sto: OpenSim header, endheader, tab-separated, same numbers"
+
+# A run that fails part-way (the insertion pulled far beyond what the
+# muscle can hold, in the static case) exits 1 and leaves nothing.
+m=$(copy fails)
+printf '1 1 0\n1 2 0\n4 2 0\n' >"$m/SUPPORT.DAT"
+printf '4 1 1e5\n' >"$m/FORCE.DAT"
+printf 'integrator = static\ndt = 0.025\nduration = 1\n' >"$m/PARAMS.DAT"
+"$DMM" run "$m" -o "$TMP/fails.csv" >"$TMP/out" 2>"$TMP/err"
+rc=$?
+[ $rc -eq 1 ] && [ ! -e "$TMP/fails.csv" ] && ! ls "$TMP"/fails.csv.tmp* >/dev/null 2>&1 &&
+    [ ! -s "$TMP/out" ] && grep -q 'failed' "$TMP/err"
+ok $? "a failing run exits 1, says which step failed, writes no file"
+[ $rc -eq 1 ] || { echo "# rc=$rc"; sed 's/^/# /' "$TMP/err"; }
+
+echo "1..$n"
+[ "$fails" -eq 0 ]
