@@ -24,7 +24,7 @@ SANITIZE := -fsanitize=address,undefined,float-divide-by-zero,float-cast-overflo
             -fno-sanitize-recover=all -fno-omit-frame-pointer
 SANFLAGS := $(if $(SAN),$(SANITIZE))
 
-CPPFLAGS := -Iinclude -Icore -Iport/common -Iport/host
+CPPFLAGS := -Iinclude -Icore -Iport/common -Iport/baremetal -Iport/host
 CFLAGS := $(OPT) $(WARN) $(WERROR) $(SANFLAGS)
 # Host tools and tests may use POSIX (directories, rename, isatty).
 # snprintf truncates long paths safely; the host code does not need the warning.
@@ -33,13 +33,14 @@ LDLIBS := -lm
 
 CORE_SRC := $(wildcard core/*.c)
 HOST_SRC := $(filter-out port/host/dmm_main.c,$(wildcard port/host/*.c)) \
-            $(wildcard port/common/*.c)
+            $(wildcard port/common/*.c) $(wildcard port/baremetal/*.c)
 CORE_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC))
 HOST_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(HOST_SRC))
 LIBCORE := $(BUILD)/libdmm.a
 LIBHOST := $(BUILD)/libdmmhost.a
 
-.PHONY: all cli demo check test-suites deps clean core-arm tools
+.SECONDARY:
+.PHONY: all cli demo check test-suites test-bins deps clean tools gen
 all: $(BUILD)/dmm tools
 
 $(BUILD)/obj/core/%.o: core/%.c $(wildcard include/*.h core/*.h)
@@ -69,6 +70,18 @@ TOOL_BIN := $(patsubst tools/%.c,$(BUILD)/%,$(TOOL_SRC))
 tools: $(TOOL_BIN)
 $(BUILD)/%: $(BUILD)/obj/tools/%.o $(LIBHOST) $(LIBCORE)
 	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
+
+# ---------------------------------------------------------------- gen
+# Generated model tables of the shipped examples (committed; a test checks
+# they are up to date): MODEL_DIR:name pairs.
+GEN_MODELS := examples/appendix-b:appendix_b
+GEN_DIR := port/baremetal/models
+gen: $(BUILD)/dmmgen
+	@mkdir -p $(GEN_DIR)
+	@for pair in $(GEN_MODELS); do \
+	    ./$(BUILD)/dmmgen $${pair%%:*} --name $${pair##*:} -o $(GEN_DIR) || exit 1; \
+	    echo "gen: $(GEN_DIR)/$${pair##*:}_model.[ch] from $${pair%%:*}"; \
+	done
 
 # ---------------------------------------------------------------- demo
 DEMO_MODEL := examples/appendix-b

@@ -69,6 +69,10 @@ typedef enum {
     DMM_FL_PIECEWISE = 1 /* thesis appendix A listing */
 } dmm_force_length;
 
+/* Layout version of dmm_model and its element structs: generated model
+ * tables check it and refuse to compile against another. */
+#define DMM_MODEL_FORMAT 1
+
 /* Unknown index of a DOF or multiplier that is not an unknown (fixed DOF). */
 #define DMM_FIXED (-1)
 
@@ -148,6 +152,10 @@ typedef struct {
     float tol_residual;      /* N; 0 -> 1e-5 * model force_scale */
     float tol_constraint;    /* max |V/V0 - 1|; 0 -> 2e-6 */
 } dmm_config;
+
+/* Newton iterations per step that a device runs when nothing else is said
+ * (the generator's default; see docs/benchmarks.md for how it was chosen). */
+#define DMM_DEVICE_ITERATIONS 3u
 
 /* A configuration with the SPEC.md defaults for time step dt. */
 dmm_config dmm_config_default(float dt);

@@ -7,9 +7,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Read back through strtod and a cast, not strtof: glibc and newlib both
+ * round strtod correctly, so host and firmware take the same decision. */
 static int dmm_csv_reads_back(const char *buf, float x)
 {
-    return strtof(buf, NULL) == x;
+    return (float)strtod(buf, NULL) == x;
 }
 
 size_t dmm_csv_float(char *buf, size_t cap, float x)

@@ -1,0 +1,378 @@
+/*
+ * dmmgen.c - model tables for firmware: reads a thesis-style model
+ * directory with the CLI's own reader (same checks, same messages) and
+ * writes NAME_model.h / NAME_model.c with const tables of the built model,
+ * its run configuration and activation schedule.
+ *
+ *   dmmgen MODEL_DIR --name NAME -o DIR [--set key=value]...
+ *
+ * The output depends only on the input files (a banner gives the tool
+ * version and a hash of them, no timestamp) and is written to temporary
+ * files renamed at the end: a failed run leaves nothing behind.
+ */
+#include <ctype.h>
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "dmm_reader.h"
+#include "dmm_tick.h"
+
+#define DMMGEN_VERSION "1.0"
+
+static dmm_input gen_in;
+
+typedef struct {
+    FILE *f;
+    const char *name;  /* C prefix, lower case */
+    char up[64];       /* macro prefix, upper case */
+} gen_out;
+
+/* A float literal that reads back exactly: %.9g, a '.0' when it has
+ * neither point nor exponent, and the f suffix. */
+static const char *gen_float(float x, char *buf)
+{
+    snprintf(buf, 40, "%.9g", (double)x);
+    if (strpbrk(buf, ".e") == NULL) {
+        strcat(buf, ".0");
+    }
+    strcat(buf, "f");
+    return buf;
+}
+
+static void gen_floats(gen_out *o, const char *what, const float *x, unsigned n)
+{
+    char b[40];
+    unsigned k;
+    fprintf(o->f, "static const float %s_%s[%u] = {", o->name, what, n);
+    for (k = 0; k < n; k++) {
+        fprintf(o->f, "%s%s", k % 4u == 0u ? "\n    " : " ", gen_float(x[k], b));
+        if (k + 1u < n) {
+            fputc(',', o->f);
+        }
+    }
+    fprintf(o->f, "};\n\n");
+}
+
+static void gen_ints(gen_out *o, const char *what, const int16_t *x, unsigned n)
+{
+    unsigned k;
+    fprintf(o->f, "static const int16_t %s_%s[%u] = {", o->name, what, n);
+    for (k = 0; k < n; k++) {
+        fprintf(o->f, "%s%d%s", k % 8u == 0u ? "\n    " : " ", x[k], k + 1u < n ? "," : "");
+    }
+    fprintf(o->f, "};\n\n");
+}
+
+static void gen_bars(gen_out *o, const dmm_model *m)
+{
+    char b[6][40];
+    unsigned k;
+    fprintf(o->f, "static const dmm_bar %s_bar[%u] = {\n", o->name, (unsigned)m->n_bars);
+    for (k = 0; k < m->n_bars; k++) {
+        const dmm_bar *x = &m->bar[k];
+        fprintf(o->f,
+                "    {.node = {%u, %u}, .unk = {%d, %d, %d, %d}, .type = %u,\n"
+                "     .d0 = {%s, %s}, .len0 = %s, .stiff = %s,\n"
+                "     .inv_lopt = %s, .inv_vmax = %s},\n",
+                x->node[0], x->node[1], x->unk[0], x->unk[1], x->unk[2], x->unk[3],
+                x->type, gen_float(x->d0[0], b[0]), gen_float(x->d0[1], b[1]),
+                gen_float(x->len0, b[2]), gen_float(x->stiff, b[3]),
+                gen_float(x->inv_lopt, b[4]), gen_float(x->inv_vmax, b[5]));
+    }
+    fprintf(o->f, "};\n\n");
+}
+
+static void gen_panels(gen_out *o, const dmm_model *m)
+{
+    char b[2][40];
+    unsigned k;
+    if (m->n_panels == 0u) {
+        return;
+    }
+    fprintf(o->f, "static const dmm_panel %s_panel[%u] = {\n", o->name,
+            (unsigned)m->n_panels);
+    for (k = 0; k < m->n_panels; k++) {
+        const dmm_panel *p = &m->panel[k];
+        fprintf(o->f,
+                "    {.node = {%u, %u, %u, %u},\n"
+                "     .unk = {%d, %d, %d, %d, %d, %d, %d, %d}, .lam = %d,\n"
+                "     .vol0 = %s, .orient = %s},\n",
+                p->node[0], p->node[1], p->node[2], p->node[3], p->unk[0], p->unk[1],
+                p->unk[2], p->unk[3], p->unk[4], p->unk[5], p->unk[6], p->unk[7],
+                p->lam, gen_float(p->vol0, b[0]), gen_float(p->orient, b[1]));
+    }
+    fprintf(o->f, "};\n\n");
+}
+
+static void gen_model_struct(gen_out *o, const dmm_model *m)
+{
+    char b[3][40], panel[80];
+    snprintf(panel, sizeof panel, "%s_panel", o->name);
+    fprintf(o->f,
+            "const dmm_model %s_model = {\n"
+            "    .n_nodes = %s_N_NODES,\n    .n_bars = %s_N_BARS,\n"
+            "    .n_panels = %s_N_PANELS,\n    .n_unknowns = %s_N_UNKNOWNS,\n"
+            "    .origin = %u,\n    .insertion = %u,\n    .force_length = %u,\n"
+            "    .jac_kind = %u,\n    .band_lower = %u,\n    .band_upper = %u,\n"
+            "    .jac_len = %s_JAC_LEN,\n    .muscle_len0 = %s,\n    .lambda0 = %s,\n"
+            "    .force_scale = %s,\n",
+            o->name, o->up, o->up, o->up, o->up, m->origin, m->insertion,
+            m->force_length, m->jac_kind, m->band_lower, m->band_upper, o->up,
+            gen_float(m->muscle_len0, b[0]), gen_float(m->lambda0, b[1]),
+            gen_float(m->force_scale, b[2]));
+    fprintf(o->f,
+            "    .x0 = %s_x0,\n    .unk = %s_unk,\n    .mass = %s_mass,\n"
+            "    .force = %s_force,\n    .bar = %s_bar,\n    .panel = %s,\n};\n\n",
+            o->name, o->name, o->name, o->name, o->name,
+            m->n_panels != 0u ? panel : "0");
+}
+
+static void gen_run(gen_out *o, const dmm_params *p)
+{
+    char b[6][40];
+    if (p->sched.table_len > 0u) {
+        gen_floats(o, "act_t", p->sched.table_t, p->sched.table_len);
+        gen_floats(o, "act_a", p->sched.table_a, p->sched.table_len);
+    }
+    fprintf(o->f,
+            "const dmm_tick_config %s_config = {\n"
+            "    .dt = %s,\n    .integrator = %u, /* %s */\n    .theta = %s,\n"
+            "    .beta = %s,\n    .gamma = %s,\n    .velocity_dependence = %u,\n"
+            "    .iterations = %s_ITERATIONS,\n};\n\n",
+            o->name, gen_float(p->cfg.dt, b[0]), p->cfg.integrator,
+            dmm_integrator_name(p->cfg.integrator), gen_float(p->cfg.theta, b[1]),
+            gen_float(p->cfg.beta, b[2]), gen_float(p->cfg.gamma, b[3]),
+            p->cfg.velocity_dependence, o->up);
+    fprintf(o->f,
+            "const dmm_schedule %s_schedule = {\n"
+            "    .start_time = %s,\n    .duration = %s,\n    .dt = %s,\n"
+            "    .activation = %s,\n    .ramp_time = %s,\n",
+            o->name, gen_float(p->sched.start_time, b[0]),
+            gen_float(p->sched.duration, b[1]), gen_float(p->sched.dt, b[2]),
+            gen_float(p->sched.activation, b[3]), gen_float(p->sched.ramp_time, b[4]));
+    if (p->sched.table_len > 0u) {
+        fprintf(o->f, "    .table_t = %s_act_t,\n    .table_a = %s_act_a,\n"
+                      "    .table_len = %u,\n};\n",
+                o->name, o->name, (unsigned)p->sched.table_len);
+    } else {
+        fprintf(o->f, "    .table_t = 0,\n    .table_a = 0,\n    .table_len = 0,\n};\n");
+    }
+}
+
+/* FNV-1a, 64 bits, over each input file's base name and bytes. */
+static uint64_t gen_hash_file(uint64_t h, const char *path)
+{
+    const char *base = strrchr(path, '/');
+    FILE *f = fopen(path, "rb");
+    int c;
+    for (base = base != NULL ? base + 1 : path; *base != '\0'; base++) {
+        h = (h ^ (unsigned char)*base) * 1099511628211ull;
+    }
+    while (f != NULL && (c = getc(f)) != EOF) {
+        h = (h ^ (unsigned char)c) * 1099511628211ull;
+    }
+    if (f != NULL) {
+        fclose(f);
+    }
+    return h;
+}
+
+static uint64_t gen_hash(const dmm_input *in)
+{
+    const char *files[7];
+    uint64_t h = 14695981039346656037ull;
+    int k;
+    files[0] = in->nodes_path;
+    files[1] = in->connect_path;
+    files[2] = in->support_path;
+    files[3] = in->force_path;
+    files[4] = in->panel_path;
+    files[5] = in->params_path;
+    files[6] = in->p.activation_file;
+    for (k = 0; k < 7; k++) {
+        if (files[k][0] != '\0') {
+            h = gen_hash_file(h, files[k]);
+        }
+    }
+    return h;
+}
+
+static void gen_banner(gen_out *o, const char *what, const char *model_name,
+                       uint64_t hash)
+{
+    fprintf(o->f,
+            "/*\n * %s_model.%s - generated by dmmgen " DMMGEN_VERSION " from the model\n"
+            " * '%s' (input files FNV-1a-64 %016llx).  Do not edit: regenerate\n"
+            " * with `make gen` (tools/dmmgen.c).  Units: mm, N, s, t.\n */\n",
+            o->name, what, model_name, (unsigned long long)hash);
+}
+
+static void gen_header(gen_out *o, const dmm_input *in, const char *model_name,
+                       uint64_t hash)
+{
+    const dmm_model *m = &in->model;
+    unsigned iters = in->p.cfg.iterations != 0u ? in->p.cfg.iterations
+                                                : (unsigned)DMM_DEVICE_ITERATIONS;
+    gen_banner(o, "h", model_name, hash);
+    fprintf(o->f, "#ifndef %s_MODEL_H\n#define %s_MODEL_H\n\n", o->up, o->up);
+    fprintf(o->f, "#include \"dmm.h\"\n#include \"dmm_run.h\"\n#include \"dmm_tick.h\"\n\n");
+    fprintf(o->f,
+            "#if DMM_MODEL_FORMAT != 1\n#error \"%s_model.h was generated for model "
+            "format 1: regenerate it with dmmgen (make gen)\"\n#endif\n\n",
+            o->name);
+    fprintf(o->f,
+            "#define %s_N_NODES %uu\n#define %s_N_BARS %uu\n#define %s_N_PANELS %uu\n"
+            "#define %s_N_UNKNOWNS %uu\n#define %s_JAC_LEN %luu\n"
+            "#define %s_ITERATIONS %uu\n#define %s_STEPS %luu\n",
+            o->up, (unsigned)m->n_nodes, o->up, (unsigned)m->n_bars, o->up,
+            (unsigned)m->n_panels, o->up, (unsigned)m->n_unknowns, o->up,
+            (unsigned long)m->jac_len, o->up, iters, o->up, (unsigned long)in->p.steps);
+    fprintf(o->f,
+            "/* caller storage: float %s_mem[%s_MEM_LEN]; uint16_t %s_piv[%s_PIV_LEN]; */\n"
+            "#define %s_MEM_LEN DMM_MEM_LEN(%s_N_NODES, %s_N_BARS, %s_N_PANELS, \\\n"
+            "                              %s_N_UNKNOWNS, %s_JAC_LEN)\n"
+            "#define %s_PIV_LEN DMM_PIV_LEN(%s_N_UNKNOWNS)\n\n",
+            o->name, o->up, o->name, o->up, o->up, o->up, o->up, o->up, o->up, o->up,
+            o->up, o->up);
+    fprintf(o->f,
+            "extern const dmm_model %s_model;\nextern const dmm_tick_config %s_config;\n"
+            "extern const dmm_schedule %s_schedule;\n\n#endif /* %s_MODEL_H */\n",
+            o->name, o->name, o->name, o->up);
+}
+
+static void gen_source(gen_out *o, const dmm_input *in, const char *model_name,
+                       uint64_t hash)
+{
+    const dmm_model *m = &in->model;
+    gen_banner(o, "c", model_name, hash);
+    fprintf(o->f, "#include \"%s_model.h\"\n\n", o->name);
+    gen_floats(o, "x0", m->x0, 2u * m->n_nodes);
+    gen_ints(o, "unk", m->unk, 2u * m->n_nodes);
+    gen_floats(o, "mass", m->mass, m->n_nodes);
+    gen_floats(o, "force", m->force, 2u * m->n_nodes);
+    gen_bars(o, m);
+    gen_panels(o, m);
+    fprintf(o->f,
+            "/* The tables have the sizes the macros say. */\n"
+            "typedef char %s_check_nodes[sizeof %s_x0 == 2u * %s_N_NODES * sizeof(float) ? 1 : -1];\n"
+            "typedef char %s_check_bars[sizeof %s_bar == %s_N_BARS * sizeof(dmm_bar) ? 1 : -1];\n",
+            o->name, o->name, o->up, o->name, o->name, o->up);
+    if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
+        fprintf(o->f,
+                "typedef char %s_check_jac[%s_JAC_LEN == (2u * %uu + %uu + 1u) * %s_N_UNKNOWNS ? 1 : -1];\n\n",
+                o->name, o->up, (unsigned)m->band_lower, (unsigned)m->band_upper, o->up);
+    } else {
+        fprintf(o->f,
+                "typedef char %s_check_jac[%s_JAC_LEN == %s_N_UNKNOWNS * %s_N_UNKNOWNS ? 1 : -1];\n\n",
+                o->name, o->up, o->up, o->up);
+    }
+    gen_model_struct(o, m);
+    gen_run(o, &in->p);
+}
+
+/* Writes one file through a temporary; returns 0 or -1. */
+static int gen_write(const char *dir, const char *name, const char *ext,
+                     const char *up, const dmm_input *in, const char *model_name,
+                     uint64_t hash, char *tmp, size_t cap)
+{
+    gen_out o;
+    int fd;
+    snprintf(tmp, cap, "%s/%s_model.%s.tmp.XXXXXX", dir, name, ext);
+    fd = mkstemp(tmp);
+    o.f = fd >= 0 ? fdopen(fd, "w") : NULL;
+    if (o.f == NULL) {
+        fprintf(stderr, "dmmgen: %s: cannot create: %s\n", tmp, strerror(errno));
+        tmp[0] = '\0';
+        return -1;
+    }
+    o.name = name;
+    snprintf(o.up, sizeof o.up, "%s", up);
+    if (ext[0] == 'h') {
+        gen_header(&o, in, model_name, hash);
+    } else {
+        gen_source(&o, in, model_name, hash);
+    }
+    if (ferror(o.f) || fclose(o.f) != 0) {
+        fprintf(stderr, "dmmgen: %s: write error\n", tmp);
+        return -1;
+    }
+    return 0;
+}
+
+static int gen_name_ok(const char *name, char *up, size_t cap)
+{
+    size_t k, n = strlen(name);
+    if (n == 0 || n >= cap || !(islower((unsigned char)name[0]))) {
+        return 0;
+    }
+    for (k = 0; k < n; k++) {
+        unsigned char c = (unsigned char)name[k];
+        if (!(islower(c) || isdigit(c) || c == '_')) {
+            return 0;
+        }
+        up[k] = (char)toupper(c);
+    }
+    up[n] = '\0';
+    return 1;
+}
+
+static int gen_usage(void)
+{
+    fprintf(stderr, "usage: dmmgen MODEL_DIR --name NAME -o DIR [--set key=value]...\n"
+                    "  NAME: a C identifier in lower case (tables NAME_model, NAME_config,\n"
+                    "  NAME_schedule; macros NAME_N_NODES, NAME_MEM_LEN, ...)\n");
+    return 2;
+}
+
+int main(int argc, char **argv)
+{
+    const char *sets[64], *dir = NULL, *name = NULL, *out = NULL, *base;
+    char up[64], tmp_h[DMM_TEXT_PATH + 64], tmp_c[DMM_TEXT_PATH + 64];
+    char dst_h[DMM_TEXT_PATH + 64], dst_c[DMM_TEXT_PATH + 64];
+    int n_sets = 0, i;
+    uint64_t hash;
+    dmm_err e;
+    for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--name") == 0 && i + 1 < argc) {
+            name = argv[++i];
+        } else if (strcmp(argv[i], "-o") == 0 && i + 1 < argc) {
+            out = argv[++i];
+        } else if (strcmp(argv[i], "--set") == 0 && i + 1 < argc && n_sets < 64) {
+            sets[n_sets++] = argv[++i];
+        } else if (argv[i][0] != '-' && dir == NULL) {
+            dir = argv[i];
+        } else {
+            return gen_usage();
+        }
+    }
+    if (dir == NULL || name == NULL || out == NULL || !gen_name_ok(name, up, sizeof up)) {
+        return gen_usage();
+    }
+    if (dmm_read_model(dir, sets, n_sets, &gen_in, &e) != 0) {
+        fprintf(stderr, "dmmgen: %s\n", e.msg);
+        return 2;
+    }
+    base = strrchr(dir, '/');
+    base = base != NULL && base[1] != '\0' ? base + 1 : dir;
+    hash = gen_hash(&gen_in);
+    tmp_c[0] = '\0';
+    if (gen_write(out, name, "h", up, &gen_in, base, hash, tmp_h, sizeof tmp_h) != 0 ||
+        gen_write(out, name, "c", up, &gen_in, base, hash, tmp_c, sizeof tmp_c) != 0) {
+        if (tmp_h[0] != '\0') remove(tmp_h);
+        if (tmp_c[0] != '\0') remove(tmp_c);
+        return 2;
+    }
+    snprintf(dst_h, sizeof dst_h, "%s/%s_model.h", out, name);
+    snprintf(dst_c, sizeof dst_c, "%s/%s_model.c", out, name);
+    if (rename(tmp_h, dst_h) != 0 || rename(tmp_c, dst_c) != 0) {
+        fprintf(stderr, "dmmgen: %s: cannot rename into place: %s\n", out, strerror(errno));
+        remove(tmp_h);
+        remove(tmp_c);
+        return 2;
+    }
+    return 0;
+}
