@@ -24,7 +24,8 @@ SANITIZE := -fsanitize=address,undefined,float-divide-by-zero,float-cast-overflo
             -fno-sanitize-recover=all -fno-omit-frame-pointer
 SANFLAGS := $(if $(SAN),$(SANITIZE))
 
-CPPFLAGS := -Iinclude -Icore -Iport/common -Iport/baremetal -Iport/host
+CPPFLAGS := -Iinclude -Icore -Iport/common -Iport/baremetal \
+            -Iport/baremetal/models -Iport/host
 CFLAGS := $(OPT) $(WARN) $(WERROR) $(SANFLAGS)
 # Host tools and tests may use POSIX (directories, rename, isatty).
 # snprintf truncates long paths safely; the host code does not need the warning.
@@ -33,7 +34,8 @@ LDLIBS := -lm
 
 CORE_SRC := $(wildcard core/*.c)
 HOST_SRC := $(filter-out port/host/dmm_main.c,$(wildcard port/host/*.c)) \
-            $(wildcard port/common/*.c) $(wildcard port/baremetal/*.c)
+            $(wildcard port/common/*.c) $(wildcard port/baremetal/*.c) \
+            $(wildcard port/baremetal/models/*.c)
 CORE_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC))
 HOST_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(HOST_SRC))
 LIBCORE := $(BUILD)/libdmm.a
