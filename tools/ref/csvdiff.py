@@ -2,13 +2,14 @@
 """Compares two DMM CSV files column by column.
 
     python3 tools/ref/csvdiff.py A.csv B.csv [--tol 1e-3] [--ignore col,col]
-                                 [--tiny 1e-12] [--abs 1e-9] [--all]
+                                 [--tiny 1e-12] [--abs 1e-9] [--all] [--no-default-ignore]
 
 A is the reference (e.g. a golden file), B the file under test.  Columns are
 matched by header name; every column of A must be in B (B may have more), and
 the row counts must be equal.  For each column c (except the ignored ones;
 `residual` and `constraint` are ignored by default, they measure solver noise)
-the test is
+the test is (--ignore adds columns to the ignored ones; --no-default-ignore
+compares residual and constraint too)
 
     max_rows |a - b| <= tol * max_rows |a|        if max_rows |a| >= tiny
     max_rows |a - b| <= abs                       otherwise (a column that is ~0)
@@ -53,16 +54,20 @@ def main(argv=None):
     ap.add_argument("b", help="CSV under test")
     ap.add_argument("--tol", type=float, default=1e-3,
                     help="relative tolerance, per column, of the column's max |a| (1e-3)")
-    ap.add_argument("--ignore", default=None,
-                    help="comma-separated columns not compared (default: residual,constraint)")
+    ap.add_argument("--ignore", action="append", default=[],
+                    help="comma-separated columns not compared, in addition to "
+                         "residual,constraint (repeatable)")
+    ap.add_argument("--no-default-ignore", action="store_true",
+                    help="compare residual and constraint too")
     ap.add_argument("--tiny", type=float, default=1e-12,
                     help="a column with max |a| below this is compared absolutely (1e-12)")
     ap.add_argument("--abs", dest="abstol", type=float, default=1e-9,
                     help="absolute tolerance of such ~0 columns (1e-9)")
     ap.add_argument("--all", action="store_true", help="print every column")
     args = ap.parse_args(argv)
-    ignore = set(DEFAULT_IGNORE if args.ignore is None else
-                 [c.strip() for c in args.ignore.split(",") if c.strip()])
+    ignore = set() if args.no_default_ignore else set(DEFAULT_IGNORE)
+    for item in args.ignore:
+        ignore.update(c.strip() for c in item.split(",") if c.strip())
     try:
         ha, ca, na = load(args.a)
         hb, cb, nb = load(args.b)
@@ -89,7 +94,7 @@ def main(argv=None):
             d = abs(x - y)
             if not math.isfinite(y) or not math.isfinite(d):
                 d = math.inf
-            if d > err or (i == 0 and d >= err):
+            if d > err:
                 err, row = d, i
         allowed = args.tol * amax if amax >= args.tiny else args.abstol
         ratio = err / allowed if allowed > 0 else (0.0 if err == 0 else math.inf)

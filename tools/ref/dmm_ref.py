@@ -684,7 +684,8 @@ def run(m, out, log=None):
     out.write(",".join(header(m)) + "\n")
 
     def emit(vals):
-        out.write(",".join("%.12g" % float(x) for x in vals) + "\n")
+        # (+ 0.0 turns a negative zero into 0)
+        out.write(",".join("%.12g" % (float(x) + 0.0) for x in vals) + "\n")
 
     a_prev = activation(m, 0)
     emit(output_row(m, p["start_time"], a_prev, u, v, lam, fv_on, 0.0, 0.0))
@@ -761,6 +762,9 @@ def main(argv=None):
             try:
                 with os.fdopen(fd, "w", newline="\n") as fh:
                     stats = run(m, fh, log)
+                umask = os.umask(0)
+                os.umask(umask)
+                os.chmod(tmp, 0o666 & ~umask)
                 os.replace(tmp, args.output)
             except BaseException:
                 os.unlink(tmp)

@@ -1,0 +1,331 @@
+/*
+ * test_lu.c - dense LU with partial pivoting (core/dmm_lu.h).
+ *
+ * Solutions are checked against known x (b = A x formed in double) with
+ * the classical error bounds of Gaussian elimination, evaluated for the
+ * very factors the core produced:
+ *   backward: the computed x solves (A + dA) x = b with
+ *             |dA| <= gamma_3n |L||U|,  gamma_m = m u / (1 - m u),
+ *             u = FLT_EPSILON / 2   (Higham, Accuracy and Stability, 9.4)
+ *   forward:  |x - x_true| / |x_true| <= cond(A) (backward error + u)
+ * with cond(A) from an inverse computed here in double.  Factor 2 margin.
+ * Singular cases have failing columns known from linear algebra: with
+ * partial pivoting the pivot of column k vanishes exactly when column k is
+ * a combination of columns 0..k-1.
+ */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "dmm_lu.h"
+#include "dmm_test.h"
+
+#define UROUND (0.5 * (double)FLT_EPSILON)
+#define NMAX 40
+
+static double gamma_m(int m)
+{
+    return m * UROUND / (1.0 - m * UROUND);
+}
+
+/* ------------------------------------------------ double references */
+
+static double norm_inf_mat(const double *a, int n)
+{
+    double big = 0.0;
+    int i, j;
+    for (i = 0; i < n; i++) {
+        double s = 0.0;
+        for (j = 0; j < n; j++) s += fabs(a[i * n + j]);
+        big = s > big ? s : big;
+    }
+    return big;
+}
+
+/* Infinity-norm condition number by Gauss-Jordan in double. */
+static double cond_inf(const double *a, int n)
+{
+    static double w[NMAX * NMAX], inv[NMAX * NMAX];
+    int i, j, k;
+    memcpy(w, a, sizeof(double) * (size_t)(n * n));
+    for (i = 0; i < n * n; i++) inv[i] = (i % (n + 1)) == 0 ? 1.0 : 0.0;
+    for (k = 0; k < n; k++) {
+        int p = k;
+        for (i = k + 1; i < n; i++) if (fabs(w[i * n + k]) > fabs(w[p * n + k])) p = i;
+        for (j = 0; j < n; j++) {
+            double t = w[k * n + j]; w[k * n + j] = w[p * n + j]; w[p * n + j] = t;
+            t = inv[k * n + j]; inv[k * n + j] = inv[p * n + j]; inv[p * n + j] = t;
+        }
+        for (i = 0; i < n; i++) {
+            double l = w[i * n + k] / w[k * n + k];
+            if (i == k) continue;
+            for (j = 0; j < n; j++) {
+                w[i * n + j] -= l * w[k * n + j];
+                inv[i * n + j] -= l * inv[k * n + j];
+            }
+        }
+    }
+    for (i = 0; i < n; i++) {
+        for (j = 0; j < n; j++) inv[i * n + j] /= w[i * n + i];
+    }
+    return norm_inf_mat(a, n) * norm_inf_mat(inv, n);
+}
+
+/* || |L| |U| ||_inf of the packed factor (unit lower L, upper U). */
+static double norm_abs_lu(const float *lu, int n)
+{
+    double big = 0.0;
+    int i, j, k;
+    for (i = 0; i < n; i++) {
+        double s = 0.0;
+        for (j = 0; j < n; j++) {
+            double t = 0.0;
+            for (k = 0; k <= (i < j ? i : j); k++) {
+                double l = k == i ? 1.0 : fabs((double)lu[i * n + k]);
+                t += l * fabs((double)lu[k * n + j]);
+            }
+            s += t;
+        }
+        big = s > big ? s : big;
+    }
+    return big;
+}
+
+/* ------------------------------------------------------ the checks */
+
+typedef struct {
+    int n;
+    float a[NMAX * NMAX];
+    double ad[NMAX * NMAX]; /* the same matrix, exactly */
+    double x[NMAX];         /* known solution */
+} lu_case;
+
+static void set_matrix(lu_case *c, int n, const double *a)
+{
+    int k;
+    c->n = n;
+    for (k = 0; k < n * n; k++) {
+        c->a[k] = (float)a[k];
+        c->ad[k] = (double)c->a[k];
+    }
+}
+
+/* Factors and solves case c; asserts the backward and forward bounds. */
+static void check_solve(const lu_case *c)
+{
+    static float lu[NMAX * NMAX];
+    uint16_t piv[NMAX];
+    float b[NMAX];
+    double bd[NMAX], xn = 0.0, xhn = 0.0, en = 0.0, rn = 0.0, lun, an, back;
+    int n = c->n, i, j;
+    for (i = 0; i < n; i++) {
+        double s = 0.0;
+        for (j = 0; j < n; j++) s += c->ad[i * n + j] * c->x[j];
+        b[i] = (float)s;
+        bd[i] = (double)b[i];
+    }
+    memcpy(lu, c->a, sizeof(float) * (size_t)(n * n));
+    assert_int_equal(dmm_lu_factor(lu, (uint32_t)n, piv), 0);
+    dmm_lu_solve(lu, (uint32_t)n, piv, b);
+    for (i = 0; i < n; i++) {
+        double r = bd[i];
+        assert_true(isfinite(b[i]));
+        for (j = 0; j < n; j++) r -= c->ad[i * n + j] * (double)b[j];
+        rn = fabs(r) > rn ? fabs(r) : rn;
+        xhn = fabs((double)b[i]) > xhn ? fabs((double)b[i]) : xhn;
+        xn = fabs(c->x[i]) > xn ? fabs(c->x[i]) : xn;
+        en = fabs((double)b[i] - c->x[i]) > en ? fabs((double)b[i] - c->x[i]) : en;
+    }
+    /* partial pivoting: every multiplier of L is at most 1 in magnitude */
+    for (i = 0; i < n; i++) {
+        for (j = 0; j < i; j++) assert_true(fabsf(lu[i * n + j]) <= 1.0f);
+    }
+    lun = norm_abs_lu(lu, n);
+    an = norm_inf_mat(c->ad, n);
+    back = gamma_m(3 * n) * lun / an; /* relative backward error bound */
+    /* residual of the float solution, computed exactly enough in double */
+    assert_close(rn, 0.0, 2.0 * gamma_m(3 * n) * lun * xhn, 0.0);
+    assert_close(en, 0.0, 2.0 * cond_inf(c->ad, n) * (back + UROUND) * xn, 0.0);
+}
+
+static void random_vector(uint32_t *seed, double *x, int n)
+{
+    int k;
+    for (k = 0; k < n; k++) x[k] = dmm_test_uniform(seed, -1.0, 1.0);
+}
+
+/* R + n P: U(-1,1) entries plus n on a random permutation, so that
+ * partial pivoting must exchange rows, with cond_inf ~ 3. */
+static void test_random_permuted(void **state)
+{
+    static lu_case c;
+    static double a[NMAX * NMAX];
+    uint32_t seed = 99u;
+    int n, k, perm[NMAX];
+    (void)state;
+    for (n = 1; n <= NMAX; n++) {
+        for (k = 0; k < n; k++) perm[k] = k;
+        for (k = n - 1; k > 0; k--) {
+            int j = (int)dmm_test_uniform(&seed, 0.0, (double)(k + 1));
+            int t = perm[k]; perm[k] = perm[j]; perm[j] = t;
+        }
+        random_vector(&seed, a, n * n);
+        for (k = 0; k < n; k++) a[k * n + perm[k]] += (double)n;
+        set_matrix(&c, n, a);
+        random_vector(&seed, c.x, n);
+        check_solve(&c);
+    }
+}
+
+/* Plain U(-1,1) matrices: condition numbers up to ~1e3 here, the bounds
+ * follow with it. */
+static void test_random_dense(void **state)
+{
+    static lu_case c;
+    static double a[NMAX * NMAX];
+    uint32_t seed = 7u;
+    int n;
+    (void)state;
+    for (n = 1; n <= NMAX; n += 3) {
+        random_vector(&seed, a, n * n);
+        set_matrix(&c, n, a);
+        random_vector(&seed, c.x, n);
+        check_solve(&c);
+    }
+}
+
+/* [[K, G], [G', 0]]: K = M M' + I (6x6, SPD), G 6x2 of full rank; the
+ * zero block is the shape of the constrained Jacobian. */
+static void test_saddle_point(void **state)
+{
+    static lu_case c;
+    double m[36], a[64];
+    uint32_t seed = 5u;
+    int i, j, k;
+    (void)state;
+    random_vector(&seed, m, 36);
+    memset(a, 0, sizeof a);
+    for (i = 0; i < 6; i++) {
+        for (j = 0; j < 6; j++) {
+            double s = i == j ? 1.0 : 0.0;
+            for (k = 0; k < 6; k++) s += m[i * 6 + k] * m[j * 6 + k];
+            a[i * 8 + j] = s;
+        }
+        for (j = 6; j < 8; j++) {
+            a[i * 8 + j] = a[j * 8 + i] = dmm_test_uniform(&seed, -3.0, 3.0);
+        }
+    }
+    set_matrix(&c, 8, a);
+    random_vector(&seed, c.x, 8);
+    check_solve(&c);
+}
+
+/* Zeros on the diagonal: nothing works without row exchanges. */
+static void test_needs_row_exchange(void **state)
+{
+    static lu_case c;
+    static const double swap2[4] = {0.0, 1.0, 1.0, 0.0};
+    static const double zero3[9] = {0.0, 2.0, 1.0, 1.0, 1.0, 1.0, 4.0, 0.0, 3.0};
+    float lu[4] = {0.0f, 1.0f, 1.0f, 0.0f};
+    float b[2] = {3.0f, -7.0f};
+    uint16_t piv[2];
+    (void)state;
+    assert_int_equal(dmm_lu_factor(lu, 2, piv), 0);
+    assert_int_equal(piv[0], 1);
+    dmm_lu_solve(lu, 2, piv, b);
+    assert_true(b[0] == -7.0f && b[1] == 3.0f); /* exact: a permutation */
+    set_matrix(&c, 2, swap2);
+    c.x[0] = 0.25;
+    c.x[1] = -8.5;
+    check_solve(&c);
+    set_matrix(&c, 3, zero3);
+    c.x[0] = 1.0;
+    c.x[1] = -2.0;
+    c.x[2] = 3.0;
+    check_solve(&c);
+}
+
+static uint32_t factor_of(const float *a, uint32_t n)
+{
+    float lu[16];
+    uint16_t piv[4];
+    memcpy(lu, a, sizeof(float) * n * n);
+    return dmm_lu_factor(lu, n, piv);
+}
+
+static void test_singular_reports_column(void **state)
+{
+    /* rows 2 and 3 equal; columns 0..2 independent: column 3 fails */
+    static const float rows[16] = {2, 1, 0, 3, 1, 3, 1, 0, 1, 3, 1, 0, 0, 1, 2, 1};
+    /* column 1 zero */
+    static const float zcol[9] = {1, 0, 2, 3, 0, 1, 2, 0, 5};
+    /* column 2 = column 0 + column 1 (inexact 1/1.75 in the elimination) */
+    static const float dep[9] = {1, 2, 3, 4, 1, 5, 2, 2, 4};
+    static const float zero[4] = {0, 0, 0, 0};
+    (void)state;
+    assert_int_equal(factor_of(rows, 4), 4);
+    assert_int_equal(factor_of(zcol, 3), 2);
+    assert_int_equal(factor_of(dep, 3), 3);
+    assert_int_equal(factor_of(zero, 2), 1);
+    assert_int_equal(factor_of(zero, 1), 1);
+}
+
+/* The documented threshold: a pivot passes above 1e-6 max|a|. */
+static void test_pivot_threshold(void **state)
+{
+    float ok[4] = {1.0f, 0.0f, 0.0f, 1e-5f};
+    float bad[4] = {1.0f, 0.0f, 0.0f, 1e-7f};
+    (void)state;
+    assert_int_equal(factor_of(ok, 2), 0);
+    assert_int_equal(factor_of(bad, 2), 2);
+}
+
+static void test_nonfinite_entries(void **state)
+{
+    static const float vals[3] = {NAN, INFINITY, -INFINITY};
+    float a[9] = {4, 1, 0, 1, 4, 1, 0, 1, 4};
+    int v, pos;
+    (void)state;
+    assert_int_equal(factor_of(a, 3), 0);
+    for (v = 0; v < 3; v++) {
+        for (pos = 0; pos < 9; pos += 4) { /* first, middle, last entry */
+            float b[9];
+            memcpy(b, a, sizeof b);
+            b[pos] = vals[v];
+            assert_true(factor_of(b, 3) != 0u);
+        }
+    }
+}
+
+static void test_scale(void **state)
+{
+    static const float mixed[4] = {1.0f, -5.0f, 3.0f, -0.0f};
+    static const float nan_mid[3] = {1.0f, NAN, 7.0f};
+    static const float nan_last[3] = {9.0f, 7.0f, NAN};
+    static const float inf_mid[3] = {1.0f, -INFINITY, 2.0f};
+    static const float inf_nan[2] = {INFINITY, NAN};
+    (void)state;
+    assert_true(dmm_lu_scale(mixed, 4) == 5.0f);
+    assert_true(dmm_lu_scale(mixed, 1) == 1.0f);
+    assert_true(dmm_lu_scale(mixed + 3, 1) == 0.0f);
+    assert_true(dmm_lu_scale(mixed, 0) == 0.0f);
+    assert_true(isnan(dmm_lu_scale(nan_mid, 3)));
+    assert_true(isnan(dmm_lu_scale(nan_last, 3)));
+    assert_true(dmm_lu_scale(inf_mid, 3) == INFINITY);
+    assert_true(isnan(dmm_lu_scale(inf_nan, 2)));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_random_permuted),
+        cmocka_unit_test(test_random_dense),
+        cmocka_unit_test(test_saddle_point),
+        cmocka_unit_test(test_needs_row_exchange),
+        cmocka_unit_test(test_singular_reports_column),
+        cmocka_unit_test(test_pivot_threshold),
+        cmocka_unit_test(test_nonfinite_entries),
+        cmocka_unit_test(test_scale),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
