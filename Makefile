@@ -127,3 +127,8 @@ check: deps
 
 clean:
 	rm -rf $(BUILD)
+
+# Firmware (Cortex-M4F under QEMU) and the thesis figures have their own
+# rule files.
+-include port/baremetal/firmware.mk
+-include examples/figures.mk
