@@ -15,6 +15,7 @@
 #define DMM_ASSEMBLE_H
 
 #include "dmm.h"
+#include "dmm_lu.h"
 
 typedef struct {
     float residual;   /* max |R| over the free DOFs (N) */
@@ -41,6 +42,10 @@ dmm_outcome dmm_asm_rigidity(dmm_instance *inst);
 static inline uint32_t dmm_asm_jac_index(const dmm_model *m, uint32_t r,
                                          uint32_t c)
 {
+    if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
+        return DMM_LU_BAND_INDEX(r, c, (uint32_t)m->band_lower,
+                                 (uint32_t)m->band_upper);
+    }
     return r * m->n_unknowns + c;
 }
 

@@ -30,14 +30,21 @@ int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const float *u,
 {
     uint32_t i = 2u * b->node[0];
     uint32_t j = 2u * b->node[1];
-    float dx = b->d0[0] + (u[j] - u[i]);
-    float dy = b->d0[1] + (u[j + 1] - u[i + 1]);
+    float ux = u[j] - u[i];
+    float uy = u[j + 1] - u[i + 1];
+    float dx = b->d0[0] + ux;
+    float dy = b->d0[1] + uy;
     float len = sqrtf(dx * dx + dy * dy);
-    float inv;
+    float inv, elong;
 
     if (!(len > 1.0e-6f * b->len0) || !dmm_isfinite(len)) {
         return 1;
     }
+    /* e = l - l0 = (2 d0.du + du.du) / (l + l0) (thesis eq. 2.19 with
+     * SPEC's factor 2): no cancellation between l and l0, so a stiff bar's
+     * force is not swamped by the rounding of its length. */
+    elong = (2.0f * (b->d0[0] * ux + b->d0[1] * uy) + (ux * ux + uy * uy)) /
+            (len + b->len0);
     inv = 1.0f / len;
     s->len = len;
     s->n[0] = dx * inv;
@@ -48,7 +55,7 @@ int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const float *u,
     if (b->type == (uint8_t)DMM_BAR_FIBRE) {
         dmm_bar_fibre(b, fl, act, use_fv, s);
     } else {
-        s->force = b->stiff * (len - b->len0);
+        s->force = b->stiff * elong;
         s->k_len = b->stiff;
         s->k_rate = 0.0f;
     }

@@ -368,6 +368,21 @@ static void dmm_build_unknown_refs(const dmm_desc *d, dmm_model_store *s)
     }
 }
 
+/* Dense or band storage (SPEC.md s. 7: LU with partial pivoting either way):
+ * band costs about 2 n b^2 against n^3 / 3, and its row of 3 b + 1 entries
+ * against n; take it when it needs at most half the dense storage. */
+static void dmm_build_jacobian(const dmm_desc *d, const dmm_order_result *o,
+                               dmm_model *m)
+{
+    uint32_t n = o->n_unknowns;
+    uint32_t w = 3u * o->band + 1u;
+    int band = d->jacobian == 2u || (d->jacobian == 0u && 2u * w <= n);
+    m->band_lower = (uint16_t)o->band;
+    m->band_upper = (uint16_t)o->band;
+    m->jac_kind = (uint8_t)(band ? DMM_JAC_BAND : DMM_JAC_DENSE);
+    m->jac_len = band ? w * n : n * n;
+}
+
 dmm_build_error dmm_build(const dmm_desc *d, dmm_model_store *s,
                           dmm_model *m, dmm_build_report *r)
 {
@@ -398,10 +413,7 @@ dmm_build_error dmm_build(const dmm_desc *d, dmm_model_store *s,
     m->origin = (uint16_t)origin;
     m->insertion = (uint16_t)insertion;
     m->force_length = d->mat.force_length;
-    m->jac_kind = (uint8_t)DMM_JAC_DENSE;
-    m->band_lower = (uint16_t)ord.band;
-    m->band_upper = (uint16_t)ord.band;
-    m->jac_len = ord.n_unknowns * ord.n_unknowns;
+    dmm_build_jacobian(d, &ord, m);
     m->muscle_len0 = lm0;
     m->lambda0 = lambda0;
     m->force_scale = dmm_build_force_scale(d, s);

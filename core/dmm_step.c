@@ -11,7 +11,8 @@
 #include "dmm_math.h"
 #include "dmm_panel.h"
 
-#define DMM_DEFAULT_MAX_ITER 50u
+#define DMM_DEFAULT_MAX_ITER 100u
+#define DMM_DEFAULT_STEP 0.1f /* times the mean bar length */
 #define DMM_DEFAULT_TOL_R 1.0e-5f /* times the model's force scale */
 #define DMM_DEFAULT_TOL_G 2.0e-6f
 
@@ -28,6 +29,8 @@ dmm_config dmm_config_default(float dt)
     c.max_iterations = 0u;
     c.tol_residual = 0.0f;
     c.tol_constraint = 0.0f;
+    c.accept_unconverged = 0u;
+    c.max_step = 0.0f;
     return c;
 }
 
@@ -38,7 +41,18 @@ static int dmm_config_valid(const dmm_config *c)
            c->gamma >= 0.0f && dmm_isfinite(c->gamma) &&
            c->integrator <= (uint8_t)DMM_STATIC && c->tol_residual >= 0.0f &&
            dmm_isfinite(c->tol_residual) && c->tol_constraint >= 0.0f &&
-           dmm_isfinite(c->tol_constraint);
+           dmm_isfinite(c->tol_constraint) && c->max_step >= 0.0f &&
+           dmm_isfinite(c->max_step);
+}
+
+static float dmm_mean_bar_length(const dmm_model *m)
+{
+    float sum = 0.0f;
+    uint32_t k;
+    for (k = 0; k < m->n_bars; k++) {
+        sum += m->bar[k].len0;
+    }
+    return sum / (float)m->n_bars;
 }
 
 /* v_s = c_v (u_s - u) + kv_v v + kv_a a and a_s likewise (SPEC.md s. 6). */
@@ -75,6 +89,8 @@ static void dmm_step_constants(dmm_instance *s)
     s->tol_r = c->tol_residual > 0.0f ? c->tol_residual
                                       : DMM_DEFAULT_TOL_R * s->model->force_scale;
     s->tol_g = c->tol_constraint > 0.0f ? c->tol_constraint : DMM_DEFAULT_TOL_G;
+    s->max_step = c->max_step > 0.0f ? c->max_step
+                                     : DMM_DEFAULT_STEP * dmm_mean_bar_length(s->model);
 }
 
 static float *dmm_take(float **cursor, uint32_t n)
@@ -111,6 +127,7 @@ static void dmm_carve(dmm_instance *s, float *mem, uint16_t *piv)
     s->lambda = dmm_take(&cur, m->n_panels);
     s->lams = dmm_take(&cur, m->n_panels);
     s->rhs = dmm_take(&cur, m->n_unknowns);
+    s->dz = dmm_take(&cur, m->n_unknowns);
     s->jac = dmm_take(&cur, m->jac_len);
     dmm_carve_outputs(&s->out, &cur, m);
     dmm_carve_outputs(&s->next, &cur, m);
@@ -248,27 +265,87 @@ dmm_status dmm_init(dmm_instance *s, const dmm_model *model,
     return dmm_reset(s, 0.0f);
 }
 
-/* Solves J dz = -[R; c] with the Jacobian just assembled and applies dz. */
-static dmm_outcome dmm_newton_update(dmm_instance *s)
+/* Factors the assembled Jacobian, dense or band as the model says. */
+static dmm_outcome dmm_factor(dmm_instance *s)
 {
     const dmm_model *m = s->model;
-    uint32_t bad = dmm_lu_factor(s->jac, m->n_unknowns, s->piv);
-    uint32_t k;
+    uint32_t bad;
+    if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
+        bad = dmm_lu_band_factor(s->jac, m->n_unknowns, m->band_lower,
+                                 m->band_upper, s->piv);
+    } else {
+        bad = dmm_lu_factor(s->jac, m->n_unknowns, s->piv);
+    }
     if (bad != 0u) {
         s->info.failed_unknown = (int16_t)(bad - 1u);
         return DMM_SINGULAR;
     }
-    dmm_lu_solve(s->jac, m->n_unknowns, s->piv, s->rhs);
+    return DMM_CONVERGED;
+}
+
+/* Solves J dz = -[R; c] with the Jacobian just assembled, into s->dz. */
+static dmm_outcome dmm_newton_solve(dmm_instance *s)
+{
+    const dmm_model *m = s->model;
+    uint32_t k;
+    if (dmm_factor(s) != DMM_CONVERGED) {
+        return DMM_SINGULAR;
+    }
+    if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
+        dmm_lu_band_solve(s->jac, m->n_unknowns, m->band_lower, m->band_upper,
+                          s->piv, s->rhs);
+    } else {
+        dmm_lu_solve(s->jac, m->n_unknowns, s->piv, s->rhs);
+    }
+    for (k = 0; k < m->n_unknowns; k++) {
+        s->dz[k] = s->rhs[k];
+    }
+    return DMM_CONVERGED;
+}
+
+/* z += alpha dz */
+static void dmm_newton_move(dmm_instance *s, float alpha)
+{
+    const dmm_model *m = s->model;
+    uint32_t k;
     for (k = 0; k < 2u * m->n_nodes; k++) {
         int16_t q = m->unk[k];
         if (q >= 0) {
-            s->us[k] += s->rhs[q];
+            s->us[k] += alpha * s->dz[q];
         }
     }
     for (k = 0; k < m->n_panels; k++) {
-        s->lams[k] += s->rhs[m->panel[k].lam];
+        s->lams[k] += alpha * s->dz[m->panel[k].lam];
     }
-    return DMM_CONVERGED;
+}
+
+/* The fraction of dz to take: all of it, unless a displacement would move
+ * by more than max_step.  Far from the solution (a soft structure at rest
+ * under its first load) a full Newton correction can be many times the
+ * bar lengths; near it the limit never binds, so convergence stays
+ * quadratic.  The cost is the same every iteration. */
+static float dmm_newton_fraction(const dmm_instance *s)
+{
+    const dmm_model *m = s->model;
+    float big = 0.0f;
+    uint32_t k;
+    for (k = 0; k < 2u * m->n_nodes; k++) {
+        int16_t q = m->unk[k];
+        if (q >= 0) {
+            big = dmm_maxf(big, dmm_absf(s->dz[q]));
+        }
+    }
+    return big > s->max_step ? s->max_step / big : 1.0f;
+}
+
+/* A Newton update with the step limit (the device's iteration). */
+static dmm_outcome dmm_newton_update(dmm_instance *s)
+{
+    dmm_outcome o = dmm_newton_solve(s);
+    if (o == DMM_CONVERGED) {
+        dmm_newton_move(s, dmm_newton_fraction(s));
+    }
+    return o;
 }
 
 static dmm_outcome dmm_classify(const dmm_instance *s, const dmm_asm_norms *n)
@@ -301,28 +378,63 @@ static dmm_outcome dmm_newton_fixed(dmm_instance *s, float act, dmm_asm_norms *n
     return o == DMM_CONVERGED ? dmm_classify(s, n) : o;
 }
 
-/* Updates until within tolerance, at most max_iterations. */
+/* Residual and constraint in units of their tolerances. */
+static float dmm_merit(const dmm_instance *s, const dmm_asm_norms *n)
+{
+    return dmm_maxf(n->residual / s->tol_r, n->constraint / s->tol_g);
+}
+
+/* Moves by alpha dz and assembles there; if the iterate cannot be
+ * evaluated (a bar or panel collapsed), halves the move, up to 12 times. */
+static dmm_outcome dmm_newton_advance(dmm_instance *s, float act, float alpha,
+                                      dmm_asm_norms *n)
+{
+    dmm_outcome o = DMM_COLLAPSED;
+    int tries;
+    dmm_newton_move(s, alpha);
+    for (tries = 0; tries < 12; tries++) {
+        o = dmm_asm_eval(s, act, 1, n);
+        if (o == DMM_CONVERGED) {
+            return o;
+        }
+        alpha *= 0.5f;
+        dmm_newton_move(s, -alpha);
+    }
+    return o;
+}
+
+/* Host mode: limited Newton updates until within tolerance, then one more
+ * (it takes the error to rounding level even along soft directions, where
+ * a small residual can still mean a visible error), at most max_iterations
+ * updates.  Stops early when float rounding stalls the residual within 10x
+ * tolerance (outcome DMM_INACCURATE). */
 static dmm_outcome dmm_newton_converge(dmm_instance *s, float act,
                                        dmm_asm_norms *n)
 {
     uint32_t cap = s->cfg.max_iterations != 0u ? s->cfg.max_iterations
                                                : DMM_DEFAULT_MAX_ITER;
+    float last = 3.0e38f;
     uint32_t k;
-    dmm_outcome o;
-    for (k = 0;; k++) {
-        o = dmm_asm_eval(s, act, 1, n);
-        if (o != DMM_CONVERGED) {
-            return o;
-        }
-        if (dmm_classify(s, n) == DMM_CONVERGED || k == cap) {
+    int polished = 0;
+    dmm_outcome o = dmm_asm_eval(s, act, 1, n);
+    for (k = 0; o == DMM_CONVERGED; k++) {
+        float merit = dmm_merit(s, n);
+        if (merit <= 1.0f) {
+            if (polished) {
+                return DMM_CONVERGED;
+            }
+            polished = 1;
+        } else if (k == cap || (merit <= 10.0f && merit > 0.5f * last)) {
             return dmm_classify(s, n);
         }
-        o = dmm_newton_update(s);
-        if (o != DMM_CONVERGED) {
-            return o;
+        last = merit;
+        o = dmm_newton_solve(s);
+        if (o == DMM_CONVERGED) {
+            o = dmm_newton_advance(s, act, dmm_newton_fraction(s), n);
         }
         s->info.iterations = (uint16_t)(k + 1u);
     }
+    return o;
 }
 
 /* The integrator's state at t + dt from the solve point (SPEC.md s. 6). */
@@ -375,30 +487,43 @@ static float dmm_solve_start(dmm_instance *s, float act_next)
     return act_next;
 }
 
-dmm_status dmm_step(dmm_instance *s, float activation)
+/* A fixed-count step that ended beyond tolerance is committed when the
+ * configuration asks for it. */
+static int dmm_accepted(const dmm_instance *s, dmm_outcome o)
+{
+    return o == DMM_NOT_CONVERGED && s->cfg.iterations != 0u &&
+           s->cfg.accept_unconverged != 0u;
+}
+
+/* Newton at the solve point, then the candidate state and its outputs. */
+static dmm_outcome dmm_step_solve(dmm_instance *s, float activation)
 {
     dmm_asm_norms n = {0.0f, 0.0f};
+    float act_s = dmm_solve_start(s, activation);
+    dmm_outcome o = s->cfg.iterations != 0u ? dmm_newton_fixed(s, act_s, &n)
+                                            : dmm_newton_converge(s, act_s, &n);
+    s->info.residual = n.residual;
+    s->info.constraint = n.constraint;
+    if (o == DMM_CONVERGED || o == DMM_INACCURATE || dmm_accepted(s, o)) {
+        dmm_outcome out;
+        dmm_advance(s);
+        out = dmm_outputs_eval(s, activation);
+        if (out != DMM_CONVERGED) {
+            o = out;
+        }
+    }
+    return o;
+}
+
+dmm_status dmm_step(dmm_instance *s, float activation)
+{
     dmm_outcome o;
-    float act_s;
     if (s == 0 || s->model == 0 || !dmm_activation_valid(activation)) {
         return DMM_ERR_ARGUMENT;
     }
-    act_s = dmm_solve_start(s, activation);
-    o = s->cfg.iterations != 0u ? dmm_newton_fixed(s, act_s, &n)
-                                : dmm_newton_converge(s, act_s, &n);
-    s->info.residual = n.residual;
-    s->info.constraint = n.constraint;
-    if (o == DMM_CONVERGED || o == DMM_INACCURATE) {
-        dmm_advance(s);
-        {
-            dmm_outcome oo = dmm_outputs_eval(s, activation);
-            if (oo != DMM_CONVERGED) {
-                o = oo;
-            }
-        }
-    }
+    o = dmm_step_solve(s, activation);
     s->info.outcome = (uint8_t)o;
-    if (o != DMM_CONVERGED && o != DMM_INACCURATE) {
+    if (o != DMM_CONVERGED && o != DMM_INACCURATE && !dmm_accepted(s, o)) {
         s->info.failed_steps++;
         return DMM_ERR_STEP_FAILED;
     }
@@ -411,18 +536,13 @@ dmm_status dmm_step(dmm_instance *s, float activation)
 dmm_status dmm_probe_mechanism(dmm_instance *s)
 {
     dmm_outcome o;
-    uint32_t bad;
     if (s == 0 || s->model == 0) {
         return DMM_ERR_ARGUMENT;
     }
     (void)dmm_solve_start(s, s->activation);
     o = dmm_asm_rigidity(s);
     if (o == DMM_CONVERGED) {
-        bad = dmm_lu_factor(s->jac, s->model->n_unknowns, s->piv);
-        if (bad != 0u) {
-            s->info.failed_unknown = (int16_t)(bad - 1u);
-            o = DMM_SINGULAR;
-        }
+        o = dmm_factor(s);
     }
     s->info.outcome = (uint8_t)o;
     return o == DMM_CONVERGED ? DMM_OK : DMM_ERR_STEP_FAILED;

@@ -147,10 +147,18 @@ typedef struct {
     uint8_t integrator;      /* dmm_integrator */
     uint8_t velocity_dependence; /* 1: apply f_V; 0: f_V = 1 */
     uint16_t iterations;     /* Newton iterations per step, exactly; 0 = to
-                                convergence, at most max_iterations */
-    uint16_t max_iterations; /* cap when iterations == 0 (0 -> 50) */
+                                convergence (with a backtracking line
+                                search), at most max_iterations */
+    uint16_t max_iterations; /* cap when iterations == 0 (0 -> 100) */
     float tol_residual;      /* N; 0 -> 1e-5 * model force_scale */
     float tol_constraint;    /* max |V/V0 - 1|; 0 -> 2e-6 */
+    float max_step;          /* mm: largest displacement change of one
+                                Newton update; 0 -> 0.1 x the mean bar
+                                length (see docs/model.md) */
+    uint8_t accept_unconverged; /* fixed count only: 1 commits a step that
+                                   ends beyond 10x tolerance (outcome
+                                   DMM_NOT_CONVERGED, as a host simulation
+                                   wants); 0 holds it as a failure (0) */
 } dmm_config;
 
 /* Newton iterations per step that a device runs when nothing else is said
@@ -168,7 +176,8 @@ dmm_config dmm_config_default(float dt);
  * jac_len is dmm_model.jac_len (n_unknowns^2 for a dense Jacobian). */
 #define DMM_MEM_LEN(n_nodes, n_bars, n_panels, n_unknowns, jac_len)          \
     (16u * (uint32_t)(n_nodes) + 6u * (uint32_t)(n_bars) +                   \
-     6u * (uint32_t)(n_panels) + (uint32_t)(n_unknowns) + (uint32_t)(jac_len))
+     6u * (uint32_t)(n_panels) + 2u * (uint32_t)(n_unknowns) +                \
+     (uint32_t)(jac_len))
 /* Pivot indices of caller storage. */
 #define DMM_PIV_LEN(n_unknowns) ((uint32_t)(n_unknowns))
 
@@ -205,6 +214,7 @@ typedef struct {
     float c_v, kv_v, kv_a;/* v_s = c_v (u_s - u) + kv_v v + kv_a a */
     float c_a, ka_v, ka_a;/* a_s = c_a (u_s - u) + ka_v v + ka_a a */
     float tol_r, tol_g;   /* tolerances in use (N, -) */
+    float max_step;       /* step limit in use (mm) */
     uint8_t use_fv;       /* force-velocity law applied */
     /* committed state */
     float t;              /* time since init (s) */
@@ -219,6 +229,7 @@ typedef struct {
     /* solver workspace */
     float *jac;           /* [model->jac_len] */
     float *rhs;           /* [n_unknowns] */
+    float *dz;            /* [n_unknowns] Newton correction */
     uint16_t *piv;        /* [n_unknowns] */
     dmm_outputs out;      /* published outputs */
     dmm_outputs next;     /* candidate outputs */

@@ -88,7 +88,7 @@ static void dmm_check_run(const dmm_input *in, const dmm_instance *s)
         printf("newton      %u iterations per step (fixed)\n", (unsigned)p->cfg.iterations);
     } else {
         printf("newton      to convergence: max |R| <= %.3g N, max |V/V0-1| <= %.3g, "
-               "at most 50 iterations\n",
+               "at most 100 iterations\n",
                (double)s->tol_r, (double)s->tol_g);
     }
 }

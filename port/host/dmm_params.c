@@ -280,6 +280,8 @@ static int dmm_params_solver(const dmm_pctx *c)
         return -1;
     }
     cfg->iterations = (uint16_t)it;
+    /* a fixed count is the device's iteration: its result is the result */
+    cfg->accept_unconverged = (uint8_t)(it != 0);
     return 0;
 }
 

@@ -48,6 +48,7 @@ void dmm_test_appendix_b(dmm_model_store *store, dmm_model *model)
     d.bar = bars;
     d.panel = panel;
     d.mat = dmm_material_default();
+    d.jacobian = 0;
     assert_int_equal(dmm_build(&d, store, model, &r), DMM_BUILD_OK);
 }
 
