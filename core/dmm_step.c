@@ -378,23 +378,30 @@ static dmm_outcome dmm_newton_fixed(dmm_instance *s, float act, dmm_asm_norms *n
     return o == DMM_CONVERGED ? dmm_classify(s, n) : o;
 }
 
-/* Residual and constraint in units of their tolerances. */
+/* The size of an iterate's error: the residual in units of the model's
+ * force scale, or the relative volume error, whichever is worse. */
 static float dmm_merit(const dmm_instance *s, const dmm_asm_norms *n)
 {
-    return dmm_maxf(n->residual / s->tol_r, n->constraint / s->tol_g);
+    return dmm_maxf(n->residual / s->model->force_scale, n->constraint);
 }
 
-/* Moves by alpha dz and assembles there; if the iterate cannot be
- * evaluated (a bar or panel collapsed), halves the move, up to 12 times. */
+/* Moves by alpha dz and assembles there.  Unless polishing, the move is
+ * halved (up to 30 times) while its merit is more than twice the last one:
+ * a safeguard against Newton's overshoot where the force-velocity law or
+ * the geometry bends sharply, loose enough not to stall a Newton path whose
+ * residual rises before it falls.  The last move is kept if it evaluates.
+ * A move to where a bar or panel collapses is always halved. */
 static dmm_outcome dmm_newton_advance(dmm_instance *s, float act, float alpha,
+                                      float merit0, int polishing,
                                       dmm_asm_norms *n)
 {
     dmm_outcome o = DMM_COLLAPSED;
     int tries;
     dmm_newton_move(s, alpha);
-    for (tries = 0; tries < 12; tries++) {
+    for (tries = 0; tries < 30; tries++) {
         o = dmm_asm_eval(s, act, 1, n);
-        if (o == DMM_CONVERGED) {
+        if (o == DMM_CONVERGED &&
+            (polishing || tries == 29 || dmm_merit(s, n) <= 2.0f * merit0)) {
             return o;
         }
         alpha *= 0.5f;
@@ -403,11 +410,17 @@ static dmm_outcome dmm_newton_advance(dmm_instance *s, float act, float alpha,
     return o;
 }
 
-/* Host mode: limited Newton updates until within tolerance, then one more
- * (it takes the error to rounding level even along soft directions, where
- * a small residual can still mean a visible error), at most max_iterations
- * updates.  Stops early when float rounding stalls the residual within 10x
- * tolerance (outcome DMM_INACCURATE). */
+/* Within tolerance, within 10x tolerance, or neither, in tolerance units. */
+static float dmm_scaled(const dmm_instance *s, const dmm_asm_norms *n)
+{
+    return dmm_maxf(n->residual / s->tol_r, n->constraint / s->tol_g);
+}
+
+/* Host mode: limited, safeguarded Newton updates until within tolerance,
+ * then one more (it takes the error to rounding level even along soft
+ * directions, where a small residual can still mean a visible error), at
+ * most max_iterations updates.  Stops early when float rounding stalls the
+ * residual within 10x tolerance (outcome DMM_INACCURATE). */
 static dmm_outcome dmm_newton_converge(dmm_instance *s, float act,
                                        dmm_asm_norms *n)
 {
@@ -418,19 +431,20 @@ static dmm_outcome dmm_newton_converge(dmm_instance *s, float act,
     int polished = 0;
     dmm_outcome o = dmm_asm_eval(s, act, 1, n);
     for (k = 0; o == DMM_CONVERGED; k++) {
-        float merit = dmm_merit(s, n);
-        if (merit <= 1.0f) {
+        float scaled = dmm_scaled(s, n);
+        if (scaled <= 1.0f) {
             if (polished) {
                 return DMM_CONVERGED;
             }
             polished = 1;
-        } else if (k == cap || (merit <= 10.0f && merit > 0.5f * last)) {
+        } else if (k == cap || (scaled <= 10.0f && scaled > 0.5f * last)) {
             return dmm_classify(s, n);
         }
-        last = merit;
+        last = scaled;
         o = dmm_newton_solve(s);
         if (o == DMM_CONVERGED) {
-            o = dmm_newton_advance(s, act, dmm_newton_fraction(s), n);
+            o = dmm_newton_advance(s, act, dmm_newton_fraction(s), dmm_merit(s, n),
+                                   polished, n);
         }
         s->info.iterations = (uint16_t)(k + 1u);
     }
