@@ -1,0 +1,194 @@
+/*
+ * test_band.c - the band LU with partial pivoting against known solutions
+ * and against the dense LU, and a many-panel muscle stepped with a band
+ * Jacobian against the same muscle with a dense one.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "dmm_lu.h"
+#include "dmm_test.h"
+
+#define BAND_NMAX 60
+
+static float band_a[BAND_NMAX * (3 * 8 + 1)];
+static double band_full[BAND_NMAX][BAND_NMAX];
+
+/* A random band matrix (kl = ku = b) in band storage and in full. */
+static void band_random(uint32_t n, uint32_t b, uint32_t *seed, int zero_diag)
+{
+    uint32_t i, j;
+    memset(band_a, 0, sizeof band_a);
+    memset(band_full, 0, sizeof band_full);
+    for (i = 0; i < n; i++) {
+        for (j = i >= b ? i - b : 0; j <= i + b && j < n; j++) {
+            double x = dmm_test_uniform(seed, -1.0, 1.0);
+            if (i == j) {
+                x = zero_diag ? 0.0 : x + 4.0 * (x < 0 ? -1.0 : 1.0);
+            }
+            band_full[i][j] = x;
+            band_a[DMM_LU_BAND_INDEX(i, j, b, b)] = (float)x;
+        }
+    }
+}
+
+/* x_true in [1, 2], b = A x_true in double; the float solve within
+ * n * 64 eps of the solution (the matrices are diagonally dominant or
+ * well-pivoted; growth stays small). */
+static void band_check_solve(uint32_t n, uint32_t b, double tol)
+{
+    static uint16_t piv[BAND_NMAX];
+    double x[BAND_NMAX];
+    float rhs[BAND_NMAX];
+    uint32_t i, j, seed = 12345u + n;
+    for (i = 0; i < n; i++) {
+        x[i] = dmm_test_uniform(&seed, 1.0, 2.0);
+    }
+    for (i = 0; i < n; i++) {
+        double s = 0.0;
+        for (j = 0; j < n; j++) {
+            s += band_full[i][j] * x[j];
+        }
+        rhs[i] = (float)s;
+    }
+    assert_int_equal(dmm_lu_band_factor(band_a, n, b, b, piv), 0);
+    dmm_lu_band_solve(band_a, n, b, b, piv, rhs);
+    for (i = 0; i < n; i++) {
+        assert_close(rhs[i], x[i], tol, 0.0);
+    }
+}
+
+static void test_band_diagonally_dominant(void **state)
+{
+    uint32_t n, b, seed = 7u;
+    (void)state;
+    for (n = 1; n <= BAND_NMAX; n += 7) {
+        for (b = 0; b <= 8 && b < n; b += 2) {
+            band_random(n, b, &seed, 0);
+            band_check_solve(n, b, 1e-5);
+        }
+    }
+}
+
+/* Zeros on the diagonal: nothing works without row exchanges, and the
+ * exchanged rows' fill-in must land in the kl extra upper diagonals. */
+static void test_band_needs_pivoting(void **state)
+{
+    uint32_t seed = 99u;
+    (void)state;
+    band_random(40, 3, &seed, 1);
+    band_check_solve(40, 3, 1e-3);
+}
+
+static void test_band_singular(void **state)
+{
+    static uint16_t piv[BAND_NMAX];
+    uint32_t seed = 3u, j;
+    (void)state;
+    band_random(20, 2, &seed, 0);
+    for (j = 8; j <= 12; j++) { /* row 10 = 0: singular at column 10 or before */
+        band_a[DMM_LU_BAND_INDEX(10u, j, 2u, 2u)] = 0.0f;
+    }
+    assert_true(dmm_lu_band_factor(band_a, 20, 2, 2, piv) != 0u);
+    band_random(20, 2, &seed, 0);
+    band_a[DMM_LU_BAND_INDEX(5u, 5u, 2u, 2u)] = NAN;
+    assert_true(dmm_lu_band_factor(band_a, 20, 2, 2, piv) != 0u);
+}
+
+/* ------------------------------------------------------------- a muscle */
+
+#define BAND_PANELS 16
+static float band_xy[2 * (2 * BAND_PANELS + 3)];
+static uint8_t band_fixed[2 * (2 * BAND_PANELS + 3)];
+static dmm_desc_bar band_bars[4 * BAND_PANELS + 4];
+static dmm_desc_panel band_panels[BAND_PANELS];
+
+/* Uni-pinnate: bottom sheath nodes 2k, top sheath nodes 2k+1, a tendon. */
+static dmm_desc band_muscle(uint8_t jacobian)
+{
+    dmm_desc d;
+    uint32_t k, nb = 0, nn = 2u * BAND_PANELS + 3u;
+    memset(band_fixed, 0, sizeof band_fixed);
+    for (k = 0; k <= BAND_PANELS; k++) {
+        band_xy[4 * k] = 2.5f * (float)k;
+        band_xy[4 * k + 1] = 0.0f;
+        band_xy[4 * k + 2] = 2.5f * (float)k + 10.0f;
+        band_xy[4 * k + 3] = 5.0f + 0.05f * (float)k;
+        band_bars[nb++] = (dmm_desc_bar){{(uint16_t)(2 * k), (uint16_t)(2 * k + 1)}, 1, 3.0f, 3.0f};
+        band_fixed[4 * k] = band_fixed[4 * k + 1] = 1; /* origin aponeurosis on bone */
+        if (k < BAND_PANELS) {
+            band_bars[nb++] = (dmm_desc_bar){{(uint16_t)(2 * k), (uint16_t)(2 * k + 2)}, 2, 0.2f, 8.0f};
+            band_bars[nb++] = (dmm_desc_bar){{(uint16_t)(2 * k + 1), (uint16_t)(2 * k + 3)}, 2, 0.2f, 8.0f};
+            band_panels[k] = (dmm_desc_panel){{(uint16_t)(2 * k), (uint16_t)(2 * k + 1),
+                                               (uint16_t)(2 * k + 2), (uint16_t)(2 * k + 3)}};
+        }
+    }
+    band_xy[2 * (nn - 1)] = band_xy[4 * BAND_PANELS + 2] + 20.0f;
+    band_xy[2 * (nn - 1) + 1] = band_xy[4 * BAND_PANELS + 3];
+    band_bars[nb++] = (dmm_desc_bar){{(uint16_t)(nn - 2), (uint16_t)(nn - 1)}, 3, 1.0f, 4.0f};
+    band_fixed[2 * (nn - 1)] = band_fixed[2 * (nn - 1) + 1] = 1;
+    d.n_nodes = nn;
+    d.n_bars = nb;
+    d.n_panels = BAND_PANELS;
+    d.xy = band_xy;
+    d.fixed = band_fixed;
+    d.force = NULL;
+    d.bar = band_bars;
+    d.panel = band_panels;
+    d.mat = dmm_material_default();
+    d.mat.insertion = (int32_t)(nn - 1);
+    d.jacobian = jacobian;
+    return d;
+}
+
+static dmm_model_store band_store[2];
+static dmm_test_storage band_mem[2];
+
+static void test_band_muscle_matches_dense(void **state)
+{
+    dmm_model m[2];
+    dmm_instance s[2];
+    dmm_config c = dmm_config_default(0.002f);
+    dmm_desc d;
+    uint32_t k, i, q;
+    (void)state;
+    for (i = 0; i < 2; i++) {
+        d = band_muscle((uint8_t)(i + 1u));
+        assert_int_equal(dmm_build(&d, &band_store[i], &m[i], NULL), DMM_BUILD_OK);
+    }
+    assert_int_equal(m[0].jac_kind, DMM_JAC_DENSE);
+    assert_int_equal(m[1].jac_kind, DMM_JAC_BAND);
+    /* the ordering keeps the band narrow: a few nodes' DOFs plus a multiplier */
+    assert_true(m[1].band_lower <= 8u);
+    assert_true(2u * m[1].jac_len <= m[0].jac_len);
+    for (i = 0; i < 2; i++) {
+        dmm_test_init(&s[i], &m[i], &c, &band_mem[i]);
+    }
+    for (k = 1; k <= 60; k++) {
+        float a = k < 40 ? (float)k / 40.0f : 1.0f;
+        for (i = 0; i < 2; i++) {
+            if (dmm_step(&s[i], a) != DMM_OK) {
+                print_error("step %u (%s): outcome %d, residual %g N\n", (unsigned)k,
+                            i ? "band" : "dense", s[i].info.outcome, (double)s[i].info.residual);
+                fail();
+            }
+        }
+        /* two LUs of the same system differ by rounding only */
+        for (q = 0; q < 2u * m[0].n_nodes; q++) {
+            assert_close(s[1].u[q], s[0].u[q], 2e-6, 2e-5);
+        }
+        assert_close(s[1].out.muscle_force, s[0].out.muscle_force, 1e-5, 2e-5);
+    }
+    assert_true(s[0].out.muscle_force > 1.0f); /* the muscle did pull */
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_band_diagonally_dominant),
+        cmocka_unit_test(test_band_needs_pivoting),
+        cmocka_unit_test(test_band_singular),
+        cmocka_unit_test(test_band_muscle_matches_dense),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
