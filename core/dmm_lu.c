@@ -52,8 +52,8 @@ uint32_t dmm_lu_factor(float *a, uint32_t n, uint16_t *piv)
                 p = i;
             }
         }
-        if (!(big > thr)) {
-            return k + 1;
+        if (!(big > thr) || !(big <= 3.40282347e+38f)) {
+            return k + 1; /* tiny, NaN, or overflowed during elimination */
         }
         piv[k] = (uint16_t)p;
         if (p != k) {
@@ -147,8 +147,8 @@ uint32_t dmm_lu_band_factor(float *a, uint32_t n, uint32_t kl, uint32_t ku,
                 p = i;
             }
         }
-        if (!(big > thr)) {
-            return k + 1u;
+        if (!(big > thr) || !(big <= 3.40282347e+38f)) {
+            return k + 1u; /* tiny, NaN, or overflowed during elimination */
         }
         piv[k] = (uint16_t)p;
         if (p != k) {

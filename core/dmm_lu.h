@@ -6,7 +6,8 @@
  *   |p| > DMM_LU_PIVOT_TOL * max|a_ij|,
  * the largest magnitude being taken over the whole matrix before any
  * elimination.  The comparison is written so that a NaN pivot (or a NaN or
- * Inf anywhere in the matrix, which makes the scale NaN or Inf) fails it.
+ * Inf anywhere in the matrix, which makes the scale NaN or Inf) fails it,
+ * and so does a pivot that overflowed to Inf during the elimination.
  */
 #ifndef DMM_LU_H
 #define DMM_LU_H

@@ -28,7 +28,8 @@ static inline float dmm_maxf(float a, float b)
 /* e^x with ~1 ulp error; 0 below -87, FLT_MAX above 88. */
 float dmm_expf(float x);
 
-/* asin(x) in radians for x in [-1, 1] (clamped), ~1 ulp error. */
+/* asin(x) in radians for x in [-1, 1] (clamped); at most 2.5 ulp
+ * (Cephes' own bound, 2.5e-7 relative). */
 float dmm_asinf(float x);
 
 /* Degrees in one radian. */

@@ -299,6 +299,9 @@ static dmm_outcome dmm_newton_solve(dmm_instance *s)
     }
     for (k = 0; k < m->n_unknowns; k++) {
         s->dz[k] = s->rhs[k];
+        if (!dmm_isfinite(s->dz[k])) {
+            return DMM_NONFINITE;
+        }
     }
     return DMM_CONVERGED;
 }

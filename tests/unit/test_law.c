@@ -197,10 +197,11 @@ static void test_piecewise_interiors(void **state)
     check_piecewise_at(1.0f, 0.0);     /* 1 */
     check_piecewise_at(1.3f, -1.515);  /* 0.6365 */
     check_piecewise_at(1.9f, 0.0);
+    /* hand values (the float arguments differ from 0.7, 1.3 by < 3e-8) */
     assert_close(dmm_law_active(DMM_FL_PIECEWISE, 0.7f, &(float){0}), 0.4417,
-                 1e-6, 0.0);
+                 4.0 * EPS * mag_piecewise(0.7f) + 4.421 * 3e-8, 0.0);
     assert_close(dmm_law_active(DMM_FL_PIECEWISE, 1.3f, &(float){0}), 0.6365,
-                 1e-6, 0.0);
+                 4.0 * EPS * mag_piecewise(1.3f) + 1.515 * 3e-8, 0.0);
 }
 
 /* Each edge and the float just below it land in the intervals SPEC.md
@@ -219,8 +220,9 @@ static void test_piecewise_edges(void **state)
     check_piecewise_at(nextafterf(0.6f, 1.0f), 4.421);
     /* the listing's jumps: 0.8838 -> 0.8236 at 0.8 and 0.97298 -> 1 at 0.94 */
     assert_close(dmm_law_active(DMM_FL_PIECEWISE, nextafterf(0.8f, 0.0f), &(float){0}),
-                 0.8838, 1e-6, 0.0);
-    assert_close(dmm_law_active(DMM_FL_PIECEWISE, 0.8f, &(float){0}), 0.8236, 1e-6, 0.0);
+                 0.8838, 4.0 * EPS * 6.2 + 4.421 * 6e-8, 0.0);
+    assert_close(dmm_law_active(DMM_FL_PIECEWISE, 0.8f, &(float){0}), 0.8236,
+                 4.0 * EPS * 0.9 + 1.067 * 3e-8, 0.0);
     assert_close(dmm_law_active(DMM_FL_PIECEWISE, 0.94f, &(float){0}), 1.0, 0.0, 0.0);
 }
 
@@ -368,8 +370,9 @@ static void test_velocity_slope_at_zero(void **state)
     double round = 2.0 * 4.0 * EPS * 2.0 / h;
     (void)state;
     assert_close(d, 5.0, 0.0, 4.0 * EPS);
-    assert_close(dl, 5.0, 40.0 * h * 1.01, 0.0);
-    assert_close(dr, 5.0, 40.0 * h * 1.01, 0.0);
+    /* f_V' = 5 / (1 -+ 4 r)^2 on the two sides: 5 / (1 + 4 h)^2 at +-h */
+    assert_close(dl, 5.0 / ((1.0 + 4.0 * h) * (1.0 + 4.0 * h)), 0.0, 4.0 * EPS);
+    assert_close(dr, 5.0 / ((1.0 + 4.0 * h) * (1.0 + 4.0 * h)), 0.0, 4.0 * EPS);
     assert_close((f0 - fl) / (double)(float)h, 5.0, 20.0 * h + round, 0.0);
     assert_close((fr - f0) / (double)(float)h, 5.0, 20.0 * h + round, 0.0);
 }

@@ -297,6 +297,24 @@ static void test_nonfinite_entries(void **state)
     }
 }
 
+/* Finite entries whose elimination overflows: U11 = -3e38 - 1.5 * 3e38
+ * is -Inf in float.  The pivot test must catch it (it once let Inf through
+ * and the solve returned a wrong finite answer). */
+static void test_overflow_during_elimination(void **state)
+{
+    float a[4] = {2e38f, 3e38f, 3e38f, -3e38f};
+    float band[2 * 4] = {0};
+    uint16_t piv[2];
+    (void)state;
+    assert_true(dmm_lu_factor(a, 2, piv) != 0u);
+    /* the same matrix in band storage, kl = ku = 1 (width 4) */
+    band[DMM_LU_BAND_INDEX(0u, 0u, 1u, 1u)] = 2e38f;
+    band[DMM_LU_BAND_INDEX(0u, 1u, 1u, 1u)] = 3e38f;
+    band[DMM_LU_BAND_INDEX(1u, 0u, 1u, 1u)] = 3e38f;
+    band[DMM_LU_BAND_INDEX(1u, 1u, 1u, 1u)] = -3e38f;
+    assert_true(dmm_lu_band_factor(band, 2, 1, 1, piv) != 0u);
+}
+
 static void test_scale(void **state)
 {
     static const float mixed[4] = {1.0f, -5.0f, 3.0f, -0.0f};
@@ -325,6 +343,7 @@ int main(void)
         cmocka_unit_test(test_singular_reports_column),
         cmocka_unit_test(test_pivot_threshold),
         cmocka_unit_test(test_nonfinite_entries),
+        cmocka_unit_test(test_overflow_during_elimination),
         cmocka_unit_test(test_scale),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -170,8 +170,9 @@ static void test_trapezoid_values(void **state)
 }
 
 /* u = R X + t: V and the sines are unchanged up to the rounding of the
- * moved coordinates (half an ulp of |x| <= 60, through |dV/dx| and
- * |ds/dx| <= 2/f_min per corner). */
+ * moved coordinates (half an ulp of |x| <= 60), through |dV/dx| and
+ * |ds/dx| <= 2 / f_min (f_min > 8 mm here) for each coordinate involved:
+ * all 8 for V and the mean sine, 6 for a corner sine. */
 static void move_rigid(const float p[8], double ang, double tx, double ty,
                        float out[8])
 {
@@ -198,9 +199,9 @@ static void check_rigid_invariance(const float p[8])
         move_rigid(p, ang[k], 17.0, -23.0, q);
         core_eval(q, &g, NULL, 0.0f);
         assert_close(g.vol, g0.vol, gsum * coord, 2.0 * VOL_REL_TOL);
-        assert_close(g.sine, g0.sine, 2.0 * SINE_TOL + 8.0 * coord / 8.0, 0.0);
+        assert_close(g.sine, g0.sine, 2.0 * SINE_TOL + 8.0 * 2.0 / 8.0 * coord, 0.0);
         for (c = 0; c < 4; c++) {
-            assert_close(g.s[c], g0.s[c], 2.0 * SINE_TOL + 4.0 * coord / 8.0, 0.0);
+            assert_close(g.s[c], g0.s[c], 2.0 * SINE_TOL + 6.0 * 2.0 / 8.0 * coord, 0.0);
         }
     }
 }
