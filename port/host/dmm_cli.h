@@ -17,6 +17,7 @@
 int dmm_cli_run(int argc, char **argv);
 int dmm_cli_check(int argc, char **argv);
 int dmm_cli_table(int argc, char **argv);
+int dmm_cli_plot(int argc, char **argv);
 
 /* Reads the model of argv-style arguments shared by run and check:
  * MODEL_DIR and any --set key=value (others are left for the caller:

@@ -16,6 +16,11 @@ static void dmm_usage(FILE *f)
           "      validate the model and describe it\n"
           "  dmm table RESULT.csv [--node K] [--panel P] [--rows N]\n"
           "      print a short readable table of a result file\n"
+          "  dmm plot series RESULT.csv[=LABEL]... (--node K [--dir x|y] | --column NAME)\n"
+          "           -o FILE.svg [--title T] [--xlabel T] [--ylabel T] [--xmin V] [--xmax V]\n"
+          "           [--ymin V] [--ymax V] [--max-points N]\n"
+          "  dmm plot config MODEL_DIR RESULT.csv -o FILE.svg [--time T] [--magnify K]\n"
+          "      SVG figures: a column against time; the initial and final truss\n"
           "Model files: NODES.DAT (or N2.DAT), CONNECT.DAT, SUPPORT.DAT, and optional\n"
           "FORCE.DAT, PANEL.DAT, PARAMS.DAT (see docs/file-formats.md).\n",
           f);
@@ -35,6 +40,9 @@ int main(int argc, char **argv)
     }
     if (strcmp(argv[1], "table") == 0) {
         return dmm_cli_table(argc - 2, argv + 2);
+    }
+    if (strcmp(argv[1], "plot") == 0) {
+        return dmm_cli_plot(argc - 2, argv + 2);
     }
     if (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0 ||
         strcmp(argv[1], "help") == 0) {
