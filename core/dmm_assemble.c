@@ -7,13 +7,15 @@
 #include "dmm_math.h"
 #include "dmm_panel.h"
 
+/* us = u + dus for the geometry, and v_s from the increment itself. */
 static void dmm_asm_trial_velocity(dmm_instance *inst)
 {
     uint32_t n = 2u * inst->model->n_nodes;
     uint32_t d;
     for (d = 0; d < n; d++) {
-        inst->vs[d] = inst->c_v * (inst->us[d] - inst->u[d]) +
-                      inst->kv_v * inst->v[d] + inst->kv_a * inst->a[d];
+        inst->us[d] = inst->u[d] + inst->dus[d];
+        inst->vs[d] = inst->c_v * inst->dus[d] + inst->kv_v * inst->v[d] +
+                      inst->kv_a * inst->a[d];
     }
 }
 
@@ -91,7 +93,7 @@ static void dmm_asm_nodes(dmm_instance *inst, int want_jac)
         if (q < 0) {
             continue;
         }
-        acc = inst->c_a * (inst->us[d] - inst->u[d]) + inst->ka_v * inst->v[d] +
+        acc = inst->c_a * inst->dus[d] + inst->ka_v * inst->v[d] +
               inst->ka_a * inst->a[d];
         inst->rhs[q] -= mass * acc - m->force[d];
         if (want_jac) {

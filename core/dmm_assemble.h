@@ -1,6 +1,6 @@
 /*
  * dmm_assemble.h - the discrete residual [R; c] of SPEC.md sections 5-6 at
- * the solve-point iterate (inst->us, inst->lams) and its exact Jacobian
+ * the solve-point iterate (inst->dus, inst->lams) and its exact Jacobian
  * (section 7).
  *
  *   R = f_int(u_s, v_s) + M a_s - F + sum_p lambda_p grad V_p   (N)
@@ -22,7 +22,8 @@ typedef struct {
     float constraint; /* max |V/V0 - 1| over the panels */
 } dmm_asm_norms;
 
-/* Fills inst->vs, inst->rhs = -[R; c] and, if want_jac, inst->jac.
+/* At the iterate inst->dus, inst->lams: fills inst->us, inst->vs,
+ * inst->rhs = -[R; c] and, if want_jac, inst->jac.
  * act: activation at the solve point.  Returns DMM_CONVERGED (0) when
  * everything evaluated, DMM_COLLAPSED or DMM_NONFINITE otherwise. */
 dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,

@@ -122,6 +122,7 @@ static void dmm_carve(dmm_instance *s, float *mem, uint16_t *piv)
     s->un = dmm_take(&cur, nd);
     s->vn = dmm_take(&cur, nd);
     s->an = dmm_take(&cur, nd);
+    s->dus = dmm_take(&cur, nd);
     s->us = dmm_take(&cur, nd);
     s->vs = dmm_take(&cur, nd);
     s->lambda = dmm_take(&cur, m->n_panels);
@@ -220,7 +221,7 @@ dmm_status dmm_reset(dmm_instance *s, float activation)
     for (k = 0; k < 2u * m->n_nodes; k++) {
         s->u[k] = s->v[k] = s->a[k] = 0.0f;
         s->un[k] = s->vn[k] = s->an[k] = 0.0f;
-        s->us[k] = s->vs[k] = 0.0f;
+        s->dus[k] = s->us[k] = s->vs[k] = 0.0f;
     }
     for (k = 0; k < m->n_panels; k++) {
         s->lambda[k] = s->lams[k] = 0.0f;
@@ -314,7 +315,7 @@ static void dmm_newton_move(dmm_instance *s, float alpha)
     for (k = 0; k < 2u * m->n_nodes; k++) {
         int16_t q = m->unk[k];
         if (q >= 0) {
-            s->us[k] += alpha * s->dz[q];
+            s->dus[k] += alpha * s->dz[q];
         }
     }
     for (k = 0; k < m->n_panels; k++) {
@@ -461,7 +462,7 @@ static void dmm_advance(dmm_instance *s)
     float dt = c->dt;
     uint32_t d;
     for (d = 0; d < 2u * s->model->n_nodes; d++) {
-        float du = s->us[d] - s->u[d];
+        float du = s->dus[d];
         float acc = s->c_a * du + s->ka_v * s->v[d] + s->ka_a * s->a[d];
         if (c->integrator == (uint8_t)DMM_WILSON) {
             float an = s->a[d] + (acc - s->a[d]) / c->theta;
@@ -491,6 +492,7 @@ static float dmm_solve_start(dmm_instance *s, float act_next)
 {
     uint32_t k;
     for (k = 0; k < 2u * s->model->n_nodes; k++) {
+        s->dus[k] = 0.0f;
         s->us[k] = s->u[k];
     }
     for (k = 0; k < s->model->n_panels; k++) {

@@ -175,7 +175,7 @@ dmm_config dmm_config_default(float dt);
 /* Floats of caller storage for a model with the given dimensions, where
  * jac_len is dmm_model.jac_len (n_unknowns^2 for a dense Jacobian). */
 #define DMM_MEM_LEN(n_nodes, n_bars, n_panels, n_unknowns, jac_len)          \
-    (16u * (uint32_t)(n_nodes) + 6u * (uint32_t)(n_bars) +                   \
+    (18u * (uint32_t)(n_nodes) + 6u * (uint32_t)(n_bars) +                   \
      6u * (uint32_t)(n_panels) + 2u * (uint32_t)(n_unknowns) +                \
      (uint32_t)(jac_len))
 /* Pivot indices of caller storage. */
@@ -223,7 +223,11 @@ typedef struct {
     float *lambda;        /* [n_panels] multipliers, thesis units N/mm^2 */
     /* candidate state, swapped in when a step succeeds */
     float *un, *vn, *an;  /* [2 n_nodes] */
-    /* solve-point iterate */
+    /* solve-point iterate: the increment dus from the committed state is
+       the Newton unknown (velocities and accelerations are affine in it,
+       so they resolve to ulps of the increment, not of u); us = u + dus
+       and vs are derived from it at every evaluation */
+    float *dus;           /* [2 n_nodes] */
     float *us, *vs;       /* [2 n_nodes] */
     float *lams;          /* [n_panels] */
     /* solver workspace */

@@ -407,6 +407,15 @@ static int away_from_kinks(const dmm_instance *in, double act)
     return 1;
 }
 
+/* The core's unknown is the increment dus from the committed state; its
+ * geometry uses us = u + dus (float), recomputed at every evaluation.
+ * Setting the iterate to x sets both, so that us is what the core sees. */
+static void set_iterate(dmm_instance *in, int d, float x)
+{
+    in->dus[d] = x - in->u[d];
+    in->us[d] = in->u[d] + in->dus[d];
+}
+
 /* Committed u ~ 0.3 mm, v ~ 20 mm/s, a ~ 1e3 mm/s^2 on the free DOFs
  * (fixed ones stay 0), trial iterate u_s = u +- 0.2 mm, multipliers
  * +-0.1 N/mm^2; redrawn until no fibre sits near a kink. */
@@ -420,8 +429,9 @@ static void random_state(dmm_instance *in, uint32_t *seed, double act)
             in->u[d] = free_dof ? (float)dmm_test_uniform(seed, -0.3, 0.3) : 0.0f;
             in->v[d] = free_dof ? (float)dmm_test_uniform(seed, -20.0, 20.0) : 0.0f;
             in->a[d] = free_dof ? (float)dmm_test_uniform(seed, -1e3, 1e3) : 0.0f;
-            in->us[d] = free_dof ? in->u[d] + (float)dmm_test_uniform(seed, -0.2, 0.2)
-                                 : 0.0f;
+            set_iterate(in, d,
+                        free_dof ? in->u[d] + (float)dmm_test_uniform(seed, -0.2, 0.2)
+                                 : 0.0f);
         }
         for (p = 0; p < m->n_panels; p++) {
             in->lams[p] = (float)dmm_test_uniform(seed, -0.1, 0.1);
@@ -454,7 +464,7 @@ static double move_unknown(dmm_instance *in, int q, double h)
     float *x = NULL, old;
     int d, p;
     for (d = 0; d < 2 * m->n_nodes; d++) {
-        if (m->unk[d] == q) x = &in->us[d];
+        if (m->unk[d] == q) x = &in->dus[d];
     }
     for (p = 0; p < m->n_panels; p++) {
         if (m->panel[p].lam == q) x = &in->lams[p];
@@ -479,15 +489,15 @@ static void float_column(dmm_instance *in, float act, int q)
     float saved_us[ND], saved_l[8];
     int n = jd.n, r;
     double sp, sm;
-    memcpy(saved_us, in->us, sizeof(float) * 2 * in->model->n_nodes);
+    memcpy(saved_us, in->dus, sizeof(float) * 2 * in->model->n_nodes);
     memcpy(saved_l, in->lams, sizeof(float) * in->model->n_panels);
     sp = move_unknown(in, q, 1e-2);
     core_rhs(in, act, rp);
-    memcpy(in->us, saved_us, sizeof(float) * 2 * in->model->n_nodes);
+    memcpy(in->dus, saved_us, sizeof(float) * 2 * in->model->n_nodes);
     memcpy(in->lams, saved_l, sizeof(float) * in->model->n_panels);
     sm = move_unknown(in, q, -1e-2);
     core_rhs(in, act, rm);
-    memcpy(in->us, saved_us, sizeof(float) * 2 * in->model->n_nodes);
+    memcpy(in->dus, saved_us, sizeof(float) * 2 * in->model->n_nodes);
     memcpy(in->lams, saved_l, sizeof(float) * in->model->n_panels);
     for (r = 0; r < n; r++) {
         jd.jflt[r * n + q] = -((double)rp[r] - (double)rm[r]) / (sp - sm);

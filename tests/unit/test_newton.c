@@ -56,7 +56,7 @@ static double start_residual(uint8_t integ)
     float act;
     int k;
     replay(integ);
-    for (k = 0; k < 2 * fx.model.n_nodes; k++) in->us[k] = in->u[k];
+    for (k = 0; k < 2 * fx.model.n_nodes; k++) in->dus[k] = 0.0f;
     in->lams[0] = in->lambda[0];
     act = integ == DMM_WILSON
               ? in->activation + in->cfg.theta * (ramp(HISTORY + 1) - in->activation)
@@ -94,7 +94,7 @@ static double newton_update(dmm_instance *in, float act)
         dmm_lu_solve(in->jac, m->n_unknowns, in->piv, in->rhs);
     }
     for (d = 0; d < 2 * m->n_nodes; d++) {
-        if (m->unk[d] >= 0) in->us[d] += in->rhs[m->unk[d]];
+        if (m->unk[d] >= 0) in->dus[d] += in->rhs[m->unk[d]];
     }
     in->lams[0] += in->rhs[m->panel[0].lam];
     return (double)n.residual;
@@ -207,10 +207,12 @@ static void taylor_errors(uint8_t integ, double *t, double *err, double *res)
         dmm_asm_norms n;
         t[j] = 0.1 * pow(0.5, j);
         for (d = 0; d < 8; d++) {
-            in->us[d] = m->unk[d] >= 0 ? (float)((double)zs[d] + t[j] * dir[d]) : zs[d];
+            in->dus[d] = (m->unk[d] >= 0 ? (float)((double)zs[d] + t[j] * dir[d]) : zs[d]) -
+                         in->u[d];
         }
         in->lams[0] = (float)((double)ls + 0.1 * t[j] * dir[8]);
         newton_update(in, act);
+        for (d = 0; d < 8; d++) in->us[d] = in->u[d] + in->dus[d];
         err[j] = 0.0;
         for (d = 0; d < 8; d++) err[j] = fmax(err[j], fabs((double)in->us[d] - (double)zs[d]));
         assert_int_equal(dmm_asm_eval(in, act, 0, &n), DMM_CONVERGED);
