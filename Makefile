@@ -112,7 +112,8 @@ test-bins: $(UNIT_BIN) $(XFAIL_BIN) $(BUILD)/dmm tools
 # Runs every suite of this configuration; prints per-suite counts.
 RESULTS ?= $(BUILD)/results
 test-suites: test-bins
-	@tests/run-suites.sh $(BUILD) $(RESULTS) $(UNIT_BIN) $(XFAIL_BIN) $(wildcard tests/cli/test_*.sh)
+	@tests/run-suites.sh $(BUILD) $(RESULTS) $(UNIT_BIN) $(XFAIL_BIN) $(wildcard tests/cli/test_*.sh) \
+	    $(CROSS_SUITES)
 
 deps:
 	@tools/install-deps.sh

@@ -1,0 +1,154 @@
+# port/baremetal/firmware.mk - the Cortex-M4F firmware, its size report and
+# the cross tests.  Included at the end of the top Makefile, so $(BUILD),
+# $(CPPFLAGS) and $(SAN) are the top Makefile's.
+#
+#   make firmware      $(BUILD)/firmware/dmm-appendix-b.elf and libdmm-core.a
+#   make run-firmware  runs it under QEMU (mps2-an386), CSV to
+#                      $(BUILD)/firmware/appendix-b.csv
+#   make size          flash, RAM and worst-case tick stack (docs/firmware-size.md)
+#   make cross-bins    everything the cross suites (tests/cross) run; a piece
+#                      whose compiler is missing is left out, and its suite
+#                      reports "not ok ... missing tool"
+#
+# Every core/ file is compiled for the M4F with the project's full warning
+# set and -Werror; so are the tick API, the CSV writer, the generated model,
+# the start-up and the app (newlib's headers are clean under it).
+
+FW_DIR := $(BUILD)/firmware
+FW_CC := arm-none-eabi-gcc
+FW_AR := arm-none-eabi-ar
+FW_ARCH := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+FW_WARN := -std=c99 -Wall -Wextra -Wdouble-promotion -Wconversion -Wshadow \
+           -Wundef -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual -Werror
+# -ffunction-sections + --gc-sections: only what the tick reaches is linked
+# (dmm_build, the host-side builder in core/, is not).  -fstack-usage and
+# -fcallgraph-info=su leave NAME.su / NAME.ci beside each object for
+# tools/stack-depth.sh.
+FW_CFLAGS := $(FW_ARCH) -O2 -g -ffp-contract=off -ffunction-sections \
+             -fdata-sections -fstack-usage -fcallgraph-info=su $(FW_WARN)
+FW_CPPFLAGS := -Iinclude -Icore -Iport/common -Iport/baremetal \
+               -Iport/baremetal/models -Iport/baremetal/cm4
+FW_LD_SCRIPT := port/baremetal/cm4/mps2_an386.ld
+FW_LDFLAGS := $(FW_ARCH) --specs=rdimon.specs -T $(FW_LD_SCRIPT) \
+              -Wl,--gc-sections -Wl,-Map=$(FW_DIR)/dmm-appendix-b.map
+
+FW_CORE_OBJ := $(patsubst %.c,$(FW_DIR)/obj/%.o,$(wildcard core/*.c))
+FW_APP_SRC := port/baremetal/dmm_tick.c port/common/dmm_csv.c \
+              port/baremetal/models/appendix_b_model.c \
+              port/baremetal/cm4/startup.c port/baremetal/cm4/main.c
+FW_APP_OBJ := $(patsubst %.c,$(FW_DIR)/obj/%.o,$(FW_APP_SRC))
+FW_LIBCORE := $(FW_DIR)/libdmm-core.a
+FW_ELF := $(FW_DIR)/dmm-appendix-b.elf
+FW_CSV := $(FW_DIR)/appendix-b.csv
+# Test programs (tests/cross): one faults on purpose (the fault handlers'
+# test), one measures the stack a tick really uses.
+FW_FAULT_ELF := $(FW_DIR)/dmm-fault.elf
+FW_STACK_ELF := $(FW_DIR)/dmm-stack.elf
+FW_HEADERS := $(wildcard include/*.h core/*.h port/common/*.h port/baremetal/*.h \
+                port/baremetal/models/*.h port/baremetal/cm4/*.h)
+
+FW_QEMU := timeout 120 qemu-system-arm -M mps2-an386 -nographic \
+           -semihosting-config enable=on,target=native
+
+.PHONY: firmware run-firmware size cross-bins cross-bins-build cross-unit-bins \
+        cross-unit-list
+firmware: $(FW_ELF) $(FW_LIBCORE)
+
+$(FW_DIR)/obj/%.o: %.c $(FW_HEADERS)
+	@mkdir -p $(dir $@)
+	$(FW_CC) $(FW_CPPFLAGS) $(FW_CFLAGS) -c $< -o $@
+
+$(FW_LIBCORE): $(FW_CORE_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@ && $(FW_AR) rcs $@ $^
+
+$(FW_ELF): $(FW_APP_OBJ) $(FW_LIBCORE) $(FW_LD_SCRIPT)
+	$(FW_CC) $(FW_LDFLAGS) $(FW_APP_OBJ) $(FW_LIBCORE) -lm -o $@
+
+$(FW_FAULT_ELF): $(FW_DIR)/obj/port/baremetal/cm4/startup.o \
+                 $(FW_DIR)/obj/tests/cross/fw_fault.o $(FW_LD_SCRIPT)
+	$(FW_CC) $(FW_ARCH) --specs=rdimon.specs -T $(FW_LD_SCRIPT) -Wl,--gc-sections \
+	    $(filter %.o,$^) -o $@
+
+$(FW_STACK_ELF): $(FW_DIR)/obj/port/baremetal/cm4/startup.o \
+                 $(FW_DIR)/obj/tests/cross/fw_stack.o $(FW_DIR)/obj/port/baremetal/dmm_tick.o \
+                 $(FW_DIR)/obj/port/baremetal/models/appendix_b_model.o $(FW_LIBCORE) $(FW_LD_SCRIPT)
+	$(FW_CC) $(FW_ARCH) --specs=rdimon.specs -T $(FW_LD_SCRIPT) -Wl,--gc-sections \
+	    $(filter %.o %.a,$^) -lm -o $@
+
+# stdin from /dev/null: QEMU's -nographic console must not take the terminal.
+run-firmware: $(FW_ELF)
+	@$(FW_QEMU) -kernel $(FW_ELF) >$(FW_CSV) </dev/null || \
+	    { rc=$$?; echo "run-firmware: QEMU exited with status $$rc" >&2; exit 1; }
+	@echo "run-firmware: $$(($$(wc -l <$(FW_CSV)) - 1)) rows in $(FW_CSV)"
+
+size: $(FW_ELF)
+	@tools/firmware-size.sh $(FW_DIR)
+
+# ---------------------------------------------------------------- cross
+# The numerical CMocka suites for a Cortex-A7 (armhf, hard float) under
+# qemu-arm.  Every tests/unit suite that needs only core/ and dmm_test.c:
+# those that include a host-only header (reader, CLI) are left out.
+# Debian's libcmocka-dev:armhf has no static library, so the suites link
+# libcmocka.so.0 dynamically and run on the armhf multiarch libc6 that
+# libcmocka0:armhf depends on (qemu-arm finds /lib/ld-linux-armhf.so.3).
+CROSS_CC := arm-linux-gnueabihf-gcc
+CROSS_AR := arm-linux-gnueabihf-ar
+CROSS_ARCH := -mthumb -mcpu=cortex-a7 -mfpu=vfpv4 -mfloat-abi=hard
+CROSS_DIR := $(BUILD)/cross
+CROSS_CMOCKA_H ?= /usr/include/cmocka.h
+CROSS_CMOCKA_LIB ?= /usr/lib/arm-linux-gnueabihf/libcmocka.so.0
+CROSS_HOST_ONLY := dmm_reader\.h|dmm_cli\.h|dmm_params\.h|dmm_text\.h
+CROSS_UNIT_SRC ?= $(shell grep -L -E 'include "($(CROSS_HOST_ONLY))"' \
+                    $(wildcard tests/unit/test_*.c tests/unit/xfail_*.c) /dev/null \
+                    | grep -v /dev/null)
+CROSS_UNIT_BIN := $(patsubst tests/unit/%.c,$(CROSS_DIR)/tests/%,$(CROSS_UNIT_SRC))
+CROSS_CORE_OBJ := $(patsubst %.c,$(CROSS_DIR)/obj/%.o,$(wildcard core/*.c))
+CROSS_CFLAGS := $(CROSS_ARCH) -O2 -g -ffp-contract=off $(FW_WARN) \
+                -isystem $(CROSS_DIR)/include
+
+$(CROSS_DIR)/include/cmocka.h: $(CROSS_CMOCKA_H)
+	@mkdir -p $(dir $@)
+	cp $< $@
+
+$(CROSS_DIR)/obj/%.o: %.c $(FW_HEADERS) $(wildcard tests/unit/*.h) \
+                      $(CROSS_DIR)/include/cmocka.h
+	@mkdir -p $(dir $@)
+	$(CROSS_CC) $(FW_CPPFLAGS) $(CROSS_CFLAGS) -c $< -o $@
+
+$(CROSS_DIR)/libdmm.a: $(CROSS_CORE_OBJ)
+	rm -f $@ && $(CROSS_AR) rcs $@ $^
+
+$(CROSS_DIR)/tests/%: $(CROSS_DIR)/obj/tests/unit/%.o \
+                      $(CROSS_DIR)/obj/tests/unit/dmm_test.o $(CROSS_DIR)/libdmm.a
+	@mkdir -p $(dir $@)
+	$(CROSS_CC) $(CROSS_ARCH) $^ $(CROSS_CMOCKA_LIB) -lm -o $@
+
+cross-unit-bins: $(CROSS_UNIT_BIN) cross-unit-list
+
+# The suites tests/cross/test_armhf_units.sh expects, built or not.
+cross-unit-list:
+	@mkdir -p $(CROSS_DIR)
+	@printf '%s\n' $(notdir $(CROSS_UNIT_BIN)) >$(CROSS_DIR)/suites.list
+
+# What the cross suites need, built only with the compilers that exist.
+# A piece that fails to build does not stop `make check`: its suite then
+# reports it as "not ok" (the compiler's messages are above).  The programs
+# are relinked every time (the objects are kept), so a failed build never
+# leaves a stale program behind for the suites to run.
+have_tool = $(shell command -v $(1) >/dev/null 2>&1 && echo yes)
+cross-bins:
+	@rm -f $(CROSS_UNIT_BIN) $(CROSS_DIR)/libdmm.a $(FW_ELF) $(FW_LIBCORE) \
+	    $(FW_FAULT_ELF) $(FW_STACK_ELF)
+	-@$(MAKE) --no-print-directory -k cross-bins-build
+cross-bins-build: \
+    $(if $(call have_tool,$(FW_CC)),$(FW_ELF) $(FW_LIBCORE) $(FW_FAULT_ELF) $(FW_STACK_ELF)) \
+    $(if $(and $(call have_tool,$(CROSS_CC)),$(wildcard $(CROSS_CMOCKA_LIB))),cross-unit-bins,cross-unit-list)
+
+# The cross suites, in the normal configuration only (not under SAN=1):
+# the top Makefile's test-suites recipe passes $(CROSS_SUITES) to
+# tests/run-suites.sh, and gets cross-bins as a prerequisite here.
+CROSS_SUITES := $(if $(SAN),,$(wildcard tests/cross/test_*.sh))
+ifeq ($(SAN),)
+test-suites: cross-bins
+endif
