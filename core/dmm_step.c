@@ -389,14 +389,28 @@ static float dmm_merit(const dmm_instance *s, const dmm_asm_norms *n)
     return dmm_maxf(n->residual / s->model->force_scale, n->constraint);
 }
 
-/* Moves by alpha dz and assembles there.  Unless polishing, the move is
- * halved (up to 30 times) while its merit is more than twice the last one:
- * a safeguard against Newton's overshoot where the force-velocity law or
- * the geometry bends sharply, loose enough not to stall a Newton path whose
- * residual rises before it falls.  The last move is kept if it evaluates.
- * A move to where a bar or panel collapses is always halved. */
+/* How an update is accepted: a polishing update always; a loose one when
+ * its merit is at most twice the last (lets a Newton path whose residual
+ * rises before it falls go on); a monotone one only when it decreases the
+ * merit (Armijo, 1e-4), which breaks Newton's cycling across a kink. */
+typedef enum { DMM_ACCEPT_ANY, DMM_ACCEPT_LOOSE, DMM_ACCEPT_MONOTONE } dmm_accept;
+
+static int dmm_acceptable(dmm_accept rule, float merit, float merit0, float alpha)
+{
+    if (rule == DMM_ACCEPT_ANY) {
+        return 1;
+    }
+    if (rule == DMM_ACCEPT_LOOSE) {
+        return merit <= 2.0f * merit0;
+    }
+    return merit <= (1.0f - 1.0e-4f * alpha) * merit0;
+}
+
+/* Moves by alpha dz and assembles there, halving the move (up to 30 times)
+ * while the rule refuses it; the last move is kept if it evaluates.  A move
+ * to where a bar or panel collapses is always halved. */
 static dmm_outcome dmm_newton_advance(dmm_instance *s, float act, float alpha,
-                                      float merit0, int polishing,
+                                      float merit0, dmm_accept rule,
                                       dmm_asm_norms *n)
 {
     dmm_outcome o = DMM_COLLAPSED;
@@ -405,7 +419,7 @@ static dmm_outcome dmm_newton_advance(dmm_instance *s, float act, float alpha,
     for (tries = 0; tries < 30; tries++) {
         o = dmm_asm_eval(s, act, 1, n);
         if (o == DMM_CONVERGED &&
-            (polishing || tries == 29 || dmm_merit(s, n) <= 2.0f * merit0)) {
+            (tries == 29 || dmm_acceptable(rule, dmm_merit(s, n), merit0, alpha))) {
             return o;
         }
         alpha *= 0.5f;
@@ -431,11 +445,14 @@ static dmm_outcome dmm_newton_converge(dmm_instance *s, float act,
     uint32_t cap = s->cfg.max_iterations != 0u ? s->cfg.max_iterations
                                                : DMM_DEFAULT_MAX_ITER;
     float last = 3.0e38f;
-    uint32_t k;
+    float best = 3.0e38f;
+    uint32_t k, since_best = 0;
     int polished = 0;
     dmm_outcome o = dmm_asm_eval(s, act, 1, n);
     for (k = 0; o == DMM_CONVERGED; k++) {
         float scaled = dmm_scaled(s, n);
+        float merit = dmm_merit(s, n);
+        dmm_accept rule;
         if (scaled <= 1.0f) {
             if (polished) {
                 return DMM_CONVERGED;
@@ -445,10 +462,14 @@ static dmm_outcome dmm_newton_converge(dmm_instance *s, float act,
             return dmm_classify(s, n);
         }
         last = scaled;
+        since_best = merit < best ? 0u : since_best + 1u;
+        best = merit < best ? merit : best;
+        /* six updates without a new best merit: Newton is cycling */
+        rule = polished ? DMM_ACCEPT_ANY
+                        : (since_best >= 6u ? DMM_ACCEPT_MONOTONE : DMM_ACCEPT_LOOSE);
         o = dmm_newton_solve(s);
         if (o == DMM_CONVERGED) {
-            o = dmm_newton_advance(s, act, dmm_newton_fraction(s), dmm_merit(s, n),
-                                   polished, n);
+            o = dmm_newton_advance(s, act, dmm_newton_fraction(s), merit, rule, n);
         }
         s->info.iterations = (uint16_t)(k + 1u);
     }
