@@ -7,6 +7,9 @@
 # sanitizers) builds into its own $(BUILD) with `make BUILD=... SAN=1`.
 
 BUILD ?= build
+# `make V=1` shows the commands.
+V ?=
+Q := $(if $(V),,@)
 CC ?= gcc
 ifeq ($(CC),cc)
 CC := gcc
@@ -47,22 +50,25 @@ all: $(BUILD)/dmm tools
 
 $(BUILD)/obj/core/%.o: core/%.c $(wildcard include/*.h core/*.h)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+	@$(if $(V),,echo "  CC      $<")
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
 
 $(BUILD)/obj/%.o: %.c $(wildcard include/*.h core/*.h port/*/*.h)
 	@mkdir -p $(dir $@)
-	$(CC) $(CPPFLAGS) $(HOST_CFLAGS) -c $< -o $@
+	@$(if $(V),,echo "  CC      $<")
+	$(Q)$(CC) $(CPPFLAGS) $(HOST_CFLAGS) -c $< -o $@
 
 $(LIBCORE): $(CORE_OBJ)
 	@mkdir -p $(dir $@)
-	rm -f $@ && ar rcs $@ $^
+	$(Q)rm -f $@ && ar rcs $@ $^
 
 $(LIBHOST): $(HOST_OBJ)
 	@mkdir -p $(dir $@)
-	rm -f $@ && ar rcs $@ $^
+	$(Q)rm -f $@ && ar rcs $@ $^
 
 $(BUILD)/dmm: $(BUILD)/obj/port/host/dmm_main.o $(LIBHOST) $(LIBCORE)
-	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
+	@$(if $(V),,echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
 cli: $(BUILD)/dmm
 
@@ -71,7 +77,8 @@ TOOL_SRC := $(wildcard tools/*.c)
 TOOL_BIN := $(patsubst tools/%.c,$(BUILD)/%,$(TOOL_SRC))
 tools: $(TOOL_BIN)
 $(BUILD)/%: $(BUILD)/obj/tools/%.o $(LIBHOST) $(LIBCORE)
-	$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
+	@$(if $(V),,echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
 # ---------------------------------------------------------------- gen
 # Generated model tables of the shipped examples (committed; a test checks
@@ -105,7 +112,8 @@ TEST_UTIL := $(BUILD)/obj/tests/unit/dmm_test.o
 
 $(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(TEST_UTIL) $(LIBHOST) $(LIBCORE)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $^ -lcmocka $(LDLIBS) -o $@
+	@$(if $(V),,echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS) $^ -lcmocka $(LDLIBS) -o $@
 
 test-bins: $(UNIT_BIN) $(XFAIL_BIN) $(BUILD)/dmm tools
 

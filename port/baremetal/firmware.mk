@@ -56,24 +56,24 @@ firmware: $(FW_ELF) $(FW_LIBCORE)
 
 $(FW_DIR)/obj/%.o: %.c $(FW_HEADERS)
 	@mkdir -p $(dir $@)
-	$(FW_CC) $(FW_CPPFLAGS) $(FW_CFLAGS) -c $< -o $@
+	$(Q)$(FW_CC) $(FW_CPPFLAGS) $(FW_CFLAGS) -c $< -o $@
 
 $(FW_LIBCORE): $(FW_CORE_OBJ)
 	@mkdir -p $(dir $@)
-	rm -f $@ && $(FW_AR) rcs $@ $^
+	$(Q)rm -f $@ && $(FW_AR) rcs $@ $^
 
 $(FW_ELF): $(FW_APP_OBJ) $(FW_LIBCORE) $(FW_LD_SCRIPT)
-	$(FW_CC) $(FW_LDFLAGS) $(FW_APP_OBJ) $(FW_LIBCORE) -lm -o $@
+	$(Q)$(FW_CC) $(FW_LDFLAGS) $(FW_APP_OBJ) $(FW_LIBCORE) -lm -o $@
 
 $(FW_FAULT_ELF): $(FW_DIR)/obj/port/baremetal/cm4/startup.o \
                  $(FW_DIR)/obj/tests/cross/fw_fault.o $(FW_LD_SCRIPT)
-	$(FW_CC) $(FW_ARCH) --specs=rdimon.specs -T $(FW_LD_SCRIPT) -Wl,--gc-sections \
+	$(Q)$(FW_CC) $(FW_ARCH) --specs=rdimon.specs -T $(FW_LD_SCRIPT) -Wl,--gc-sections \
 	    $(filter %.o,$^) -o $@
 
 $(FW_STACK_ELF): $(FW_DIR)/obj/port/baremetal/cm4/startup.o \
                  $(FW_DIR)/obj/tests/cross/fw_stack.o $(FW_DIR)/obj/port/baremetal/dmm_tick.o \
                  $(FW_DIR)/obj/port/baremetal/models/appendix_b_model.o $(FW_LIBCORE) $(FW_LD_SCRIPT)
-	$(FW_CC) $(FW_ARCH) --specs=rdimon.specs -T $(FW_LD_SCRIPT) -Wl,--gc-sections \
+	$(Q)$(FW_CC) $(FW_ARCH) --specs=rdimon.specs -T $(FW_LD_SCRIPT) -Wl,--gc-sections \
 	    $(filter %.o %.a,$^) -lm -o $@
 
 # stdin from /dev/null: QEMU's -nographic console must not take the terminal.
@@ -109,20 +109,20 @@ CROSS_CFLAGS := $(CROSS_ARCH) -O2 -g -ffp-contract=off $(FW_WARN) \
 
 $(CROSS_DIR)/include/cmocka.h: $(CROSS_CMOCKA_H)
 	@mkdir -p $(dir $@)
-	cp $< $@
+	$(Q)cp $< $@
 
 $(CROSS_DIR)/obj/%.o: %.c $(FW_HEADERS) $(wildcard tests/unit/*.h) \
                       $(CROSS_DIR)/include/cmocka.h
 	@mkdir -p $(dir $@)
-	$(CROSS_CC) $(FW_CPPFLAGS) $(CROSS_CFLAGS) -c $< -o $@
+	$(Q)$(CROSS_CC) $(FW_CPPFLAGS) $(CROSS_CFLAGS) -c $< -o $@
 
 $(CROSS_DIR)/libdmm.a: $(CROSS_CORE_OBJ)
-	rm -f $@ && $(CROSS_AR) rcs $@ $^
+	$(Q)rm -f $@ && $(CROSS_AR) rcs $@ $^
 
 $(CROSS_DIR)/tests/%: $(CROSS_DIR)/obj/tests/unit/%.o \
                       $(CROSS_DIR)/obj/tests/unit/dmm_test.o $(CROSS_DIR)/libdmm.a
 	@mkdir -p $(dir $@)
-	$(CROSS_CC) $(CROSS_ARCH) $^ $(CROSS_CMOCKA_LIB) -lm -o $@
+	$(Q)$(CROSS_CC) $(CROSS_ARCH) $^ $(CROSS_CMOCKA_LIB) -lm -o $@
 
 cross-unit-bins: $(CROSS_UNIT_BIN) cross-unit-list
 
