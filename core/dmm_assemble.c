@@ -62,9 +62,10 @@ static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
         const dmm_bar *b = &m->bar[k];
         dmm_bar_state s;
         float fx, fy;
-        if (dmm_bar_eval(b, (dmm_force_length)m->force_length, inst->us, inst->vs,
-                         act, inst->use_fv, &s) != 0) {
-            return DMM_COLLAPSED;
+        int bad = dmm_bar_eval(b, (dmm_force_length)m->force_length, inst->us,
+                               inst->vs, act, inst->use_fv, &s);
+        if (bad != 0) {
+            return dmm_asm_fault(bad);
         }
         fx = s.force * s.n[0];
         fy = s.force * s.n[1];
@@ -143,9 +144,11 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
         float lam = inst->lams[k];
         float x[8], sine;
         dmm_panel_geom g;
+        int bad;
         dmm_asm_panel_coords(inst, p, x);
-        if (dmm_panel_eval(x, &g, want_jac ? hess : 0, lam) != 0) {
-            return DMM_COLLAPSED;
+        bad = dmm_panel_eval(x, &g, want_jac ? hess : 0, lam);
+        if (bad != 0) {
+            return dmm_asm_fault(bad);
         }
         sine = g.sine * p->orient;
         if (!(sine > 0.0f) || !(sine < DMM_ASM_SINE_MAX)) {

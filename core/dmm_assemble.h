@@ -50,6 +50,12 @@ static inline uint32_t dmm_asm_jac_index(const dmm_model *m, uint32_t r,
     return r * m->n_unknowns + c;
 }
 
+/* The outcome of a bar or panel evaluation's return code (0, 1, 2). */
+static inline dmm_outcome dmm_asm_fault(int bad)
+{
+    return bad == 0 ? DMM_CONVERGED : (bad == 1 ? DMM_COLLAPSED : DMM_NONFINITE);
+}
+
 /* A panel's sine (times its orientation) must stay in (0, 1): beyond it the
  * pinnation angle has reached 0 or 90 degrees. */
 #define DMM_ASM_SINE_MAX 0.99999f

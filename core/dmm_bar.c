@@ -37,7 +37,10 @@ int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const float *u,
     float len = sqrtf(dx * dx + dy * dy);
     float inv, elong;
 
-    if (!(len > 1.0e-6f * b->len0) || !dmm_isfinite(len)) {
+    if (!dmm_isfinite(len)) {
+        return 2;
+    }
+    if (!(len > 1.0e-6f * b->len0)) {
         return 1;
     }
     /* e = l - l0 = (2 d0.du + du.du) / (l + l0) (thesis eq. 2.19 with

@@ -18,8 +18,8 @@ typedef struct {
 } dmm_bar_state;
 
 /* Evaluates bar b for full-length DOF arrays u, v (2 per node) at
- * activation act; use_fv = 0 takes f_V = 1.  Returns 0, or 1 if the bar has
- * collapsed (length <= 1e-6 of its reference, or not finite). */
+ * activation act; use_fv = 0 takes f_V = 1.  Returns 0, 1 if the bar has
+ * collapsed (length <= 1e-6 of its reference), 2 if it is not finite. */
 int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const float *u,
                  const float *v, float act, int use_fv, dmm_bar_state *s);
 

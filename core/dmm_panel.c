@@ -43,7 +43,10 @@ static int dmm_panel_edges(const float p[8], dmm_panel_work *w)
         float ey = p[h + 1] - p[t + 1];
         float f = sqrtf(ex * ex + ey * ey);
         float inv;
-        if (!(f > 0.0f) || !dmm_isfinite(f)) {
+        if (!dmm_isfinite(f)) {
+            return 2;
+        }
+        if (!(f > 0.0f)) {
             return 1;
         }
         inv = 1.0f / f;
@@ -219,12 +222,13 @@ int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
                    float hscale)
 {
     dmm_panel_work w;
-    if (dmm_panel_edges(p, &w) != 0) {
-        return 1;
+    int bad = dmm_panel_edges(p, &w);
+    if (bad != 0) {
+        return bad;
     }
     dmm_panel_first(&w, g);
     if (!dmm_isfinite(g->vol)) {
-        return 1;
+        return 2;
     }
     if (hess != 0) {
         dmm_panel_hessian(&w, hscale, hess);

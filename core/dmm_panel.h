@@ -24,7 +24,7 @@ typedef struct {
 
 /* Evaluates the panel at node coordinates p = (x1, y1, ..., x4, y4).  If
  * hess is not NULL it receives hscale * d2V/dp2, 8x8 row-major (mm).
- * Returns 0, or 1 if an edge has zero length or a value is not finite. */
+ * Returns 0, 1 if an edge has zero length, 2 if a value is not finite. */
 int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
                    float hscale);
 

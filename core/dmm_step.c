@@ -10,6 +10,7 @@
 #include "dmm_lu.h"
 #include "dmm_math.h"
 #include "dmm_panel.h"
+#include "dmm_step.h"
 
 #define DMM_DEFAULT_MAX_ITER 100u
 #define DMM_DEFAULT_STEP 0.1f /* times the mean bar length */
@@ -135,6 +136,66 @@ static void dmm_carve(dmm_instance *s, float *mem, uint16_t *piv)
     s->piv = piv;
 }
 
+/* Bar outputs at the candidate state; the bars' x force on the insertion. */
+static dmm_outcome dmm_outputs_bars(dmm_instance *s, float act, float *fx)
+{
+    const dmm_model *m = s->model;
+    dmm_outputs *o = &s->next;
+    uint32_t k;
+    *fx = 0.0f;
+    for (k = 0; k < m->n_bars; k++) {
+        const dmm_bar *b = &m->bar[k];
+        dmm_bar_state st;
+        int bad = dmm_bar_eval(b, (dmm_force_length)m->force_length, s->un, s->vn,
+                               act, s->use_fv, &st);
+        if (bad != 0) {
+            return dmm_asm_fault(bad);
+        }
+        o->bar_force[k] = st.force;
+        o->bar_length[k] = st.len;
+        o->bar_rate[k] = st.rate;
+        if (b->node[1] == m->insertion) {
+            *fx += st.force * st.n[0];
+        } else if (b->node[0] == m->insertion) {
+            *fx -= st.force * st.n[0];
+        }
+    }
+    return DMM_CONVERGED;
+}
+
+/* Panel outputs at the candidate state; adds the constraints' x force on
+ * the insertion, lambda grad V. */
+static dmm_outcome dmm_outputs_panels(dmm_instance *s, float *fx)
+{
+    const dmm_model *m = s->model;
+    dmm_outputs *o = &s->next;
+    uint32_t k;
+    int c;
+    for (k = 0; k < m->n_panels; k++) {
+        const dmm_panel *p = &m->panel[k];
+        dmm_panel_geom g;
+        float x[8];
+        int bad;
+        for (c = 0; c < 4; c++) {
+            uint32_t q = 2u * p->node[c];
+            x[2 * c] = m->x0[q] + s->un[q];
+            x[2 * c + 1] = m->x0[q + 1] + s->un[q + 1];
+        }
+        bad = dmm_panel_eval(x, &g, 0, 0.0f);
+        if (bad != 0) {
+            return dmm_asm_fault(bad);
+        }
+        o->panel_volume[k] = g.vol / p->vol0;
+        o->panel_alpha[k] = DMM_DEG_PER_RAD * dmm_asinf(g.sine);
+        for (c = 0; c < 4; c++) {
+            if (p->node[c] == m->insertion) {
+                *fx += s->lams[k] * g.grad[2 * c];
+            }
+        }
+    }
+    return DMM_CONVERGED;
+}
+
 /* Outputs at the candidate state (un, vn, lams) and activation act into
  * s->next.  Returns DMM_CONVERGED or the fault that prevents them. */
 static dmm_outcome dmm_outputs_eval(dmm_instance *s, float act)
@@ -143,45 +204,15 @@ static dmm_outcome dmm_outputs_eval(dmm_instance *s, float act)
     dmm_outputs *o = &s->next;
     uint32_t ins = 2u * m->insertion;
     uint32_t org = 2u * m->origin;
-    float fx = 0.0f;
-    uint32_t k;
-    int c;
-    for (k = 0; k < m->n_bars; k++) {
-        const dmm_bar *b = &m->bar[k];
-        dmm_bar_state st;
-        if (dmm_bar_eval(b, (dmm_force_length)m->force_length, s->un, s->vn, act,
-                         s->use_fv, &st) != 0) {
-            return DMM_COLLAPSED;
-        }
-        o->bar_force[k] = st.force;
-        o->bar_length[k] = st.len;
-        o->bar_rate[k] = st.rate;
-        if (b->node[1] == m->insertion) {
-            fx += st.force * st.n[0];
-        } else if (b->node[0] == m->insertion) {
-            fx -= st.force * st.n[0];
-        }
+    float fx, fp = 0.0f;
+    dmm_outcome r = dmm_outputs_bars(s, act, &fx);
+    if (r == DMM_CONVERGED) {
+        r = dmm_outputs_panels(s, &fp);
     }
-    for (k = 0; k < m->n_panels; k++) {
-        const dmm_panel *p = &m->panel[k];
-        dmm_panel_geom g;
-        float x[8];
-        for (c = 0; c < 4; c++) {
-            uint32_t q = 2u * p->node[c];
-            x[2 * c] = m->x0[q] + s->un[q];
-            x[2 * c + 1] = m->x0[q + 1] + s->un[q + 1];
-        }
-        if (dmm_panel_eval(x, &g, 0, 0.0f) != 0) {
-            return DMM_COLLAPSED;
-        }
-        o->panel_volume[k] = g.vol / p->vol0;
-        o->panel_alpha[k] = DMM_DEG_PER_RAD * dmm_asinf(g.sine);
-        for (c = 0; c < 4; c++) {
-            if (p->node[c] == m->insertion) {
-                fx += s->lams[k] * g.grad[2 * c];
-            }
-        }
+    if (r != DMM_CONVERGED) {
+        return r;
     }
+    fx += fp;
     o->muscle_force = m->muscle_len0 > 0.0f ? fx : -fx;
     o->muscle_length = ((m->x0[ins] + s->un[ins]) - (m->x0[org] + s->un[org])) /
                        m->muscle_len0;
@@ -508,21 +539,38 @@ static int dmm_activation_valid(float a)
     return a >= 0.0f && a <= 1.0f; /* false for NaN */
 }
 
-/* Starts the solve point at the committed state: u_s = u, lambda_s = lambda. */
-static float dmm_solve_start(dmm_instance *s, float act_next)
+/* Where Newton starts: the multipliers of the last step, and the
+ * displacement extrapolated from the committed state at its velocity,
+ * du = h v (at most max_step), so that the solve point's velocity starts
+ * near v (v - h a / 2 for Wilson, v for Newmark) and not at the reversed
+ * -2 v that du = 0 gives the Wilson formula: at 1 kHz the force-velocity
+ * law then sends Newton far off.  (Extrapolating with the acceleration as
+ * well overshoots at coarse steps, where Wilson's accelerations ring.)
+ * Static steps start from the last state.  Returns the activation at the
+ * solve point. */
+float dmm_step_start(dmm_instance *s, float act_next)
 {
+    const dmm_config *c = &s->cfg;
+    float hv = c->integrator == (uint8_t)DMM_STATIC ? 0.0f : s->h;
+    float big = 0.0f;
     uint32_t k;
     for (k = 0; k < 2u * s->model->n_nodes; k++) {
-        s->dus[k] = 0.0f;
-        s->us[k] = s->u[k];
+        big = dmm_maxf(big, dmm_absf(hv * s->v[k]));
+    }
+    if (big > s->max_step) {
+        hv *= s->max_step / big; /* the step limit applies to it too */
+    }
+    for (k = 0; k < 2u * s->model->n_nodes; k++) {
+        s->dus[k] = hv * s->v[k];
+        s->us[k] = s->u[k] + s->dus[k];
     }
     for (k = 0; k < s->model->n_panels; k++) {
         s->lams[k] = s->lambda[k];
     }
     s->info.iterations = 0u;
     s->info.failed_unknown = -1;
-    if (s->cfg.integrator == (uint8_t)DMM_WILSON) {
-        return s->activation + s->cfg.theta * (act_next - s->activation);
+    if (c->integrator == (uint8_t)DMM_WILSON) {
+        return s->activation + c->theta * (act_next - s->activation);
     }
     return act_next;
 }
@@ -539,7 +587,7 @@ static int dmm_accepted(const dmm_instance *s, dmm_outcome o)
 static dmm_outcome dmm_step_solve(dmm_instance *s, float activation)
 {
     dmm_asm_norms n = {0.0f, 0.0f};
-    float act_s = dmm_solve_start(s, activation);
+    float act_s = dmm_step_start(s, activation);
     dmm_outcome o = s->cfg.iterations != 0u ? dmm_newton_fixed(s, act_s, &n)
                                             : dmm_newton_converge(s, act_s, &n);
     s->info.residual = n.residual;
@@ -576,10 +624,14 @@ dmm_status dmm_step(dmm_instance *s, float activation)
 dmm_status dmm_probe_mechanism(dmm_instance *s)
 {
     dmm_outcome o;
+    uint32_t k;
     if (s == 0 || s->model == 0) {
         return DMM_ERR_ARGUMENT;
     }
-    (void)dmm_solve_start(s, s->activation);
+    (void)dmm_step_start(s, s->activation);
+    for (k = 0; k < 2u * s->model->n_nodes; k++) {
+        s->us[k] = s->u[k]; /* the committed geometry itself */
+    }
     o = dmm_asm_rigidity(s);
     if (o == DMM_CONVERGED) {
         o = dmm_factor(s);

@@ -39,8 +39,9 @@ typedef enum {
                            activation that is not finite or outside [0, 1] */
     DMM_ERR_MODEL,      /* the model fails dmm_model_check() */
     DMM_ERR_MEMORY,     /* caller storage smaller than DMM_MEM_LEN/PIV_LEN */
-    DMM_ERR_STEP_FAILED /* the step ran but did not succeed: see
+    DMM_ERR_STEP_FAILED, /* the step ran but did not succeed: see
                            dmm_instance.info.outcome; state not committed */
+    DMM_ERR_LATCHED     /* tick API: a latched fault, until a reset */
 } dmm_status;
 
 /* What the last step concluded (dmm_instance.info.outcome). */

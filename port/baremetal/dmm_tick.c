@@ -1,7 +1,11 @@
 /*
- * dmm_tick.c - the bare-metal tick API over the core's dmm_step.
+ * dmm_tick.c - the bare-metal tick API over the core's dmm_step: the
+ * fault contract of dmm_tick.h.
  */
 #include "dmm_tick.h"
+
+#include "dmm_panel.h"
+#include "dmm_math.h"
 
 dmm_tick_config dmm_tick_config_default(float dt, uint16_t iterations)
 {
@@ -13,6 +17,7 @@ dmm_tick_config dmm_tick_config_default(float dt, uint16_t iterations)
     c.gamma = 0.5f;
     c.velocity_dependence = 1u;
     c.iterations = iterations;
+    c.fault_after = 0u;
     return c;
 }
 
@@ -29,9 +34,45 @@ static void dmm_tick_publish(dmm_tick *t)
     o->panel_alpha = s->out.panel_alpha;
     o->panel_volume = s->out.panel_volume;
     o->lambda = s->lambda;
-    o->residual = s->info.residual;
-    o->constraint = s->info.constraint;
-    o->outcome = s->info.outcome;
+}
+
+/* The core configuration of a tick configuration. */
+static dmm_config dmm_tick_core_config(const dmm_tick_config *c)
+{
+    dmm_config k = dmm_config_default(c->dt);
+    k.integrator = c->integrator;
+    k.theta = c->theta;
+    k.beta = c->beta;
+    k.gamma = c->gamma;
+    k.velocity_dependence = c->velocity_dependence;
+    k.iterations = c->iterations;
+    k.accept_unconverged = 0u; /* a step beyond 10x tolerance is a fault */
+    return k;
+}
+
+/* Has the instance's configuration been changed since init (by a stray
+ * write, say)?  Compared field by field, NaN-safe. */
+static int dmm_tick_config_intact(const dmm_tick *t)
+{
+    const dmm_config *k = &t->core.cfg;
+    const dmm_tick_config *c = &t->cfg;
+    return k->dt == c->dt && k->theta == c->theta && k->beta == c->beta &&
+           k->gamma == c->gamma && k->integrator == c->integrator &&
+           k->velocity_dependence == c->velocity_dependence &&
+           k->iterations == c->iterations && k->iterations != 0u &&
+           t->core.model != 0;
+}
+
+static void dmm_tick_clear(dmm_tick *t)
+{
+    dmm_tick_output_t *o = &t->out;
+    o->residual = 0.0f;
+    o->constraint = 0.0f;
+    o->outcome = (uint8_t)DMM_CONVERGED;
+    o->faults = 0u;
+    o->fault_history = 0u;
+    o->ticks = o->committed = o->failed = o->inaccurate = o->consecutive = 0u;
+    t->latched = 0u;
 }
 
 dmm_status dmm_tick_init(dmm_tick *t, const dmm_model *model,
@@ -43,33 +84,126 @@ dmm_status dmm_tick_init(dmm_tick *t, const dmm_model *model,
     if (t == 0 || cfg == 0 || cfg->iterations == 0u) {
         return DMM_ERR_ARGUMENT;
     }
-    c = dmm_config_default(cfg->dt);
-    c.integrator = cfg->integrator;
-    c.theta = cfg->theta;
-    c.beta = cfg->beta;
-    c.gamma = cfg->gamma;
-    c.velocity_dependence = cfg->velocity_dependence;
-    c.iterations = cfg->iterations;
+    t->cfg = *cfg;
+    if (t->cfg.fault_after == 0u) {
+        t->cfg.fault_after = (uint16_t)DMM_TICK_FAULT_AFTER;
+    }
+    c = dmm_tick_core_config(cfg);
     st = dmm_init(&t->core, model, &c, mem, mem_len, piv, piv_len);
-    t->out.ticks = 0u;
+    dmm_tick_clear(t);
     if (st == DMM_OK) {
         dmm_tick_publish(t);
     }
     return st;
 }
 
+dmm_status dmm_tick_reset(dmm_tick *t, float a0)
+{
+    dmm_status st;
+    if (t == 0 || t->core.model == 0) {
+        return DMM_ERR_ARGUMENT;
+    }
+    t->core.cfg = dmm_tick_core_config(&t->cfg);
+    st = dmm_reset(&t->core, a0);
+    if (st == DMM_OK) {
+        dmm_tick_clear(t);
+        dmm_tick_publish(t);
+    }
+    return st;
+}
+
+/* The safe outputs of a latched fault, in the core's spare output bank and
+ * multiplier array (no step runs while latched): no force, every bar at
+ * its reference length and at rest, every panel at its reference angle and
+ * volume, no pressure. */
+static void dmm_tick_latch(dmm_tick *t)
+{
+    dmm_instance *s = &t->core;
+    const dmm_model *m = s->model;
+    dmm_outputs *safe = &s->next;
+    uint32_t k;
+    int c;
+    for (k = 0; k < m->n_bars; k++) {
+        safe->bar_force[k] = 0.0f;
+        safe->bar_length[k] = m->bar[k].len0;
+        safe->bar_rate[k] = 0.0f;
+    }
+    for (k = 0; k < m->n_panels; k++) {
+        dmm_panel_geom g;
+        float x[8];
+        for (c = 0; c < 8; c++) {
+            x[c] = m->x0[2u * m->panel[k].node[c >> 1] + (uint32_t)(c & 1)];
+        }
+        (void)dmm_panel_eval(x, &g, 0, 0.0f); /* the reference: validated */
+        safe->panel_alpha[k] = DMM_DEG_PER_RAD * dmm_asinf(g.sine);
+        safe->panel_volume[k] = 1.0f;
+        s->lams[k] = 0.0f;
+    }
+    t->out.muscle_force = 0.0f;
+    t->out.muscle_length = 1.0f;
+    t->out.bar_force = safe->bar_force;
+    t->out.bar_length = safe->bar_length;
+    t->out.bar_rate = safe->bar_rate;
+    t->out.panel_alpha = safe->panel_alpha;
+    t->out.panel_volume = safe->panel_volume;
+    t->out.lambda = s->lams;
+    t->latched = 1u;
+}
+
+static uint16_t dmm_tick_outcome_fault(uint8_t outcome)
+{
+    static const uint16_t bits[6] = {0u, DMM_FAULT_INACCURATE, DMM_FAULT_NOT_CONVERGED,
+                                     DMM_FAULT_SINGULAR, DMM_FAULT_NONFINITE,
+                                     DMM_FAULT_COLLAPSED};
+    return outcome < 6u ? bits[outcome] : DMM_FAULT_NONFINITE;
+}
+
+/* Books a failed tick; latches after fault_after in a row. */
+static dmm_status dmm_tick_fail(dmm_tick *t, uint16_t faults, dmm_status st)
+{
+    dmm_tick_output_t *o = &t->out;
+    o->failed++;
+    o->consecutive++;
+    faults |= DMM_FAULT_HELD;
+    if (o->consecutive >= t->cfg.fault_after) {
+        dmm_tick_latch(t);
+        faults |= DMM_FAULT_LATCHED;
+    }
+    o->faults = faults;
+    o->fault_history |= faults;
+    return st;
+}
+
 dmm_status dmm_tick_step(dmm_tick *t, float activation)
 {
+    dmm_tick_output_t *o;
     dmm_status st;
     if (t == 0) {
         return DMM_ERR_ARGUMENT;
     }
-    st = dmm_step(&t->core, activation);
-    if (st != DMM_ERR_ARGUMENT) {
-        t->out.ticks++;
-        dmm_tick_publish(t);
+    o = &t->out;
+    o->ticks++;
+    if (t->latched) {
+        o->faults = DMM_FAULT_LATCHED;
+        return DMM_ERR_LATCHED;
     }
-    return st;
+    if (!(activation >= 0.0f && activation <= 1.0f) || !dmm_tick_config_intact(t)) {
+        return dmm_tick_fail(t, DMM_FAULT_INPUT, DMM_ERR_ARGUMENT);
+    }
+    st = dmm_step(&t->core, activation);
+    o->residual = t->core.info.residual;
+    o->constraint = t->core.info.constraint;
+    o->outcome = t->core.info.outcome;
+    if (st != DMM_OK) {
+        return dmm_tick_fail(t, dmm_tick_outcome_fault(o->outcome), st);
+    }
+    o->committed++;
+    o->consecutive = 0u;
+    o->faults = dmm_tick_outcome_fault(o->outcome);
+    o->inaccurate += o->faults != 0u;
+    o->fault_history |= o->faults;
+    dmm_tick_publish(t);
+    return DMM_OK;
 }
 
 const dmm_tick_output_t *dmm_tick_output(const dmm_tick *t)

@@ -4,10 +4,23 @@
  * A controller owns one dmm_tick per muscle (statically allocated, with the
  * storage sizes its generated model header gives), initialises it once from
  * a const model and a configuration, then calls dmm_tick_step() once per
- * period with that period's activation.  Every call does the same work:
- * a fixed number of Newton iterations, no allocation, no stdio, no global
- * state, so it is safe in an interrupt handler as long as each instance is
- * touched by one context at a time.
+ * period with that period's activation.  Every call does at most the same
+ * work: a fixed number of Newton iterations, no allocation, no stdio, no
+ * global state, so it is safe in an interrupt handler as long as each
+ * instance is touched by one context at a time.
+ *
+ * The fault contract (docs/porting.md):
+ *  - the call's validity (dmm_status) and what the step concluded
+ *    (dmm_outcome, fault bits, counters) are reported apart;
+ *  - inputs are checked before any arithmetic: an activation that is not
+ *    finite or outside [0, 1], a configuration changed since init;
+ *  - the state is committed only when a step succeeds: a failed tick holds
+ *    the last good outputs (DMM_FAULT_HELD) and the next tick starts again
+ *    from the last committed state;
+ *  - after fault_after consecutive failed ticks the fault latches: the
+ *    outputs go to the safe values (no force, the muscle at rest) and stay
+ *    there, and the ticks do nothing, until dmm_tick_reset();
+ *  - a failed or latched tick costs no more than a good one.
  *
  * Outputs are read in place through dmm_tick_output() (no copy is made):
  * the pointers it holds are valid until the next call on the instance.
@@ -24,7 +37,27 @@ typedef struct {
     float beta, gamma;        /* Newmark (0.25, 0.5) */
     uint8_t velocity_dependence; /* 1 (default) or 0 */
     uint16_t iterations;      /* Newton iterations per tick, >= 1 */
+    uint16_t fault_after;     /* consecutive failed ticks that latch the
+                                 fault; 0 -> DMM_TICK_FAULT_AFTER */
 } dmm_tick_config;
+
+#define DMM_TICK_FAULT_AFTER 10u
+
+/* Fault bits: of this tick (dmm_tick_output_t.faults) and of every tick
+ * since the last reset (.fault_history). */
+#define DMM_FAULT_INPUT 0x0001u         /* activation not finite or outside
+                                           [0, 1], or the configuration
+                                           changed since init: nothing done */
+#define DMM_FAULT_INACCURATE 0x0002u    /* committed, but only within 10x
+                                           tolerance */
+#define DMM_FAULT_NOT_CONVERGED 0x0004u /* beyond 10x tolerance: not committed */
+#define DMM_FAULT_SINGULAR 0x0008u      /* a Jacobian pivot failed */
+#define DMM_FAULT_NONFINITE 0x0010u     /* an iterate was NaN or Inf */
+#define DMM_FAULT_COLLAPSED 0x0020u     /* a bar or panel collapsed, or a
+                                           pinnation angle reached 0 or 90 */
+#define DMM_FAULT_HELD 0x0040u          /* outputs are the last good tick's */
+#define DMM_FAULT_LATCHED 0x0080u       /* outputs are the safe values until
+                                           dmm_tick_reset() */
 
 /* What a controller reads after each tick. */
 typedef struct {
@@ -36,15 +69,23 @@ typedef struct {
     const float *panel_alpha;  /* [n_panels] pinnation angle (deg) */
     const float *panel_volume; /* [n_panels] V / V0 */
     const float *lambda;       /* [n_panels] multipliers (N/mm^2) */
-    float residual;            /* max |R| (N) after the last step */
-    float constraint;          /* max |V/V0 - 1| after the last step */
-    uint8_t outcome;           /* dmm_outcome of the last step */
-    uint32_t ticks;            /* ticks since init */
+    float residual;            /* max |R| (N) of the last step attempted */
+    float constraint;          /* max |V/V0 - 1| of the last step attempted */
+    uint8_t outcome;           /* dmm_outcome of the last step attempted */
+    uint16_t faults;           /* DMM_FAULT_* of this tick */
+    uint16_t fault_history;    /* DMM_FAULT_* since init or reset */
+    uint32_t ticks;            /* calls since init or reset */
+    uint32_t committed;        /* ticks that advanced the muscle */
+    uint32_t failed;           /* ticks that held the outputs */
+    uint32_t inaccurate;       /* committed ticks flagged inaccurate */
+    uint32_t consecutive;      /* failed ticks in a row, now */
 } dmm_tick_output_t;
 
 typedef struct {
     dmm_instance core;
+    dmm_tick_config cfg;       /* as given to init */
     dmm_tick_output_t out;
+    uint8_t latched;
 } dmm_tick;
 
 /* A configuration with the defaults for period dt and iterations. */
@@ -58,10 +99,18 @@ dmm_status dmm_tick_init(dmm_tick *t, const dmm_model *model,
                          const dmm_tick_config *cfg, float *mem,
                          uint32_t mem_len, uint16_t *piv, uint32_t piv_len);
 
-/* One control period with activation in [0, 1].  DMM_OK: outputs are
- * those of the new state.  DMM_ERR_STEP_FAILED: the step failed, the state
- * and outputs are those of the last good tick (outcome says why).
- * DMM_ERR_ARGUMENT: activation not finite or outside [0, 1]; nothing done. */
+/* Back to rest with activation a0 in [0, 1]; clears a latched fault, the
+ * fault bits and the counters. */
+dmm_status dmm_tick_reset(dmm_tick *t, float a0);
+
+/* One control period with activation in [0, 1].
+ *  DMM_OK               outputs are those of the new state (faults may
+ *                       still say DMM_FAULT_INACCURATE);
+ *  DMM_ERR_STEP_FAILED  the step failed: outputs held (faults say why);
+ *  DMM_ERR_ARGUMENT     invalid activation or changed configuration:
+ *                       nothing computed, outputs held, DMM_FAULT_INPUT;
+ *  DMM_ERR_LATCHED      the fault is latched: safe outputs, nothing done.
+ * Every failure counts towards the latch. */
 dmm_status dmm_tick_step(dmm_tick *t, float activation);
 
 /* The outputs, in place. */

@@ -283,10 +283,11 @@ static void test_collapsed_bar(void **state)
     q.u[2] = -b.d0[0];
     q.u[3] = -b.d0[1];
     assert_int_equal(dmm_bar_eval(&b, DMM_FL_PARABOLA, q.u, q.v, 0.0f, 0, &s), 1);
+    /* a NaN or Inf is told apart from a collapse */
     q.u[2] = NAN;
-    assert_int_equal(dmm_bar_eval(&b, DMM_FL_PARABOLA, q.u, q.v, 0.0f, 0, &s), 1);
+    assert_int_equal(dmm_bar_eval(&b, DMM_FL_PARABOLA, q.u, q.v, 0.0f, 0, &s), 2);
     q.u[2] = INFINITY;
-    assert_int_equal(dmm_bar_eval(&b, DMM_FL_PARABOLA, q.u, q.v, 0.0f, 0, &s), 1);
+    assert_int_equal(dmm_bar_eval(&b, DMM_FL_PARABOLA, q.u, q.v, 0.0f, 0, &s), 2);
 }
 
 /* ------------------------------------------------------------ tangent */

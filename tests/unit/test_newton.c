@@ -15,11 +15,17 @@
 
 #include "dmm_assemble.h"
 #include "dmm_lu.h"
+#include "dmm_step.h"
 #include "dmm_test.h"
 
 #define EPS ((double)FLT_EPSILON)
 #define HISTORY 15 /* steps of the appendix-B activation ramp replayed */
 #define KMAX 6
+/* The step under test: from the ramp's 0.375 to 0.6 at once.  Newton
+ * starts at the committed state extrapolated at its velocity; along the
+ * smooth ramp that start is already within float rounding of the
+ * solution, so a jump gives the iteration something to converge from. */
+#define NEXT_ACT 0.6f
 
 static struct {
     dmm_model_store store;
@@ -54,13 +60,8 @@ static double start_residual(uint8_t integ)
     dmm_instance *in = &fx.inst;
     dmm_asm_norms n;
     float act;
-    int k;
     replay(integ);
-    for (k = 0; k < 2 * fx.model.n_nodes; k++) in->dus[k] = 0.0f;
-    in->lams[0] = in->lambda[0];
-    act = integ == DMM_WILSON
-              ? in->activation + in->cfg.theta * (ramp(HISTORY + 1) - in->activation)
-              : ramp(HISTORY + 1);
+    act = dmm_step_start(in, NEXT_ACT); /* the iterate dmm_step starts from */
     assert_int_equal(dmm_asm_eval(in, act, 0, &n), DMM_CONVERGED);
     return (double)n.residual;
 }
@@ -70,7 +71,7 @@ static double residual_after(uint8_t integ, int K)
 {
     replay(integ);
     fx.inst.cfg.iterations = (uint16_t)K; /* the instance's own copy */
-    (void)dmm_step(&fx.inst, ramp(HISTORY + 1));
+    (void)dmm_step(&fx.inst, NEXT_ACT);
     assert_int_equal(fx.inst.info.iterations, K);
     assert_true(isfinite(fx.inst.info.residual));
     return (double)fx.inst.info.residual;
@@ -109,8 +110,8 @@ static void manual_sequence(uint8_t integ, double *r, int kmax)
     int k;
     (void)start_residual(integ); /* leaves the iterate at the start */
     act = integ == DMM_WILSON
-              ? in->activation + in->cfg.theta * (ramp(HISTORY + 1) - in->activation)
-              : ramp(HISTORY + 1);
+              ? in->activation + in->cfg.theta * (NEXT_ACT - in->activation)
+              : NEXT_ACT;
     for (k = 0; k <= kmax; k++) r[k] = newton_update(in, act);
 }
 
@@ -133,8 +134,9 @@ static void check_quadratic(const double *e, double force_scale)
     assert_true(e[2] > 10.0 * floor_r);
     assert_true(p >= 1.6 && p <= 2.4);
     assert_true(c1 <= 4.0 * c0);
+    /* still quadratic, then at the rounding level */
     for (k = 3; k <= KMAX; k++) {
-        assert_close(e[k], 0.0, floor_r, 0.0);
+        assert_close(e[k], 0.0, fmax(floor_r, 4.0 * c1 * e[k - 1] * e[k - 1]), 0.0);
     }
 }
 
@@ -180,13 +182,15 @@ static void test_sequence_newmark(void **state)
  * the next step (z* + t d, d a fixed random direction, multiplier moved
  * by 0.1 t N/mm^2): quadratic convergence means the error after the
  * update is C t^2 + O(t^3), so halving t quarters it (a linearly
- * convergent iteration would halve it).  t = 0.1 .. 0.003125 mm: the
- * errors after the update are then 1e-2 .. 3e-6 mm, above the rounding
- * of the unknowns (~1e-7 mm) by a factor 30 or more.  Each ratio within
+ * convergent iteration would halve it).  t = 0.1 .. 0.00625 mm: the
+ * errors after the update are then 5e-3 .. 9e-6 mm, above the error of
+ * the converged float solution they are measured from (~1e-7 mm) by a
+ * factor 70 or more (at t = 0.003 the static case's error, 1.6e-6 mm, is
+ * already 10 % that reference error and its ratio drifts to 5.4).  Each ratio within
  * [3.2, 4.8]: 4 (1 + D t / 2C) with the cubic term's share below 20 %.
  * (At t = 0.2 the velocity mode is not yet there: its f_V curvature at
  * small rates makes the cubic term dominate, ratio 6.) */
-#define TAYLOR_N 6
+#define TAYLOR_N 5
 
 static void taylor_errors(uint8_t integ, double *t, double *err, double *res)
 {
@@ -198,8 +202,8 @@ static void taylor_errors(uint8_t integ, double *t, double *err, double *res)
     int j, d;
     manual_sequence(integ, r, 10); /* converged: us, lams = z* */
     act = integ == DMM_WILSON
-              ? in->activation + in->cfg.theta * (ramp(HISTORY + 1) - in->activation)
-              : ramp(HISTORY + 1);
+              ? in->activation + in->cfg.theta * (NEXT_ACT - in->activation)
+              : NEXT_ACT;
     memcpy(zs, in->us, sizeof zs);
     ls = in->lams[0];
     for (d = 0; d < 9; d++) dir[d] = dmm_test_uniform(&seed, -1.0, 1.0);
@@ -293,7 +297,7 @@ static void test_converge_mode(void **state)
     replay(DMM_WILSON);
     assert_close(in->tol_r, 1e-5 * (double)fx.model.force_scale, 0.0, EPS);
     assert_close(in->tol_g, 2e-6, 0.0, EPS);
-    assert_int_equal(dmm_step(in, ramp(HISTORY + 1)), DMM_OK);
+    assert_int_equal(dmm_step(in, NEXT_ACT), DMM_OK);
     assert_int_equal(in->info.outcome, DMM_CONVERGED);
     assert_true(in->info.iterations >= 1 && in->info.iterations <= 10);
     assert_true(in->info.residual <= in->tol_r);
@@ -316,13 +320,13 @@ static void check_info_at_solve_point(uint8_t integ, uint16_t iterations)
     memcpy(v, in->v, sizeof v);
     memcpy(a, in->a, sizeof a);
     act0 = in->activation;
-    assert_int_equal(dmm_step(in, ramp(HISTORY + 1)), DMM_OK);
+    assert_int_equal(dmm_step(in, NEXT_ACT), DMM_OK);
     memcpy(in->u, u, sizeof u);
     memcpy(in->v, v, sizeof v);
     memcpy(in->a, a, sizeof a);
     in->lams[0] = in->lambda[0];
-    act = integ == DMM_WILSON ? act0 + in->cfg.theta * (ramp(HISTORY + 1) - act0)
-                              : ramp(HISTORY + 1);
+    act = integ == DMM_WILSON ? act0 + in->cfg.theta * (NEXT_ACT - act0)
+                              : NEXT_ACT;
     assert_int_equal(dmm_asm_eval(in, act, 0, &n), DMM_CONVERGED);
     assert_true(n.residual == in->info.residual);
     assert_true(n.constraint == in->info.constraint);
@@ -346,7 +350,7 @@ static void test_not_converged_is_not_committed(void **state)
     replay(DMM_WILSON);
     u2 = in->u[2];
     in->cfg.iterations = 1; /* residual 0.7 N after one update, > 10 tol */
-    assert_int_equal(dmm_step(in, ramp(HISTORY + 1)), DMM_ERR_STEP_FAILED);
+    assert_int_equal(dmm_step(in, NEXT_ACT), DMM_ERR_STEP_FAILED);
     assert_int_equal(in->info.outcome, DMM_NOT_CONVERGED);
     assert_true(in->u[2] == u2);
     assert_int_equal(in->info.steps, HISTORY);

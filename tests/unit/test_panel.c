@@ -237,8 +237,8 @@ static void test_degenerate_edge(void **state)
     q[3] = q[1]; /* n2 on n1: fibre 1 has zero length */
     assert_int_equal(dmm_panel_eval(q, &g, NULL, 0.0f), 1);
     memcpy(q, appendix_b, sizeof q);
-    q[5] = NAN;
-    assert_int_equal(dmm_panel_eval(q, &g, NULL, 0.0f), 1);
+    q[5] = NAN; /* not finite: told apart from a collapse */
+    assert_int_equal(dmm_panel_eval(q, &g, NULL, 0.0f), 2);
 }
 
 /* --------------------------------------------------------- gradient */

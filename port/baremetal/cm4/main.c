@@ -37,10 +37,9 @@ static int fw_setup(const dmm_schedule *sc)
                                   APPENDIX_B_PIV_LEN);
     /* The host CLI resets to a(0) after init; dmm_tick_init leaves the
      * muscle at rest with activation 0, so this only matters for a
-     * schedule that starts active.  Rows read the core directly, and the
-     * first dmm_tick_step republishes the tick's output view. */
+     * schedule that starts active. */
     if (st == DMM_OK) {
-        st = dmm_reset(&fw_tick.core, dmm_run_activation(sc, 0u));
+        st = dmm_tick_reset(&fw_tick, dmm_run_activation(sc, 0u));
     }
     if (st != DMM_OK) {
         fprintf(stderr, "dmm firmware: appendix_b: set-up failed (status %d)\n",
