@@ -45,7 +45,7 @@ LIBCORE := $(BUILD)/libdmm.a
 LIBHOST := $(BUILD)/libdmmhost.a
 
 .SECONDARY:
-.PHONY: all cli demo check test-suites test-bins deps clean tools gen
+.PHONY: all cli demo check test-suites test-bins deps clean tools gen fuzz
 all: $(BUILD)/dmm tools
 
 $(BUILD)/obj/core/%.o: core/%.c $(wildcard include/*.h core/*.h)
@@ -117,11 +117,33 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(TEST_UTIL) $(LIBHOST) $(LIBCORE)
 
 test-bins: $(UNIT_BIN) $(XFAIL_BIN) $(BUILD)/dmm tools
 
+# Suites that run once, in the normal configuration only: static analysis,
+# valgrind, the fuzzer (it has ASan and UBSan of its own) and the soak.
+CHECK_SUITES := $(wildcard tests/checks/test_*.sh)
+ONCE_SUITES := $(if $(SAN),,$(CHECK_SUITES))
+ONCE_BINS := $(if $(SAN),,$(BUILD)/checks/soak $(BUILD)/fuzz/fuzz_reader)
+
+$(BUILD)/checks/soak: tests/checks/soak.c $(LIBHOST) $(LIBCORE)
+	@mkdir -p $(dir $@)
+	@$(if $(V),,echo "  LD      $@")
+	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) $^ $(LDLIBS) -o $@
+
+FUZZ_SRC := tests/fuzz/fuzz_reader.c $(CORE_SRC) port/host/dmm_text.c \
+            port/host/dmm_reader.c port/host/dmm_params.c
+$(BUILD)/fuzz/fuzz_reader: $(FUZZ_SRC) $(wildcard include/*.h core/*.h port/host/*.h)
+	@mkdir -p $(dir $@)
+	@$(if $(V),,echo "  CLANG   $@")
+	$(Q)clang -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
+	    $(CPPFLAGS) -D_POSIX_C_SOURCE=200809L $(FUZZ_SRC) -lm -o $@
+
+fuzz: $(BUILD)/fuzz/fuzz_reader
+	$(BUILD)/fuzz/fuzz_reader tests/fuzz/corpus -max_len=8192 -max_total_time=$${FUZZ_TIME:-600}
+
 # Runs every suite of this configuration; prints per-suite counts.
 RESULTS ?= $(BUILD)/results
-test-suites: test-bins
+test-suites: test-bins $(ONCE_BINS)
 	@tests/run-suites.sh $(BUILD) $(RESULTS) $(UNIT_BIN) $(XFAIL_BIN) $(wildcard tests/cli/test_*.sh) \
-	    $(CROSS_SUITES)
+	    $(CROSS_SUITES) $(ONCE_SUITES)
 
 deps:
 	@tools/install-deps.sh

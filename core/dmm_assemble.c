@@ -210,7 +210,7 @@ dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
 dmm_outcome dmm_asm_rigidity(dmm_instance *inst)
 {
     const dmm_model *m = inst->model;
-    dmm_asm_norms n;
+    dmm_asm_norms n = {0.0f, 0.0f};
     uint32_t k;
     dmm_asm_clear(inst, 1);
     for (k = 0; k < m->n_bars; k++) {

@@ -7,6 +7,8 @@
  */
 #include "dmm_order.h"
 
+#include <string.h>
+
 #define DMM_ORDER_NONE 0xFFFFu
 
 typedef struct {
@@ -150,7 +152,12 @@ static uint32_t dmm_order_number(const dmm_order_work *w, dmm_panel *panel,
         uint32_t n = w->order[i];
         for (dir = 0; dir < 2; dir++) {
             uint32_t q = 2u * n + (uint32_t)dir;
-            unk[q] = d->fixed[q] ? (int16_t)DMM_FIXED : (int16_t)pos++;
+            if (d->fixed[q]) {
+                unk[q] = (int16_t)DMM_FIXED;
+            } else {
+                unk[q] = (int16_t)pos;
+                pos++;
+            }
         }
         for (k = 0; k < d->n_panels; k++) {
             if (panel[k].lam == DMM_FIXED && dmm_order_panel_done(w, &d->panel[k], i)) {
@@ -205,6 +212,7 @@ void dmm_order_unknowns(const dmm_desc *d, uint32_t start, dmm_panel *panel,
 {
     dmm_order_work w; /* about 1 kB of stack at the default capacity */
     int pass;
+    memset(&w, 0, sizeof w);
     w.d = d;
     dmm_order_degrees(&w);
     for (pass = 0; pass < 2; pass++) {

@@ -35,11 +35,9 @@ typedef struct {
  * neither point nor exponent, and the f suffix. */
 static const char *gen_float(float x, char *buf)
 {
-    snprintf(buf, 40, "%.9g", (double)x);
-    if (strpbrk(buf, ".e") == NULL) {
-        strcat(buf, ".0");
-    }
-    strcat(buf, "f");
+    char num[32];
+    snprintf(num, sizeof num, "%.9g", (double)x);
+    snprintf(buf, 40, "%s%sf", num, strpbrk(num, ".e") == NULL ? ".0" : "");
     return buf;
 }
 

@@ -18,9 +18,7 @@ size_t dmm_csv_float(char *buf, size_t cap, float x)
 {
     int p = 6;
     int n;
-    if (x == 0.0f) {
-        x = 0.0f; /* prints -0 as 0 */
-    }
+    x += 0.0f; /* -0 + 0 is +0: prints -0 as 0 */
     n = snprintf(buf, cap, "%.*g", p, (double)x);
     if (dmm_csv_reads_back(buf, x)) {
         while (p > 1) {

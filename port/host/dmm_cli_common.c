@@ -92,11 +92,11 @@ const char *dmm_cli_outcome_name(int outcome)
 
 int dmm_cli_probe(const dmm_input *in, dmm_instance *inst)
 {
-    char what[128];
     if (dmm_probe_mechanism(inst) == DMM_OK) {
         return DMM_EXIT_OK;
     }
     if (inst->info.outcome == (uint8_t)DMM_SINGULAR) {
+        char what[128];
         dmm_cli_unknown_name(&in->model, inst->info.failed_unknown, what, sizeof what);
         if (strncmp(what, "node", 4) == 0) {
             fprintf(stderr,

@@ -439,11 +439,12 @@ static void plot_default_ylabel(const char *col, char *buf, size_t cap)
     } u[] = {{"muscle_force", "N"}, {"muscle_length", "L/L0"}, {"activation", "-"},
              {"alpha", "deg"},      {"lambda", "N/mm\xc2\xb2"}, {"volume", "V/V0"},
              {"force", "N"},        {"residual", "N"},          {"constraint", "-"}};
-    int node;
-    char dir;
+    char *end = NULL;
+    long node = col[0] == 'u' ? strtol(col + 1, &end, 10) : 0;
     size_t k;
-    if (sscanf(col, "u%d%c", &node, &dir) == 2) {
-        snprintf(buf, cap, "displacement of node %d in %c (mm)", node, dir);
+    if (end != NULL && end != col + 1 && (end[0] == 'x' || end[0] == 'y') &&
+        end[1] == '\0') {
+        snprintf(buf, cap, "displacement of node %ld in %c (mm)", node, end[0]);
         return;
     }
     for (k = 0; k < sizeof u / sizeof u[0]; k++) {

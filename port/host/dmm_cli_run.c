@@ -63,10 +63,10 @@ static int dmm_run_to_stdout(const dmm_run_out *o)
 
 static int dmm_run_open(dmm_run_out *o)
 {
-    int fd;
     if (dmm_run_to_stdout(o)) {
         o->f = tmpfile();
     } else {
+        int fd;
         snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", o->dest);
         fd = mkstemp(o->tmp);
         o->f = fd >= 0 ? fdopen(fd, "w+") : NULL;

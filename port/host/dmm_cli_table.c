@@ -19,6 +19,14 @@ typedef struct {
     int col[DMM_TABLE_COLS];
 } dmm_table;
 
+/* A whole number option value, or -1. */
+static int dmm_table_int(const char *s)
+{
+    char *end = NULL;
+    long v = strtol(s, &end, 10);
+    return end != s && *end == '\0' && v >= 0 && v <= 1000000 ? (int)v : -1;
+}
+
 static int dmm_table_options(int argc, char **argv, dmm_table *t)
 {
     int i;
@@ -28,11 +36,11 @@ static int dmm_table_options(int argc, char **argv, dmm_table *t)
     t->rows = 11;
     for (i = 0; i < argc; i++) {
         if (strcmp(argv[i], "--node") == 0 && i + 1 < argc) {
-            t->node = atoi(argv[++i]);
+            t->node = dmm_table_int(argv[++i]);
         } else if (strcmp(argv[i], "--panel") == 0 && i + 1 < argc) {
-            t->panel = atoi(argv[++i]);
+            t->panel = dmm_table_int(argv[++i]);
         } else if (strcmp(argv[i], "--rows") == 0 && i + 1 < argc) {
-            t->rows = atoi(argv[++i]);
+            t->rows = dmm_table_int(argv[++i]);
         } else if (argv[i][0] != '-' && t->file == NULL) {
             t->file = argv[i];
         } else {
@@ -40,7 +48,7 @@ static int dmm_table_options(int argc, char **argv, dmm_table *t)
             return DMM_EXIT_INPUT;
         }
     }
-    if (t->file == NULL || t->rows < 2) {
+    if (t->file == NULL || t->rows < 2 || t->node < 0 || t->panel < 0) {
         fprintf(stderr, "usage: dmm table RESULT.csv [--node K] [--panel P] [--rows N>=2]\n");
         return DMM_EXIT_INPUT;
     }

@@ -20,7 +20,8 @@ void dmm_err_set(dmm_err *e, const char *path, uint32_t line, const char *fmt,
     char what[1024];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
+    /* clang-analyzer 14 misreads va_start here (valist.Uninitialized) */
+    vsnprintf(what, sizeof what, fmt, ap); /* NOLINT(clang-analyzer-valist.Uninitialized) */
     va_end(ap);
     if (path == NULL || path[0] == '\0') {
         snprintf(e->msg, sizeof e->msg, "%s", what);

@@ -104,4 +104,19 @@ measured=$(sed -n 's/^measured \([0-9]*\)$/\1/p' "$TMP/stack.out")
 [ $rc -eq 0 ] && [ -n "$measured" ] && [ -n "$bound" ] && [ "$measured" -le "$bound" ] &&
     [ "$measured" -gt 0 ]
 ok $? "measured tick stack ${measured:-?} bytes <= static bound ${bound:-?} bytes"
+
+# The whole schedule on a stack of exactly bound + 128 bytes (the margin
+# takes fw_ticks' own frame and the call), with a guard pattern below it;
+# and, to show the guard can catch an overflow, on half the bound.
+limit=$(( ${bound:-0} + 128 ))
+timeout 60 $QEMU -kernel "$FW/dmm-stack.elf" -append "limit $limit" >"$TMP/limit.out" 2>&1 </dev/null
+rc=$?
+[ $rc -eq 0 ] && grep -q "^limit $limit: guard intact, $steps ticks$" "$TMP/limit.out"
+ok $? "every tick runs under a stack limit of bound + 128 = $limit bytes (guard intact)"
+[ $rc -eq 0 ] || sed 's/^/# /' "$TMP/limit.out"
+half=$(( ${bound:-0} / 2 ))
+timeout 60 $QEMU -kernel "$FW/dmm-stack.elf" -append "limit $half" >"$TMP/half.out" 2>&1 </dev/null
+rc=$?
+[ $rc -ne 0 ] && grep -q "^limit $half: guard overwritten$" "$TMP/half.out"
+ok $? "on half the bound ($half bytes) the guard catches the overflow"
 finish
