@@ -10,9 +10,9 @@
 /* us = u + dus for the geometry, and v_s from the increment itself. */
 static void dmm_asm_trial_velocity(dmm_instance *inst)
 {
-    uint32_t n = 2u * inst->model->n_nodes;
-    uint32_t d;
-    for (d = 0; d < n; d++) {
+    uint32_t i;
+    for (i = 0; i < inst->n_free; i++) { /* fixed DOFs: us = vs = 0 always */
+        uint32_t d = inst->free_dof[i];
         inst->us[d] = inst->u[d] + inst->dus[d];
         inst->vs[d] = inst->c_v * inst->dus[d] + inst->kv_v * inst->v[d] +
                       inst->kv_a * inst->a[d];
@@ -31,26 +31,47 @@ static void dmm_asm_clear(dmm_instance *inst, int want_jac)
     }
 }
 
-static void dmm_asm_add(dmm_instance *inst, int16_t r, int16_t c, float x)
+/* Jacobian row r (an unknown index), addressed by column. */
+static float *dmm_asm_row(dmm_instance *inst, int16_t r)
 {
-    if (r >= 0 && c >= 0) {
-        inst->jac[dmm_asm_jac_index(inst->model, (uint32_t)r, (uint32_t)c)] += x;
-    }
+    return inst->jac + (uint32_t)r * inst->jac_row + inst->jac_off;
 }
 
-/* The bar's 4x4 tangent [[kb, -kb], [-kb, kb]] into the Jacobian. */
-static void dmm_asm_bar_jac(dmm_instance *inst, const dmm_bar *b,
-                            const float kb[4])
+/* kb into the rows of node a, at the columns of node b, times sign. */
+static void dmm_asm_bar_block(dmm_instance *inst, const int16_t *ra, const int16_t *cb,
+                              const float kb[4], float sign)
 {
     int r, c;
     for (r = 0; r < 2; r++) {
-        for (c = 0; c < 2; c++) {
-            float x = kb[2 * r + c];
-            dmm_asm_add(inst, b->unk[r], b->unk[c], x);
-            dmm_asm_add(inst, b->unk[r], b->unk[2 + c], -x);
-            dmm_asm_add(inst, b->unk[2 + r], b->unk[c], -x);
-            dmm_asm_add(inst, b->unk[2 + r], b->unk[2 + c], x);
+        if (ra[r] >= 0) {
+            float *row = dmm_asm_row(inst, ra[r]);
+            for (c = 0; c < 2; c++) {
+                if (cb[c] >= 0) {
+                    row[cb[c]] += sign * kb[2 * r + c];
+                }
+            }
         }
+    }
+}
+
+/* The bar's 4x4 tangent [[kb, -kb], [-kb, kb]] into the Jacobian; the
+ * blocks of a fixed node are skipped whole. */
+static void dmm_asm_bar_jac(dmm_instance *inst, const dmm_bar *b,
+                            const float kb[4])
+{
+    const int16_t *ui = b->unk;
+    const int16_t *uj = b->unk + 2;
+    int fi = ui[0] >= 0 || ui[1] >= 0;
+    int fj = uj[0] >= 0 || uj[1] >= 0;
+    if (fi) {
+        dmm_asm_bar_block(inst, ui, ui, kb, 1.0f);
+    }
+    if (fj) {
+        dmm_asm_bar_block(inst, uj, uj, kb, 1.0f);
+    }
+    if (fi && fj) {
+        dmm_asm_bar_block(inst, ui, uj, kb, -1.0f);
+        dmm_asm_bar_block(inst, uj, ui, kb, -1.0f);
     }
 }
 
@@ -86,19 +107,16 @@ static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
 static void dmm_asm_nodes(dmm_instance *inst, int want_jac)
 {
     const dmm_model *m = inst->model;
-    uint32_t d;
-    for (d = 0; d < 2u * m->n_nodes; d++) {
+    uint32_t i;
+    for (i = 0; i < inst->n_free; i++) {
+        uint32_t d = inst->free_dof[i];
         int16_t q = m->unk[d];
         float mass = m->mass[d >> 1];
-        float acc;
-        if (q < 0) {
-            continue;
-        }
-        acc = inst->c_a * inst->dus[d] + inst->ka_v * inst->v[d] +
-              inst->ka_a * inst->a[d];
+        float acc = inst->c_a * inst->dus[d] + inst->ka_v * inst->v[d] +
+                    inst->ka_a * inst->a[d];
         inst->rhs[q] -= mass * acc - m->force[d];
         if (want_jac) {
-            dmm_asm_add(inst, q, q, inst->c_a * mass);
+            dmm_asm_row(inst, q)[q] += inst->c_a * mass;
         }
     }
 }
@@ -115,19 +133,37 @@ static void dmm_asm_panel_coords(const dmm_instance *inst, const dmm_panel *p,
     }
 }
 
+/* The panel's free coordinates (bit r for coordinate r of x1..y4). */
+static unsigned dmm_asm_panel_mask(const dmm_panel *p)
+{
+    unsigned mask = 0u;
+    int r;
+    for (r = 0; r < 8; r++) {
+        if (p->unk[r] >= 0) {
+            mask |= 1u << r;
+        }
+    }
+    return mask;
+}
+
 static void dmm_asm_panel_jac(dmm_instance *inst, const dmm_panel *p,
                               const float grad[8], const float hess[64])
 {
+    float *lrow = dmm_asm_row(inst, p->lam);
     int r, c;
     for (r = 0; r < 8; r++) {
+        float *row;
         if (p->unk[r] < 0) {
             continue;
         }
+        row = dmm_asm_row(inst, p->unk[r]);
         for (c = 0; c < 8; c++) {
-            dmm_asm_add(inst, p->unk[r], p->unk[c], hess[8 * r + c]);
+            if (p->unk[c] >= 0) {
+                row[p->unk[c]] += hess[8 * r + c];
+            }
         }
-        dmm_asm_add(inst, p->unk[r], p->lam, grad[r]);
-        dmm_asm_add(inst, p->lam, p->unk[r], grad[r]);
+        row[p->lam] += grad[r];
+        lrow[p->unk[r]] += grad[r];
     }
 }
 
@@ -146,7 +182,7 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
         dmm_panel_geom g;
         int bad;
         dmm_asm_panel_coords(inst, p, x);
-        bad = dmm_panel_eval(x, &g, want_jac ? hess : 0, lam);
+        bad = dmm_panel_eval_nodes(x, &g, want_jac ? hess : 0, lam, dmm_asm_panel_mask(p));
         if (bad != 0) {
             return dmm_asm_fault(bad);
         }
@@ -172,14 +208,11 @@ static float dmm_asm_residual_norm(const dmm_instance *inst)
 {
     const dmm_model *m = inst->model;
     float big = 0.0f;
-    uint32_t d;
-    for (d = 0; d < 2u * m->n_nodes; d++) {
-        int16_t q = m->unk[d];
-        if (q >= 0) {
-            float x = dmm_absf(inst->rhs[q]);
-            if (!(x <= big)) {
-                big = x; /* keeps a NaN */
-            }
+    uint32_t i;
+    for (i = 0; i < inst->n_free; i++) {
+        float x = dmm_absf(inst->rhs[m->unk[inst->free_dof[i]]]);
+        if (!(x <= big)) {
+            big = x; /* keeps a NaN */
         }
     }
     return big;

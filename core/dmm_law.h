@@ -10,17 +10,99 @@
 #define DMM_LAW_H
 
 #include "dmm.h"
-
-/* Active force-length f_L(lambda); *deriv = df_L/dlambda. */
-float dmm_law_active(dmm_force_length variant, float lambda, float *deriv);
-
-/* Passive force-length f_P(lambda); *deriv = df_P/dlambda. */
-float dmm_law_passive(float lambda, float *deriv);
-
-/* Force-velocity f_V(r) (Hill, a/F0 = b/v0 = 0.25); *deriv = df_V/dr. */
-float dmm_law_velocity(float r, float *deriv);
+#include "dmm_math.h"
 
 /* Where the passive law turns from exponential to linear. */
 #define DMM_LAW_PASSIVE_KNEE 1.72f
+
+/* The laws are small and sit in the innermost loop of every evaluation,
+ * so they are defined here, inline, rather than in a .c file. */
+
+/* Thesis ch. 7.3 (Woittiez): f_L = max(0, -6.25 l^2 + 12.5 l - 5.25),
+ * zero outside (0.6, 1.4). */
+static inline float dmm_law_parabola(float lambda, float *deriv)
+{
+    float f = (-6.25f * lambda + 12.5f) * lambda - 5.25f;
+    if (f > 0.0f) {
+        *deriv = -12.5f * lambda + 12.5f;
+        return f;
+    }
+    *deriv = 0.0f;
+    return 0.0f;
+}
+
+/* Thesis appendix A, with the intervals the listing meant (SPEC.md s. 9). */
+static inline float dmm_law_piecewise(float lambda, float *deriv)
+{
+    float slope, offset;
+    if (lambda <= 0.6f || lambda >= 1.72f) {
+        slope = 0.0f;
+        offset = 0.0f;
+    } else if (lambda < 0.8f) {
+        slope = 4.421f;
+        offset = -2.653f;
+    } else if (lambda < 0.94f) {
+        slope = 1.067f;
+        offset = -0.03f;
+    } else if (lambda < 1.06f) {
+        slope = 0.0f;
+        offset = 1.0f;
+    } else {
+        slope = -1.515f;
+        offset = 2.606f;
+    }
+    *deriv = slope;
+    return slope * lambda + offset;
+}
+
+static inline float dmm_law_active(dmm_force_length variant, float lambda, float *deriv)
+{
+    if (variant == DMM_FL_PIECEWISE) {
+        return dmm_law_piecewise(lambda, deriv);
+    }
+    return dmm_law_parabola(lambda, deriv);
+}
+
+/* f_P = 3.289e-6 exp(9.037 lambda) - 0.02766 up to the knee, then the
+ * tangent line at the knee (same value and slope). */
+static inline float dmm_law_passive(float lambda, float *deriv)
+{
+    const float c = 3.289e-6f;
+    const float k = 9.037f;
+    const float offset = 0.02766f;
+    float e;
+
+    if (lambda <= DMM_LAW_PASSIVE_KNEE) {
+        e = c * dmm_expf(k * lambda);
+        *deriv = k * e;
+        return e - offset;
+    }
+    e = c * dmm_expf(k * DMM_LAW_PASSIVE_KNEE);
+    *deriv = k * e;
+    return (e - offset) + k * e * (lambda - DMM_LAW_PASSIVE_KNEE);
+}
+
+/* Hill's hyperbola for shortening (r < 0), its mirror for lengthening,
+ * saturating at 0 and 2; continuous slope 5 at r = 0. */
+static inline float dmm_law_velocity(float r, float *deriv)
+{
+    float den;
+    if (r <= -1.0f) {
+        *deriv = 0.0f;
+        return 0.0f;
+    }
+    if (r <= 0.0f) {
+        den = 1.0f - 4.0f * r;
+        *deriv = 5.0f / (den * den);
+        return (1.0f + r) / den;
+    }
+    if (r <= 1.0f) {
+        den = 1.0f + 4.0f * r;
+        *deriv = 5.0f / (den * den);
+        return 2.0f - (1.0f - r) / den;
+    }
+    *deriv = 0.0f;
+    return 2.0f;
+}
 
 #endif /* DMM_LAW_H */

@@ -15,9 +15,11 @@ static inline int dmm_isfinite(float x)
     return (x - x) == 0.0f;
 }
 
+/* |x|: GCC and Clang inline fabsf as one instruction (VABS.F32 on the
+ * M4F, an and-mask on x86): no library call. */
 static inline float dmm_absf(float x)
 {
-    return x < 0.0f ? -x : x;
+    return fabsf(x);
 }
 
 static inline float dmm_maxf(float a, float b)

@@ -17,13 +17,9 @@
 static const uint8_t dmm_panel_tail[4] = {0, 2, 0, 1};
 static const uint8_t dmm_panel_head[4] = {1, 3, 2, 3};
 
-/* Edges meeting at each node, with the sign of the node in the edge. */
-static const uint8_t dmm_panel_inc_edge[4][2] = {{0, 2}, {0, 3}, {1, 2}, {1, 3}};
-static const float dmm_panel_inc_sign[4][2] = {
-    {-1.0f, -1.0f}, {1.0f, -1.0f}, {-1.0f, 1.0f}, {1.0f, 1.0f}};
 
 typedef struct {
-    float f[4], ux[4], uy[4];
+    float f[4], inv[4], ux[4], uy[4];
     float sn[2][2]; /* sin(phi_fibre a - phi_sheath b) = s_b^ x f_a^ */
     float cs[2][2]; /* cos of the same angle */
     float sig;      /* mean sine */
@@ -51,6 +47,7 @@ static int dmm_panel_edges(const float p[8], dmm_panel_work *w)
         }
         inv = 1.0f / f;
         w->f[k] = f;
+        w->inv[k] = inv;
         w->ux[k] = ex * inv;
         w->uy[k] = ey * inv;
     }
@@ -93,7 +90,7 @@ static void dmm_panel_first(dmm_panel_work *w, dmm_panel_geom *g)
         g->grad[k] = 0.0f;
     }
     for (k = 0; k < 4; k++) {
-        float cp = w->vp[k] / w->f[k];
+        float cp = w->vp[k] * w->inv[k];
         float gx = w->vf[k] * w->ux[k] - cp * w->uy[k];
         float gy = w->vf[k] * w->uy[k] + cp * w->ux[k];
         uint32_t t = 2u * dmm_panel_tail[k];
@@ -105,121 +102,158 @@ static void dmm_panel_first(dmm_panel_work *w, dmm_panel_geom *g)
     }
 }
 
-/* d2 sig / d phi_k d phi_l: only fibre-sheath pairs and the diagonal. */
-static float dmm_panel_sig_pp(const dmm_panel_work *w, int k, int l)
-{
-    if (k == l) {
-        if (k < 2) {
-            return -0.25f * (w->sn[k][0] + w->sn[k][1]);
-        }
-        return -0.25f * (w->sn[0][k - 2] + w->sn[1][k - 2]);
-    }
-    if (k < 2 && l >= 2) {
-        return 0.25f * w->sn[k][l - 2];
-    }
-    if (l < 2 && k >= 2) {
-        return 0.25f * w->sn[l][k - 2];
-    }
-    return 0.0f;
-}
+/* ---------------------------------------------------------- Hessian
+ *
+ * With q_k = sig_phik / f_k, alpha_k = dV/df_k/dsig (S^2 sig / 4 for the
+ * fibres, A S sig / 2 for the sheaths), c0 = A S^2 / 4, the edge block is
+ * B_kl = R_k N_kl R_l' with
+ *   N_kl = [[V_fkfl, alpha_k q_l],
+ *           [alpha_l q_k, c0 (q_k q_l + sig sig_pp[kl] / (f_k f_l))]]
+ * plus, on the diagonal, [[0, -d_k], [-d_k, V_fk / f_k]], d_k = c0 sig q_k
+ * / f_k.  V_ff is S sig^2 / 4 for a fibre-sheath pair, A sig^2 / 4 for
+ * two sheaths, 0 for two fibres; sig_pp is nonzero on the diagonal and
+ * for fibre-sheath pairs only.  A node block is the signed sum of the
+ * blocks of its two edges and the other node's two. */
 
-/* d2V / d f_k d f_l */
-static float dmm_panel_vff(const dmm_panel_work *w, int k, int l)
+/* Edges at each node, and the node's sign in each. */
+static const uint8_t dmm_panel_inc_edge[4][2] = {{0, 2}, {0, 3}, {1, 2}, {1, 3}};
+static const float dmm_panel_inc_sign[4][2] = {
+    {-1.0f, -1.0f}, {1.0f, -1.0f}, {-1.0f, 1.0f}, {1.0f, 1.0f}};
+
+typedef struct {
+    float q[4], alpha[4];
+    float n00[4][4];  /* V_ff */
+    float n11c[4][4]; /* c0 sig sig_pp[kl] / (f_k f_l) */
+    float c0;
+} dmm_panel_coef;
+
+static void dmm_panel_coefs(const dmm_panel_work *w, float hs, dmm_panel_coef *c)
 {
     float sig2 = w->sig * w->sig;
-    int kf = k < 2;
-    int lf = l < 2;
-    if (kf && lf) {
-        return 0.0f;
+    float c0sig;
+    int k, l;
+    c->c0 = hs * 0.25f * w->A * w->S * w->S;
+    c0sig = c->c0 * w->sig;
+    for (k = 0; k < 4; k++) {
+        c->q[k] = w->sig_p[k] * w->inv[k];
+        c->alpha[k] = k < 2 ? hs * 0.25f * w->S * w->S * w->sig
+                            : hs * 0.5f * w->A * w->S * w->sig;
+        for (l = 0; l < 4; l++) {
+            c->n00[k][l] = 0.0f;
+            c->n11c[k][l] = 0.0f;
+        }
     }
-    if (kf != lf) {
-        return 0.25f * w->S * sig2;
+    for (k = 0; k < 2; k++) {
+        for (l = 2; l < 4; l++) {
+            c->n00[k][l] = c->n00[l][k] = hs * 0.25f * w->S * sig2;
+            c->n11c[k][l] = c->n11c[l][k] =
+                c0sig * 0.25f * w->sn[k][l - 2] * w->inv[k] * w->inv[l];
+        }
+        c->n11c[k][k] = -c0sig * 0.25f * (w->sn[k][0] + w->sn[k][1]) * w->inv[k] * w->inv[k];
+        c->n11c[k + 2][k + 2] =
+            -c0sig * 0.25f * (w->sn[0][k] + w->sn[1][k]) * w->inv[k + 2] * w->inv[k + 2];
     }
-    return 0.25f * w->A * sig2;
+    c->n00[2][3] = c->n00[3][2] = c->n00[2][2] = c->n00[3][3] = hs * 0.25f * w->A * sig2;
 }
 
-/* d2V / d f_k d phi_l */
-static float dmm_panel_vfp(const dmm_panel_work *w, int k, int l)
+/* B_kl = R_k N R_l', R = [[ux, -uy], [uy, ux]], into blk (row-major). */
+static void dmm_panel_rotate(const dmm_panel_work *w, int k, int l, float n00,
+                             float n01, float n10, float n11, float blk[4])
 {
-    if (k < 2) {
-        return 0.25f * w->S * w->S * w->sig * w->sig_p[l];
-    }
-    return 0.5f * w->A * w->S * w->sig * w->sig_p[l];
-}
-
-/* The 2x2 edge-space block (k, l), scaled by hs, into blk (row-major). */
-static void dmm_panel_block(const dmm_panel_work *w, int k, int l, float hs,
-                            float blk[4])
-{
-    float fk = w->f[k];
-    float fl = w->f[l];
-    float c = 0.25f * w->A * w->S * w->S;
-    float n00 = dmm_panel_vff(w, k, l);
-    float n01 = dmm_panel_vfp(w, k, l) / fl;
-    float n10 = dmm_panel_vfp(w, l, k) / fk;
-    float n11 = c * (w->sig_p[k] * w->sig_p[l] + w->sig * dmm_panel_sig_pp(w, k, l)) /
-                (fk * fl);
-    float t00, t01, t10, t11;
-    if (k == l) {
-        float d = w->vp[k] / (fk * fk);
-        n01 -= d;
-        n10 -= d;
-        n11 += w->vf[k] / fk;
-    }
-    n00 *= hs;
-    n01 *= hs;
-    n10 *= hs;
-    n11 *= hs;
-    /* T = N R_l', R = [[ux, -uy], [uy, ux]] */
-    t00 = n00 * w->ux[l] - n01 * w->uy[l];
-    t01 = n00 * w->uy[l] + n01 * w->ux[l];
-    t10 = n10 * w->ux[l] - n11 * w->uy[l];
-    t11 = n10 * w->uy[l] + n11 * w->ux[l];
-    /* R_k T */
+    float t00 = n00 * w->ux[l] - n01 * w->uy[l];
+    float t01 = n00 * w->uy[l] + n01 * w->ux[l];
+    float t10 = n10 * w->ux[l] - n11 * w->uy[l];
+    float t11 = n10 * w->uy[l] + n11 * w->ux[l];
     blk[0] = w->ux[k] * t00 - w->uy[k] * t10;
     blk[1] = w->ux[k] * t01 - w->uy[k] * t11;
     blk[2] = w->uy[k] * t00 + w->ux[k] * t10;
     blk[3] = w->uy[k] * t01 + w->ux[k] * t11;
 }
 
-static void dmm_panel_hessian(const dmm_panel_work *w, float hs, float *hess)
+/* All edge blocks B_kl (k <= l computed, k > l by transposition). */
+static void dmm_panel_edge_blocks(const dmm_panel_work *w, float hs, float blk[4][4][4])
 {
-    float blk[4][4][4];
-    int k, l, n, m, i, j;
+    dmm_panel_coef c;
+    int k, l;
+    dmm_panel_coefs(w, hs, &c);
     for (k = 0; k < 4; k++) {
-        for (l = k; l < 4; l++) {
-            dmm_panel_block(w, k, l, hs, blk[k][l]);
-            if (l != k) {
-                blk[l][k][0] = blk[k][l][0];
-                blk[l][k][1] = blk[k][l][2];
-                blk[l][k][2] = blk[k][l][1];
-                blk[l][k][3] = blk[k][l][3];
-            }
-        }
-    }
-    for (n = 0; n < 4; n++) {
-        for (m = 0; m < 4; m++) {
-            float h[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-            for (i = 0; i < 2; i++) {
-                for (j = 0; j < 2; j++) {
-                    float sg = dmm_panel_inc_sign[n][i] * dmm_panel_inc_sign[m][j];
-                    const float *b = blk[dmm_panel_inc_edge[n][i]][dmm_panel_inc_edge[m][j]];
-                    h[0] += sg * b[0];
-                    h[1] += sg * b[1];
-                    h[2] += sg * b[2];
-                    h[3] += sg * b[3];
-                }
-            }
-            hess[(2 * n) * 8 + 2 * m] = h[0];
-            hess[(2 * n) * 8 + 2 * m + 1] = h[1];
-            hess[(2 * n + 1) * 8 + 2 * m] = h[2];
-            hess[(2 * n + 1) * 8 + 2 * m + 1] = h[3];
+        float d = c.c0 * w->sig * c.q[k] * w->inv[k];
+        dmm_panel_rotate(w, k, k, c.n00[k][k], c.alpha[k] * c.q[k] - d,
+                         c.alpha[k] * c.q[k] - d,
+                         c.c0 * c.q[k] * c.q[k] + c.n11c[k][k] + hs * w->vf[k] * w->inv[k],
+                         blk[k][k]);
+        for (l = k + 1; l < 4; l++) {
+            float *b = blk[k][l];
+            float *t = blk[l][k];
+            dmm_panel_rotate(w, k, l, c.n00[k][l], c.alpha[k] * c.q[l], c.alpha[l] * c.q[k],
+                             c.c0 * c.q[k] * c.q[l] + c.n11c[k][l], b);
+            t[0] = b[0];
+            t[1] = b[2];
+            t[2] = b[1];
+            t[3] = b[3];
         }
     }
 }
 
-int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
-                   float hscale)
+/* Node blocks (n, m) of the nodes with a free DOF (bit n of nodes). */
+static void dmm_panel_hessian(const dmm_panel_work *w, float hs, unsigned nodes,
+                              float *hess)
+{
+    float blk[4][4][4];
+    int n, m, i, j;
+    dmm_panel_edge_blocks(w, hs, blk);
+    for (n = 0; n < 4; n++) {
+        if (((nodes >> n) & 1u) == 0u) {
+            continue;
+        }
+        for (m = n; m < 4; m++) {
+            float h0 = 0.0f, h1 = 0.0f, h2 = 0.0f, h3 = 0.0f;
+            float *r0, *r1;
+            if (((nodes >> m) & 1u) == 0u) {
+                continue;
+            }
+            for (i = 0; i < 2; i++) {
+                for (j = 0; j < 2; j++) {
+                    float sg = dmm_panel_inc_sign[n][i] * dmm_panel_inc_sign[m][j];
+                    const float *b = blk[dmm_panel_inc_edge[n][i]][dmm_panel_inc_edge[m][j]];
+                    h0 += sg * b[0];
+                    h1 += sg * b[1];
+                    h2 += sg * b[2];
+                    h3 += sg * b[3];
+                }
+            }
+            r0 = hess + 16 * n + 2 * m;
+            r1 = r0 + 8;
+            r0[0] = h0;
+            r0[1] = h1;
+            r1[0] = h2;
+            r1[1] = h3;
+            r0 = hess + 16 * m + 2 * n; /* (m, n) = (n, m)' */
+            r1 = r0 + 8;
+            r0[0] = h0;
+            r0[1] = h2;
+            r1[0] = h1;
+            r1[1] = h3;
+        }
+    }
+}
+
+/* Nodes of the panel with a free coordinate (bit c of dofs for coordinate
+ * c): the Hessian is computed by node blocks. */
+static unsigned dmm_panel_nodes_of(unsigned dofs)
+{
+    unsigned nodes = 0u;
+    int n;
+    for (n = 0; n < 4; n++) {
+        if (((dofs >> (2 * n)) & 3u) != 0u) {
+            nodes |= 1u << n;
+        }
+    }
+    return nodes;
+}
+
+int dmm_panel_eval_nodes(const float p[8], dmm_panel_geom *g, float *hess,
+                         float hscale, unsigned dofs)
 {
     dmm_panel_work w;
     int bad = dmm_panel_edges(p, &w);
@@ -231,7 +265,13 @@ int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
         return 2;
     }
     if (hess != 0) {
-        dmm_panel_hessian(&w, hscale, hess);
+        dmm_panel_hessian(&w, hscale, dmm_panel_nodes_of(dofs), hess);
     }
     return 0;
+}
+
+int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
+                   float hscale)
+{
+    return dmm_panel_eval_nodes(p, g, hess, hscale, 0xFFu);
 }

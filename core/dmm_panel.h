@@ -28,4 +28,10 @@ typedef struct {
 int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
                    float hscale);
 
+/* The same, with the Hessian written only at the entries (r, c) whose
+ * coordinates both have their bit set in dofs (bit r: coordinate r of
+ * x1, y1, ..., y4); the other entries are undefined. */
+int dmm_panel_eval_nodes(const float p[8], dmm_panel_geom *g, float *hess,
+                         float hscale, unsigned dofs);
+
 #endif /* DMM_PANEL_H */

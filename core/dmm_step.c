@@ -92,6 +92,14 @@ static void dmm_step_constants(dmm_instance *s)
     s->tol_g = c->tol_constraint > 0.0f ? c->tol_constraint : DMM_DEFAULT_TOL_G;
     s->max_step = c->max_step > 0.0f ? c->max_step
                                      : DMM_DEFAULT_STEP * dmm_mean_bar_length(s->model);
+    /* dense: r n + c; band: r (2 kl + ku + 1) + c + kl - r */
+    if (s->model->jac_kind == (uint8_t)DMM_JAC_BAND) {
+        s->jac_row = 2u * s->model->band_lower + s->model->band_upper;
+        s->jac_off = s->model->band_lower;
+    } else {
+        s->jac_row = s->model->n_unknowns;
+        s->jac_off = 0u;
+    }
 }
 
 static float *dmm_take(float **cursor, uint32_t n)
@@ -110,6 +118,31 @@ static void dmm_carve_outputs(dmm_outputs *o, float **cur, const dmm_model *m)
     o->bar_rate = dmm_take(cur, m->n_bars);
     o->panel_alpha = dmm_take(cur, m->n_panels);
     o->panel_volume = dmm_take(cur, m->n_panels);
+}
+
+/* The free DOFs in unknown order (so the loops over them walk the rows). */
+static void dmm_carve_free(dmm_instance *s, uint16_t *list)
+{
+    const dmm_model *m = s->model;
+    uint32_t nd = 2u * m->n_nodes, d;
+    s->free_dof = list;
+    s->n_free = 0u;
+    for (d = 0; d < nd; d++) {
+        if (m->unk[d] >= 0) {
+            s->n_free++;
+        }
+    }
+    for (d = 0; d < nd; d++) {
+        int16_t q = m->unk[d];
+        if (q >= 0) {
+            /* the rank of q among the DOF unknowns */
+            uint32_t rank = 0u, e;
+            for (e = 0; e < nd; e++) {
+                rank += m->unk[e] >= 0 && m->unk[e] < q;
+            }
+            list[rank] = (uint16_t)d;
+        }
+    }
 }
 
 static void dmm_carve(dmm_instance *s, float *mem, uint16_t *piv)
@@ -134,6 +167,7 @@ static void dmm_carve(dmm_instance *s, float *mem, uint16_t *piv)
     dmm_carve_outputs(&s->out, &cur, m);
     dmm_carve_outputs(&s->next, &cur, m);
     s->piv = piv;
+    dmm_carve_free(s, piv + m->n_unknowns);
 }
 
 /* Bar outputs at the candidate state; the bars' x force on the insertion. */
@@ -343,11 +377,9 @@ static void dmm_newton_move(dmm_instance *s, float alpha)
 {
     const dmm_model *m = s->model;
     uint32_t k;
-    for (k = 0; k < 2u * m->n_nodes; k++) {
-        int16_t q = m->unk[k];
-        if (q >= 0) {
-            s->dus[k] += alpha * s->dz[q];
-        }
+    for (k = 0; k < s->n_free; k++) {
+        uint32_t d = s->free_dof[k];
+        s->dus[d] += alpha * s->dz[m->unk[d]];
     }
     for (k = 0; k < m->n_panels; k++) {
         s->lams[k] += alpha * s->dz[m->panel[k].lam];
@@ -364,11 +396,8 @@ static float dmm_newton_fraction(const dmm_instance *s)
     const dmm_model *m = s->model;
     float big = 0.0f;
     uint32_t k;
-    for (k = 0; k < 2u * m->n_nodes; k++) {
-        int16_t q = m->unk[k];
-        if (q >= 0) {
-            big = dmm_maxf(big, dmm_absf(s->dz[q]));
-        }
+    for (k = 0; k < s->n_free; k++) {
+        big = dmm_maxf(big, dmm_absf(s->dz[m->unk[s->free_dof[k]]]));
     }
     return big > s->max_step ? s->max_step / big : 1.0f;
 }
@@ -512,8 +541,9 @@ static void dmm_advance(dmm_instance *s)
 {
     const dmm_config *c = &s->cfg;
     float dt = c->dt;
-    uint32_t d;
-    for (d = 0; d < 2u * s->model->n_nodes; d++) {
+    uint32_t i;
+    for (i = 0; i < s->n_free; i++) {
+        uint32_t d = s->free_dof[i];
         float du = s->dus[d];
         float acc = s->c_a * du + s->ka_v * s->v[d] + s->ka_a * s->a[d];
         if (c->integrator == (uint8_t)DMM_WILSON) {
@@ -554,15 +584,16 @@ float dmm_step_start(dmm_instance *s, float act_next)
     float hv = c->integrator == (uint8_t)DMM_STATIC ? 0.0f : s->h;
     float big = 0.0f;
     uint32_t k;
-    for (k = 0; k < 2u * s->model->n_nodes; k++) {
-        big = dmm_maxf(big, dmm_absf(hv * s->v[k]));
+    for (k = 0; k < s->n_free; k++) { /* fixed DOFs stay 0 throughout */
+        big = dmm_maxf(big, dmm_absf(hv * s->v[s->free_dof[k]]));
     }
     if (big > s->max_step) {
         hv *= s->max_step / big; /* the step limit applies to it too */
     }
-    for (k = 0; k < 2u * s->model->n_nodes; k++) {
-        s->dus[k] = hv * s->v[k];
-        s->us[k] = s->u[k] + s->dus[k];
+    for (k = 0; k < s->n_free; k++) {
+        uint32_t d = s->free_dof[k];
+        s->dus[d] = hv * s->v[d];
+        s->us[d] = s->u[d] + s->dus[d];
     }
     for (k = 0; k < s->model->n_panels; k++) {
         s->lams[k] = s->lambda[k];

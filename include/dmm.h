@@ -179,8 +179,8 @@ dmm_config dmm_config_default(float dt);
     (18u * (uint32_t)(n_nodes) + 6u * (uint32_t)(n_bars) +                   \
      6u * (uint32_t)(n_panels) + 2u * (uint32_t)(n_unknowns) +                \
      (uint32_t)(jac_len))
-/* Pivot indices of caller storage. */
-#define DMM_PIV_LEN(n_unknowns) ((uint32_t)(n_unknowns))
+/* Index entries of caller storage: the LU pivots and the list of free DOFs. */
+#define DMM_PIV_LEN(n_unknowns) (2u * (uint32_t)(n_unknowns))
 
 /* Values at the committed state, recomputed after every successful step.
  * They are double-buffered: read them through dmm_instance.out after each
@@ -216,6 +216,8 @@ typedef struct {
     float c_a, ka_v, ka_a;/* a_s = c_a (u_s - u) + ka_v v + ka_a a */
     float tol_r, tol_g;   /* tolerances in use (N, -) */
     float max_step;       /* step limit in use (mm) */
+    uint32_t jac_row;     /* Jacobian entry (r, c) is jac[r jac_row + c + jac_off] */
+    uint32_t jac_off;
     uint8_t use_fv;       /* force-velocity law applied */
     /* committed state */
     float t;              /* time since init (s) */
@@ -235,7 +237,9 @@ typedef struct {
     float *jac;           /* [model->jac_len] */
     float *rhs;           /* [n_unknowns] */
     float *dz;            /* [n_unknowns] Newton correction */
-    uint16_t *piv;        /* [n_unknowns] */
+    uint16_t *piv;        /* [n_unknowns] LU pivots */
+    uint16_t *free_dof;   /* [n_free] the free DOFs, in unknown order */
+    uint32_t n_free;
     dmm_outputs out;      /* published outputs */
     dmm_outputs next;     /* candidate outputs */
     dmm_step_info info;

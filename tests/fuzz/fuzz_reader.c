@@ -27,7 +27,7 @@ static char fuzz_dir[256];
 static dmm_input fuzz_in;
 static float fuzz_mem[DMM_MEM_LEN(DMM_MAX_NODES, DMM_MAX_BARS, DMM_MAX_PANELS,
                                   DMM_MAX_UNKNOWNS, DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)];
-static uint16_t fuzz_piv[DMM_MAX_UNKNOWNS];
+static uint16_t fuzz_piv[DMM_PIV_LEN(DMM_MAX_UNKNOWNS)];
 
 static void fuzz_write(int k, const uint8_t *p, size_t n)
 {
@@ -63,7 +63,7 @@ static void fuzz_run(void)
     uint32_t k, q;
     c.iterations = 2;
     if (dmm_init(&s, &fuzz_in.model, &c, fuzz_mem, sizeof fuzz_mem / sizeof fuzz_mem[0],
-                 fuzz_piv, DMM_MAX_UNKNOWNS) != DMM_OK) {
+                 fuzz_piv, DMM_PIV_LEN(DMM_MAX_UNKNOWNS)) != DMM_OK) {
         return;
     }
     if (dmm_probe_mechanism(&s) != DMM_OK) {

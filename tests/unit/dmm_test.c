@@ -57,7 +57,7 @@ void dmm_test_init(dmm_instance *inst, const dmm_model *model,
 {
     assert_int_equal(dmm_init(inst, model, cfg, s->mem,
                               (uint32_t)(sizeof s->mem / sizeof s->mem[0]), s->piv,
-                              DMM_MAX_UNKNOWNS),
+                              DMM_PIV_LEN(DMM_MAX_UNKNOWNS)),
                      DMM_OK);
 }
 

@@ -38,7 +38,7 @@ void dmm_test_appendix_b(dmm_model_store *store, dmm_model *model);
 typedef struct {
     float mem[DMM_MEM_LEN(DMM_MAX_NODES, DMM_MAX_BARS, DMM_MAX_PANELS,
                           DMM_MAX_UNKNOWNS, DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)];
-    uint16_t piv[DMM_MAX_UNKNOWNS];
+    uint16_t piv[DMM_PIV_LEN(DMM_MAX_UNKNOWNS)];
 } dmm_test_storage;
 
 /* dmm_init with storage s (asserts DMM_OK). */

@@ -13,7 +13,7 @@
 
 static float ft_mem[DMM_MEM_LEN(DMM_MAX_NODES, DMM_MAX_BARS, DMM_MAX_PANELS,
                                 DMM_MAX_UNKNOWNS, DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)];
-static uint16_t ft_piv[DMM_MAX_UNKNOWNS];
+static uint16_t ft_piv[DMM_PIV_LEN(DMM_MAX_UNKNOWNS)];
 static dmm_tick ft;
 
 /* What must not change across a failed tick. */
@@ -68,7 +68,7 @@ static void ft_init(const dmm_model *m, const dmm_tick_config *c)
 {
     assert_int_equal(dmm_tick_init(&ft, m, c, ft_mem,
                                    (uint32_t)(sizeof ft_mem / sizeof ft_mem[0]), ft_piv,
-                                   DMM_MAX_UNKNOWNS),
+                                   DMM_PIV_LEN(DMM_MAX_UNKNOWNS)),
                      DMM_OK);
 }
 
@@ -303,7 +303,7 @@ static void test_invalid_calls(void **state)
     c.dt = -1.0f;
     assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &c, ft_mem,
                                    (uint32_t)(sizeof ft_mem / sizeof ft_mem[0]), ft_piv,
-                                   DMM_MAX_UNKNOWNS),
+                                   DMM_PIV_LEN(DMM_MAX_UNKNOWNS)),
                      DMM_ERR_ARGUMENT);
     assert_int_equal(dmm_tick_step(NULL, 0.1f), DMM_ERR_ARGUMENT);
 }
