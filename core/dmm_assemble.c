@@ -37,42 +37,27 @@ static float *dmm_asm_row(dmm_instance *inst, int16_t r)
     return inst->jac + (uint32_t)r * inst->jac_row + inst->jac_off;
 }
 
-/* kb into the rows of node a, at the columns of node b, times sign. */
-static void dmm_asm_bar_block(dmm_instance *inst, const int16_t *ra, const int16_t *cb,
-                              const float kb[4], float sign)
+/* Row r of the bar's 4x4 tangent [[kb, -kb], [-kb, kb]]: kx, ky at the
+ * DOFs of node i (ix, iy) and -kx, -ky at those of node j. */
+static inline void dmm_asm_bar_row(dmm_instance *inst, int16_t r, const int16_t q[4],
+                                   float kx, float ky)
 {
-    int r, c;
-    for (r = 0; r < 2; r++) {
-        if (ra[r] >= 0) {
-            float *row = dmm_asm_row(inst, ra[r]);
-            for (c = 0; c < 2; c++) {
-                if (cb[c] >= 0) {
-                    row[cb[c]] += sign * kb[2 * r + c];
-                }
-            }
-        }
-    }
+    float *row = dmm_asm_row(inst, r);
+    if (q[0] >= 0) row[q[0]] += kx;
+    if (q[1] >= 0) row[q[1]] += ky;
+    if (q[2] >= 0) row[q[2]] -= kx;
+    if (q[3] >= 0) row[q[3]] -= ky;
 }
 
-/* The bar's 4x4 tangent [[kb, -kb], [-kb, kb]] into the Jacobian; the
- * blocks of a fixed node are skipped whole. */
-static void dmm_asm_bar_jac(dmm_instance *inst, const dmm_bar *b,
-                            const float kb[4])
+/* The bar's tangent into the rows of its free DOFs. */
+static inline void dmm_asm_bar_jac(dmm_instance *inst, const dmm_bar *b,
+                                   const float kb[4])
 {
-    const int16_t *ui = b->unk;
-    const int16_t *uj = b->unk + 2;
-    int fi = ui[0] >= 0 || ui[1] >= 0;
-    int fj = uj[0] >= 0 || uj[1] >= 0;
-    if (fi) {
-        dmm_asm_bar_block(inst, ui, ui, kb, 1.0f);
-    }
-    if (fj) {
-        dmm_asm_bar_block(inst, uj, uj, kb, 1.0f);
-    }
-    if (fi && fj) {
-        dmm_asm_bar_block(inst, ui, uj, kb, -1.0f);
-        dmm_asm_bar_block(inst, uj, ui, kb, -1.0f);
-    }
+    const int16_t *q = b->unk;
+    if (q[0] >= 0) dmm_asm_bar_row(inst, q[0], q, kb[0], kb[1]);
+    if (q[1] >= 0) dmm_asm_bar_row(inst, q[1], q, kb[2], kb[3]);
+    if (q[2] >= 0) dmm_asm_bar_row(inst, q[2], q, -kb[0], -kb[1]);
+    if (q[3] >= 0) dmm_asm_bar_row(inst, q[3], q, -kb[2], -kb[3]);
 }
 
 static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
@@ -133,37 +118,52 @@ static void dmm_asm_panel_coords(const dmm_instance *inst, const dmm_panel *p,
     }
 }
 
-/* The panel's free coordinates (bit r for coordinate r of x1..y4). */
-static unsigned dmm_asm_panel_mask(const dmm_panel *p)
+/* A panel's free coordinates: their unknowns q[i] and local indices
+ * loc[i] (0..7 for x1..y4), nf of them; returns the bit mask of loc. */
+static unsigned dmm_asm_panel_free(const dmm_panel *p, int16_t q[8], uint8_t loc[8],
+                                   int *nf)
 {
     unsigned mask = 0u;
-    int r;
+    int r, n = 0;
     for (r = 0; r < 8; r++) {
         if (p->unk[r] >= 0) {
+            q[n] = p->unk[r];
+            loc[n] = (uint8_t)r;
+            n++;
             mask |= 1u << r;
         }
     }
+    *nf = n;
     return mask;
 }
 
-static void dmm_asm_panel_jac(dmm_instance *inst, const dmm_panel *p,
-                              const float grad[8], const float hess[64])
+/* lambda grad V and the constraint row into -rhs; the Jacobian's
+ * lambda Hessian V, grad V column and grad V' row. */
+static void dmm_asm_panel_add(dmm_instance *inst, const dmm_panel *p, float lam,
+                              const dmm_panel_geom *g, const float *hess,
+                              const int16_t q[8], const uint8_t loc[8], int nf)
 {
-    float *lrow = dmm_asm_row(inst, p->lam);
-    int r, c;
-    for (r = 0; r < 8; r++) {
-        float *row;
-        if (p->unk[r] < 0) {
-            continue;
+    int i, j;
+    for (i = 0; i < nf; i++) {
+        inst->rhs[q[i]] -= lam * g->grad[loc[i]];
+    }
+    inst->rhs[p->lam] = -(g->vol - p->vol0);
+    if (hess == 0) {
+        return;
+    }
+    for (i = 0; i < nf; i++) {
+        float *row = dmm_asm_row(inst, q[i]);
+        const float *h = hess + 8 * loc[i];
+        for (j = 0; j < nf; j++) {
+            row[q[j]] += h[loc[j]];
         }
-        row = dmm_asm_row(inst, p->unk[r]);
-        for (c = 0; c < 8; c++) {
-            if (p->unk[c] >= 0) {
-                row[p->unk[c]] += hess[8 * r + c];
-            }
+        row[p->lam] += g->grad[loc[i]];
+    }
+    {
+        float *lrow = dmm_asm_row(inst, p->lam);
+        for (i = 0; i < nf; i++) {
+            lrow[q[i]] += g->grad[loc[i]];
         }
-        row[p->lam] += grad[r];
-        lrow[p->unk[r]] += grad[r];
     }
 }
 
@@ -173,16 +173,20 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
     const dmm_model *m = inst->model;
     float hess[64];
     uint32_t k;
-    int c;
     *constraint = 0.0f;
     for (k = 0; k < m->n_panels; k++) {
         const dmm_panel *p = &m->panel[k];
         float lam = inst->lams[k];
         float x[8], sine;
+        int16_t q[8];
+        uint8_t loc[8];
+        int nf, bad;
+        unsigned dofs = dmm_asm_panel_free(p, q, loc, &nf);
         dmm_panel_geom g;
-        int bad;
         dmm_asm_panel_coords(inst, p, x);
-        bad = dmm_panel_eval_nodes(x, &g, want_jac ? hess : 0, lam, dmm_asm_panel_mask(p));
+        /* hess is output only (cppcheck takes it for an input) */
+        /* cppcheck-suppress legacyUninitvar */
+        bad = dmm_panel_eval_nodes(x, &g, want_jac ? hess : 0, lam, dofs);
         if (bad != 0) {
             return dmm_asm_fault(bad);
         }
@@ -190,16 +194,8 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
         if (!(sine > 0.0f) || !(sine < DMM_ASM_SINE_MAX)) {
             return DMM_COLLAPSED;
         }
-        for (c = 0; c < 8; c++) {
-            if (p->unk[c] >= 0) {
-                inst->rhs[p->unk[c]] -= lam * g.grad[c];
-            }
-        }
-        inst->rhs[p->lam] = -(g.vol - p->vol0);
+        dmm_asm_panel_add(inst, p, lam, &g, want_jac ? hess : 0, q, loc, nf);
         *constraint = dmm_maxf(*constraint, dmm_absf(g.vol / p->vol0 - 1.0f));
-        if (want_jac) {
-            dmm_asm_panel_jac(inst, p, g.grad, hess);
-        }
     }
     return DMM_CONVERGED;
 }
@@ -264,4 +260,45 @@ dmm_outcome dmm_asm_rigidity(dmm_instance *inst)
         inst->lams[k] = 0.0f; /* no lambda Hessian */
     }
     return dmm_asm_panels(inst, 1, &n.constraint);
+}
+
+/* Widens the rows of the unknowns idx[0..count-1] (negative: fixed) to
+ * cover every one of them. */
+static void dmm_asm_couple(uint16_t *prof, const int16_t *idx, int count)
+{
+    int lo = 0x7FFF, hi = -1, c;
+    for (c = 0; c < count; c++) {
+        if (idx[c] >= 0) {
+            lo = idx[c] < lo ? idx[c] : lo;
+            hi = idx[c] > hi ? idx[c] : hi;
+        }
+    }
+    for (c = 0; c < count; c++) {
+        if (idx[c] >= 0) {
+            uint16_t *r = prof + 2 * idx[c];
+            r[0] = r[0] < (uint16_t)lo ? r[0] : (uint16_t)lo;
+            r[1] = r[1] > (uint16_t)hi ? r[1] : (uint16_t)hi;
+        }
+    }
+}
+
+void dmm_asm_profile(const dmm_model *m, uint16_t *prof)
+{
+    uint32_t k;
+    for (k = 0; k < m->n_unknowns; k++) {
+        prof[2u * k] = (uint16_t)k; /* the diagonal: mass, or the pivot */
+        prof[2u * k + 1u] = (uint16_t)k;
+    }
+    for (k = 0; k < m->n_bars; k++) {
+        dmm_asm_couple(prof, m->bar[k].unk, 4);
+    }
+    for (k = 0; k < m->n_panels; k++) {
+        int16_t idx[9];
+        int c;
+        for (c = 0; c < 8; c++) {
+            idx[c] = m->panel[k].unk[c];
+        }
+        idx[8] = m->panel[k].lam;
+        dmm_asm_couple(prof, idx, 9);
+    }
 }

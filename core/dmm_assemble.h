@@ -39,6 +39,11 @@ dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
  * Into inst->jac; returns DMM_CONVERGED or DMM_COLLAPSED. */
 dmm_outcome dmm_asm_rigidity(dmm_instance *inst);
 
+/* The Jacobian's sparsity pattern: prof[2r] and prof[2r + 1] are the first
+ * and last column of row r that can be nonzero (bars couple the unknowns
+ * of their two nodes; panels those of their four nodes and multiplier). */
+void dmm_asm_profile(const dmm_model *m, uint16_t *prof);
+
 /* Index of Jacobian entry (row r, column c) in inst->jac. */
 static inline uint32_t dmm_asm_jac_index(const dmm_model *m, uint32_t r,
                                          uint32_t c)

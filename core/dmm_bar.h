@@ -6,6 +6,8 @@
 #define DMM_BAR_H
 
 #include "dmm.h"
+#include "dmm_law.h"
+#include "dmm_math.h"
 
 typedef struct {
     float n[2];   /* unit vector from node i to node j */
@@ -17,17 +19,100 @@ typedef struct {
     float k_rate; /* dN/d(rate) (N s/mm) */
 } dmm_bar_state;
 
+/* An all-zero state, for callers that read one after a failed eval. */
+#define DMM_BAR_STATE_ZERO {{0.0f, 0.0f}, 0.0f, 0.0f, {0.0f, 0.0f}, 0.0f, 0.0f, 0.0f}
+
 /* Evaluates bar b for full-length DOF arrays u, v (2 per node) at
  * activation act; use_fv = 0 takes f_V = 1.  Returns 0, 1 if the bar has
  * collapsed (length <= 1e-6 of its reference), 2 if it is not finite. */
-int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const float *u,
-                 const float *v, float act, int use_fv, dmm_bar_state *s);
+static inline int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl,
+                               const float *u, const float *v, float act,
+                               int use_fv, dmm_bar_state *s);
 
 /* The 2x2 block kb (row-major) = d(N n)/du_j, where the velocities move
  * with the displacements as dv/du = c_v.  The bar's 4x4 tangent is
  * [[kb, -kb], [-kb, kb]] in (u_i, u_j):
  *   kb = k_len n n' + (N / l) (I - n n') + k_rate n w',
  *   w  = (I - n n') (v_j - v_i) / l + c_v n. */
-void dmm_bar_tangent(const dmm_bar_state *s, float c_v, float kb[4]);
+static inline void dmm_bar_tangent(const dmm_bar_state *s, float c_v,
+                                   float kb[4]);
+
+/* Evaluated for every bar in every Newton iteration: defined here, inline,
+ * so the assembly loop keeps the bar's numbers in registers. */
+
+/* N = sigma_max A (a f_L(lambda) f_V(r) + f_P(lambda)), lambda = l / l_opt,
+ * r = rate / (vmax l_opt). */
+static inline void dmm_bar_fibre(const dmm_bar *b, dmm_force_length fl, float act,
+                          int use_fv, dmm_bar_state *s)
+{
+    float lam = s->len * b->inv_lopt;
+    float dfl, dfp, dfv;
+    float fl_val = dmm_law_active(fl, lam, &dfl);
+    float fp_val = dmm_law_passive(lam, &dfp);
+    float fv_val = 1.0f;
+    dfv = 0.0f;
+    if (use_fv) {
+        fv_val = dmm_law_velocity(s->rate * b->inv_vmax, &dfv);
+    }
+    s->force = b->stiff * (act * fl_val * fv_val + fp_val);
+    s->k_len = b->stiff * (act * dfl * fv_val + dfp) * b->inv_lopt;
+    s->k_rate = b->stiff * act * fl_val * dfv * b->inv_vmax;
+}
+
+static inline int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const float *u,
+                 const float *v, float act, int use_fv, dmm_bar_state *s)
+{
+    uint32_t i = 2u * b->node[0];
+    uint32_t j = 2u * b->node[1];
+    float ux = u[j] - u[i];
+    float uy = u[j + 1] - u[i + 1];
+    float dx = b->d0[0] + ux;
+    float dy = b->d0[1] + uy;
+    float len = sqrtf(dx * dx + dy * dy);
+    float inv, elong;
+
+    if (!dmm_isfinite(len)) {
+        return 2;
+    }
+    if (!(len > 1.0e-6f * b->len0)) {
+        return 1;
+    }
+    /* e = l - l0 = (2 d0.du + du.du) / (l + l0) (thesis eq. 2.19 with
+     * SPEC's factor 2): no cancellation between l and l0, so a stiff bar's
+     * force is not swamped by the rounding of its length. */
+    elong = (2.0f * (b->d0[0] * ux + b->d0[1] * uy) + (ux * ux + uy * uy)) /
+            (len + b->len0);
+    inv = 1.0f / len;
+    s->len = len;
+    s->n[0] = dx * inv;
+    s->n[1] = dy * inv;
+    s->dv[0] = v[j] - v[i];
+    s->dv[1] = v[j + 1] - v[i + 1];
+    s->rate = s->n[0] * s->dv[0] + s->n[1] * s->dv[1];
+    if (b->type == (uint8_t)DMM_BAR_FIBRE) {
+        dmm_bar_fibre(b, fl, act, use_fv, s);
+    } else {
+        s->force = b->stiff * elong;
+        s->k_len = b->stiff;
+        s->k_rate = 0.0f;
+    }
+    return 0;
+}
+
+static inline void dmm_bar_tangent(const dmm_bar_state *s, float c_v, float kb[4])
+{
+    float nx = s->n[0];
+    float ny = s->n[1];
+    float inv = 1.0f / s->len;
+    float geo = s->force * inv;
+    float wx = (s->dv[0] - nx * s->rate) * inv + c_v * nx;
+    float wy = (s->dv[1] - ny * s->rate) * inv + c_v * ny;
+    float kl = s->k_len - geo; /* k_len n n' + geo (I - n n') */
+
+    kb[0] = kl * nx * nx + geo + s->k_rate * nx * wx;
+    kb[1] = kl * nx * ny + s->k_rate * nx * wy;
+    kb[2] = kl * ny * nx + s->k_rate * ny * wx;
+    kb[3] = kl * ny * ny + geo + s->k_rate * ny * wy;
+}
 
 #endif /* DMM_BAR_H */

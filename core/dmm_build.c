@@ -368,15 +368,17 @@ static void dmm_build_unknown_refs(const dmm_desc *d, dmm_model_store *s)
     }
 }
 
-/* Dense or band storage (SPEC.md s. 7: LU with partial pivoting either way):
- * band costs about 2 n b^2 against n^3 / 3, and its row of 3 b + 1 entries
- * against n; take it when it needs at most half the dense storage. */
+/* Dense or band storage (SPEC.md s. 7: LU with partial pivoting either way).
+ * With the reach table (dmm_lu.h) both do the same multiply-adds: the
+ * Jacobian's zeros outside the band are skipped by either.  What differs is
+ * the storage, n rows of 3 b + 1 entries against n^2, which every
+ * iteration clears and scans for the pivot scale: take the smaller. */
 static void dmm_build_jacobian(const dmm_desc *d, const dmm_order_result *o,
                                dmm_model *m)
 {
     uint32_t n = o->n_unknowns;
     uint32_t w = 3u * o->band + 1u;
-    int band = d->jacobian == 2u || (d->jacobian == 0u && 2u * w <= n);
+    int band = d->jacobian == 2u || (d->jacobian == 0u && w < n);
     m->band_lower = (uint16_t)o->band;
     m->band_upper = (uint16_t)o->band;
     m->jac_kind = (uint8_t)(band ? DMM_JAC_BAND : DMM_JAC_DENSE);

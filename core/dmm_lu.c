@@ -1,120 +1,83 @@
 /*
- * dmm_lu.c - dense LU with partial pivoting, right-looking, row-major.
+ * dmm_lu.c - LU with partial pivoting, right-looking, in place, on a
+ * matrix stored by rows with a constant stride: dense (stride n) or band
+ * (row i starting kl - i entries in).  One loop serves both; the reach
+ * table (dmm_lu.h) stops each elimination step where the rows and
+ * columns it would touch are known to hold only zeros.
  */
 #include "dmm_lu.h"
 
+#include <string.h>
+
 #include "dmm_math.h"
 
+/* max |a_i| by the bit patterns: with the sign bit cleared, the order of
+ * IEEE floats is the order of their bits as integers, and any NaN sorts
+ * above Inf (0x7F800000). */
 float dmm_lu_scale(const float *a, uint32_t len)
 {
-    float big = 0.0f;
-    uint32_t i;
+    uint32_t big = 0u, i;
+    float out;
     for (i = 0; i < len; i++) {
-        float x = dmm_absf(a[i]);
-        if (!(x <= big)) {
-            big = x; /* also takes NaN, which then stays */
-            if (!(x == x)) {
-                return x;
-            }
-        }
+        uint32_t b;
+        memcpy(&b, &a[i], sizeof b);
+        b &= 0x7FFFFFFFu;
+        big = b > big ? b : big;
     }
-    return big;
+    if (big > 0x7F800000u) {
+        big = 0x7FC00000u; /* some entry was NaN: say so with a quiet NaN */
+    }
+    memcpy(&out, &big, sizeof out);
+    return out;
 }
-
-static void dmm_lu_swap_rows(float *a, uint32_t n, uint32_t r, uint32_t s)
-{
-    float *x = a + r * n;
-    float *y = a + s * n;
-    uint32_t j;
-    for (j = 0; j < n; j++) {
-        float t = x[j];
-        x[j] = y[j];
-        y[j] = t;
-    }
-}
-
-uint32_t dmm_lu_factor(float *a, uint32_t n, uint16_t *piv)
-{
-    float thr = DMM_LU_PIVOT_TOL * dmm_lu_scale(a, n * n);
-    uint32_t k, i, j;
-
-    if (!dmm_isfinite(thr)) {
-        return 1;
-    }
-    for (k = 0; k < n; k++) {
-        uint32_t p = k;
-        float big = dmm_absf(a[k * n + k]);
-        float inv;
-        for (i = k + 1; i < n; i++) {
-            float x = dmm_absf(a[i * n + k]);
-            if (x > big) {
-                big = x;
-                p = i;
-            }
-        }
-        if (!(big > thr) || !(big <= 3.40282347e+38f)) {
-            return k + 1; /* tiny, NaN, or overflowed during elimination */
-        }
-        piv[k] = (uint16_t)p;
-        if (p != k) {
-            dmm_lu_swap_rows(a, n, k, p);
-        }
-        inv = 1.0f / a[k * n + k];
-        for (i = k + 1; i < n; i++) {
-            float *ri = a + i * n;
-            const float *rk = a + k * n;
-            float l = ri[k] * inv;
-            ri[k] = l;
-            for (j = k + 1; j < n; j++) {
-                ri[j] -= l * rk[j];
-            }
-        }
-    }
-    return 0;
-}
-
-void dmm_lu_solve(const float *lu, uint32_t n, const uint16_t *piv, float *b)
-{
-    uint32_t k, j;
-    for (k = 0; k < n; k++) {
-        uint32_t p = piv[k];
-        if (p != k) {
-            float t = b[k];
-            b[k] = b[p];
-            b[p] = t;
-        }
-    }
-    for (k = 1; k < n; k++) {
-        const float *r = lu + k * n;
-        float s = b[k];
-        for (j = 0; j < k; j++) {
-            s -= r[j] * b[j];
-        }
-        b[k] = s;
-    }
-    for (k = n; k-- > 0;) {
-        const float *r = lu + k * n;
-        float s = b[k];
-        for (j = k + 1; j < n; j++) {
-            s -= r[j] * b[j];
-        }
-        b[k] = s / r[k];
-    }
-}
-
-/* ------------------------------------------------------------------ band */
 
 static uint32_t dmm_lu_min(uint32_t a, uint32_t b)
 {
     return a < b ? a : b;
 }
 
-/* Swaps the active parts (columns k .. last) of rows k and p. */
-static void dmm_lu_band_swap(float *a, uint32_t w, uint32_t kl, uint32_t k,
-                             uint32_t p, uint32_t last)
+dmm_lu_shape dmm_lu_dense(uint32_t n, const uint16_t *reach)
 {
-    float *rk = a + k * w + kl - k; /* rk[j] is (k, j) */
-    float *rp = a + p * w + kl - p;
+    dmm_lu_shape s;
+    s.n = n;
+    s.stride = n;
+    s.offset = 0u;
+    s.len = n * n;
+    s.kl = n > 0u ? n - 1u : 0u;
+    s.ku = s.kl;
+    s.reach = reach;
+    return s;
+}
+
+dmm_lu_shape dmm_lu_band(uint32_t n, uint32_t kl, uint32_t ku, const uint16_t *reach)
+{
+    dmm_lu_shape s;
+    s.n = n;
+    s.stride = DMM_LU_BAND_WIDTH(kl, ku) - 1u;
+    s.offset = kl;
+    s.len = n * DMM_LU_BAND_WIDTH(kl, ku);
+    s.kl = kl;
+    s.ku = kl + ku; /* U's bandwidth once partial pivoting has filled it */
+    s.reach = reach;
+    return s;
+}
+
+/* The last row and the last column step k touches. */
+static void dmm_lu_limits(const dmm_lu_shape *s, uint32_t k, uint32_t *row,
+                          uint32_t *col)
+{
+    if (s->reach != 0) {
+        *row = s->reach[2u * k];
+        *col = s->reach[2u * k + 1u];
+    } else {
+        *row = dmm_lu_min(s->n - 1u, k + s->kl);
+        *col = dmm_lu_min(s->n - 1u, k + s->ku);
+    }
+}
+
+/* Swaps columns k .. last of rows k and p. */
+static void dmm_lu_swap(float *rk, float *rp, uint32_t k, uint32_t last)
+{
     uint32_t j;
     for (j = k; j <= last; j++) {
         float t = rk[j];
@@ -123,25 +86,22 @@ static void dmm_lu_band_swap(float *a, uint32_t w, uint32_t kl, uint32_t k,
     }
 }
 
-uint32_t dmm_lu_band_factor(float *a, uint32_t n, uint32_t kl, uint32_t ku,
-                            uint16_t *piv)
+uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
 {
-    uint32_t w = DMM_LU_BAND_WIDTH(kl, ku);
-    float thr = DMM_LU_PIVOT_TOL * dmm_lu_scale(a, n * w);
+    float thr = DMM_LU_PIVOT_TOL * dmm_lu_scale(a, s->len);
     uint32_t k, i, j;
 
     if (!dmm_isfinite(thr)) {
         return 1;
     }
-    for (k = 0; k < n; k++) {
-        uint32_t rows = dmm_lu_min(n - 1u, k + kl);
-        uint32_t last = dmm_lu_min(n - 1u, k + kl + ku);
-        float *rk;
-        uint32_t p = k;
-        float big = dmm_absf(a[k * w + kl]);
+    for (k = 0; k < s->n; k++) {
+        uint32_t rows, last, p = k;
+        float *rk = a + k * s->stride + s->offset; /* rk[j] is (k, j) */
+        float big = dmm_absf(rk[k]);
         float inv;
+        dmm_lu_limits(s, k, &rows, &last);
         for (i = k + 1u; i <= rows; i++) {
-            float x = dmm_absf(a[i * w + kl + k - i]);
+            float x = dmm_absf(a[i * s->stride + s->offset + k]);
             if (x > big) {
                 big = x;
                 p = i;
@@ -152,12 +112,11 @@ uint32_t dmm_lu_band_factor(float *a, uint32_t n, uint32_t kl, uint32_t ku,
         }
         piv[k] = (uint16_t)p;
         if (p != k) {
-            dmm_lu_band_swap(a, w, kl, k, p, last);
+            dmm_lu_swap(rk, a + p * s->stride + s->offset, k, last);
         }
-        rk = a + k * w + kl - k;
         inv = 1.0f / rk[k];
         for (i = k + 1u; i <= rows; i++) {
-            float *ri = a + i * w + kl - i; /* ri[j] is (i, j) */
+            float *ri = a + i * s->stride + s->offset;
             float l = ri[k] * inv;
             ri[k] = l;
             for (j = k + 1u; j <= last; j++) {
@@ -168,31 +127,61 @@ uint32_t dmm_lu_band_factor(float *a, uint32_t n, uint32_t kl, uint32_t ku,
     return 0;
 }
 
-void dmm_lu_band_solve(const float *lu, uint32_t n, uint32_t kl, uint32_t ku,
-                       const uint16_t *piv, float *b)
+void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv, float *b)
 {
-    uint32_t w = DMM_LU_BAND_WIDTH(kl, ku);
-    uint32_t k, i, j;
-    /* forward: the row exchange and the multipliers of each step in turn */
-    for (k = 0; k < n; k++) {
+    uint32_t k, i, j, rows, last;
+    /* forward: each step's row exchange and multipliers in turn */
+    for (k = 0; k < s->n; k++) {
         uint32_t p = piv[k];
-        uint32_t rows = dmm_lu_min(n - 1u, k + kl);
+        float bk;
+        dmm_lu_limits(s, k, &rows, &last);
         if (p != k) {
             float t = b[k];
             b[k] = b[p];
             b[p] = t;
         }
+        bk = b[k];
         for (i = k + 1u; i <= rows; i++) {
-            b[i] -= lu[i * w + kl + k - i] * b[k];
+            b[i] -= lu[i * s->stride + s->offset + k] * bk;
         }
     }
-    for (k = n; k-- > 0;) {
-        const float *rk = lu + k * w + kl - k;
-        uint32_t last = dmm_lu_min(n - 1u, k + kl + ku);
-        float s = b[k];
+    for (k = s->n; k-- > 0;) {
+        const float *rk = lu + k * s->stride + s->offset;
+        float sum;
+        dmm_lu_limits(s, k, &rows, &last);
+        sum = b[k];
         for (j = k + 1u; j <= last; j++) {
-            s -= rk[j] * b[j];
+            sum -= rk[j] * b[j];
         }
-        b[k] = s / rk[k];
+        b[k] = sum / rk[k];
+    }
+}
+
+/* From prof[2i] = first and prof[2i + 1] = last column of row i to the
+ * reach of each step.  Step k touches the rows whose first column is at
+ * most k: partial pivoting only exchanges such rows among themselves, and
+ * eliminating gives every one of them a nonzero at column k.  Rows below
+ * kl never qualify, so the scan for step k stops at k + kl.  Step k's
+ * rows reach no further right than the furthest of them; their extents
+ * only ever grow to that.  Both reaches are running maxima, and row k's
+ * own entries are read before step k overwrites them. */
+void dmm_lu_reach(uint16_t *prof, uint32_t n, uint32_t kl)
+{
+    uint32_t k, i, row = 0u, col = 0u, seen = 0u; /* rows 0 .. seen-1 counted */
+    for (k = 0; k < n; k++) {
+        uint32_t top = dmm_lu_min(n - 1u, k + kl);
+        row = row > k ? row : k;
+        for (i = row + 1u; i <= top; i++) {
+            if (prof[2u * i] <= k) {
+                row = i;
+            }
+        }
+        for (; seen <= row; seen++) {
+            uint32_t c = prof[2u * seen + 1u];
+            col = c > col ? c : col;
+        }
+        col = col > k ? col : k;
+        prof[2u * k] = (uint16_t)row;
+        prof[2u * k + 1u] = (uint16_t)col;
     }
 }

@@ -17,14 +17,18 @@
 /* Relative pivot threshold: about 8 float ulps of the matrix scale. */
 #define DMM_LU_PIVOT_TOL 1.0e-6f
 
-/* Factors the n x n row-major matrix a in place: L (unit diagonal) below,
- * U on and above the diagonal; piv[k] is the row exchanged with row k at
- * step k.  Returns 0, or k + 1 when the pivot of column k fails the test
- * (then a holds a partial factorisation). */
-uint32_t dmm_lu_factor(float *a, uint32_t n, uint16_t *piv);
-
-/* Solves A x = b in place (b becomes x) from dmm_lu_factor's output. */
-void dmm_lu_solve(const float *lu, uint32_t n, const uint16_t *piv, float *b);
+/* Where the matrix is and how much of it to work on.  Entry (i, j) is at
+ * a[i * stride + offset + j]: dense storage has stride n and offset 0;
+ * band storage (below) stride 2 kl + ku and offset kl.  kl and ku bound
+ * L's and U's bandwidths (n - 1 for dense; U's includes the fill of
+ * pivoting).  reach, when not NULL, holds for each step k the last row
+ * (reach[2k]) and last column (reach[2k + 1]) the step can find nonzero:
+ * see dmm_lu_reach.  Without it every step works to the bandwidths. */
+typedef struct {
+    uint32_t n, stride, offset, len; /* len: floats of storage */
+    uint32_t kl, ku;
+    const uint16_t *reach;
+} dmm_lu_shape;
 
 /* Band storage, row-major: row i holds columns i - kl .. i + kl + ku (the
  * kl extra upper diagonals take the fill-in of partial pivoting), so entry
@@ -34,14 +38,29 @@ void dmm_lu_solve(const float *lu, uint32_t n, const uint16_t *piv, float *b);
 #define DMM_LU_BAND_INDEX(i, j, kl, ku)                                       \
     ((i) * DMM_LU_BAND_WIDTH(kl, ku) + (j) + (kl) - (i))
 
-/* Factors a band matrix in place with partial pivoting (the same pivot
- * test as dmm_lu_factor).  Returns 0, or k + 1 when column k fails. */
-uint32_t dmm_lu_band_factor(float *a, uint32_t n, uint32_t kl, uint32_t ku,
-                            uint16_t *piv);
+/* The shape of an n x n dense matrix, and of a band matrix stored as
+ * above with bandwidths kl, ku. */
+dmm_lu_shape dmm_lu_dense(uint32_t n, const uint16_t *reach);
+dmm_lu_shape dmm_lu_band(uint32_t n, uint32_t kl, uint32_t ku, const uint16_t *reach);
 
-/* Solves A x = b in place from dmm_lu_band_factor's output. */
-void dmm_lu_band_solve(const float *lu, uint32_t n, uint32_t kl, uint32_t ku,
-                       const uint16_t *piv, float *b);
+/* Factors the matrix in place: L (unit diagonal) below, U on and above
+ * the diagonal; piv[k] is the row exchanged with row k at step k.
+ * Returns 0, or k + 1 when the pivot of column k fails the test (then a
+ * holds a partial factorisation). */
+uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv);
+
+/* Solves A x = b in place (b becomes x) from dmm_lu_factor's output. */
+void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv,
+                  float *b);
+
+/* Turns prof[2i], prof[2i + 1] = the first and last column where row i of
+ * the matrix can be nonzero (before any elimination) into the reach of
+ * each step, in place.  kl: the matrix's lower bandwidth (row i's first
+ * column is at least i - kl).  The reach depends on the sparsity pattern
+ * alone, never on the values, so it costs the same every factorisation,
+ * and it skips only products with exact zeros: the factors are the same
+ * as without it. */
+void dmm_lu_reach(uint16_t *prof, uint32_t n, uint32_t kl);
 
 /* Largest |a_i| of a[0..len-1]; NaN if any entry is NaN, Inf if any is Inf. */
 float dmm_lu_scale(const float *a, uint32_t len);

@@ -7,16 +7,16 @@
  * block of edges (k, l) is R_k N_kl R_l' with R = [u n] and
  *   N_kl = [[F_fkfl, F_fkphil / f_l], [F_phikfl / f_k, F_phikphil/(f_k f_l)]]
  *          + (k == l) [[0, -F_phik / f_k^2], [-F_phik / f_k^2, F_fk / f_k]].
+ *
+ * The loops over the four edges and the ten edge pairs are written out:
+ * this runs in every Newton iteration, and at -O2 the loop overhead was a
+ * third of its cost on the Cortex-M4F (docs/benchmarks.md).
  */
 #include "dmm_panel.h"
 
 #include <stdint.h>
 
 #include "dmm_math.h"
-
-static const uint8_t dmm_panel_tail[4] = {0, 2, 0, 1};
-static const uint8_t dmm_panel_head[4] = {1, 3, 2, 3};
-
 
 typedef struct {
     float f[4], inv[4], ux[4], uy[4];
@@ -29,41 +29,66 @@ typedef struct {
     float vp[4];    /* dV / d phi_k */
 } dmm_panel_work;
 
+/* Edge k from node t to node h.  Returns 0, 1 (zero length) or 2. */
+static inline int dmm_panel_edge(const float p[8], int t, int h, int k,
+                                 dmm_panel_work *w)
+{
+    float ex = p[2 * h] - p[2 * t];
+    float ey = p[2 * h + 1] - p[2 * t + 1];
+    float f = sqrtf(ex * ex + ey * ey);
+    float inv;
+    if (!dmm_isfinite(f)) {
+        return 2;
+    }
+    if (!(f > 0.0f)) {
+        return 1;
+    }
+    inv = 1.0f / f;
+    w->f[k] = f;
+    w->inv[k] = inv;
+    w->ux[k] = ex * inv;
+    w->uy[k] = ey * inv;
+    return 0;
+}
+
 static int dmm_panel_edges(const float p[8], dmm_panel_work *w)
 {
-    int k;
-    for (k = 0; k < 4; k++) {
-        uint32_t t = 2u * dmm_panel_tail[k];
-        uint32_t h = 2u * dmm_panel_head[k];
-        float ex = p[h] - p[t];
-        float ey = p[h + 1] - p[t + 1];
-        float f = sqrtf(ex * ex + ey * ey);
-        float inv;
-        if (!dmm_isfinite(f)) {
-            return 2;
-        }
-        if (!(f > 0.0f)) {
-            return 1;
-        }
-        inv = 1.0f / f;
-        w->f[k] = f;
-        w->inv[k] = inv;
-        w->ux[k] = ex * inv;
-        w->uy[k] = ey * inv;
+    int bad = dmm_panel_edge(p, 0, 1, 0, w);
+    if (bad == 0) {
+        bad = dmm_panel_edge(p, 2, 3, 1, w);
     }
-    return 0;
+    if (bad == 0) {
+        bad = dmm_panel_edge(p, 0, 2, 2, w);
+    }
+    if (bad == 0) {
+        bad = dmm_panel_edge(p, 1, 3, 3, w);
+    }
+    return bad;
+}
+
+/* sin and cos of fibre a against sheath b. */
+static inline void dmm_panel_pair(dmm_panel_work *w, int a, int b)
+{
+    w->sn[a][b] = w->ux[2 + b] * w->uy[a] - w->uy[2 + b] * w->ux[a];
+    w->cs[a][b] = w->ux[2 + b] * w->ux[a] + w->uy[2 + b] * w->uy[a];
+}
+
+/* dV/de_k = F_fk u_k + (F_phik / f_k) n_k, into gx, gy. */
+static inline void dmm_panel_edge_grad(const dmm_panel_work *w, int k, float *gx,
+                                       float *gy)
+{
+    float cp = w->vp[k] * w->inv[k];
+    *gx = w->vf[k] * w->ux[k] - cp * w->uy[k];
+    *gy = w->vf[k] * w->uy[k] + cp * w->ux[k];
 }
 
 static void dmm_panel_first(dmm_panel_work *w, dmm_panel_geom *g)
 {
-    int a, b, k;
-    float sig2, q;
-    for (a = 0; a < 2; a++) {
-        for (b = 0; b < 2; b++) {
-            w->sn[a][b] = w->ux[2 + b] * w->uy[a] - w->uy[2 + b] * w->ux[a];
-            w->cs[a][b] = w->ux[2 + b] * w->ux[a] + w->uy[2 + b] * w->uy[a];
-        }
-    }
+    float sig2, q, g0x, g0y, g1x, g1y, g2x, g2y, g3x, g3y;
+    dmm_panel_pair(w, 0, 0);
+    dmm_panel_pair(w, 0, 1);
+    dmm_panel_pair(w, 1, 0);
+    dmm_panel_pair(w, 1, 1);
     /* SPEC.md s1..s4: (n1n3 x n1n2), (n2n4 x n1n2), (n1n3 x n3n4), (n2n4 x n3n4) */
     g->s[0] = w->sn[0][0];
     g->s[1] = w->sn[0][1];
@@ -83,23 +108,23 @@ static void dmm_panel_first(dmm_panel_work *w, dmm_panel_geom *g)
     w->vf[0] = w->vf[1] = 0.125f * w->S * w->S * sig2;
     w->vf[2] = w->vf[3] = 0.25f * w->A * w->S * sig2;
     q = 0.25f * w->A * w->S * w->S * w->sig;
-    for (k = 0; k < 4; k++) {
-        w->vp[k] = q * w->sig_p[k];
-    }
-    for (k = 0; k < 8; k++) {
-        g->grad[k] = 0.0f;
-    }
-    for (k = 0; k < 4; k++) {
-        float cp = w->vp[k] * w->inv[k];
-        float gx = w->vf[k] * w->ux[k] - cp * w->uy[k];
-        float gy = w->vf[k] * w->uy[k] + cp * w->ux[k];
-        uint32_t t = 2u * dmm_panel_tail[k];
-        uint32_t h = 2u * dmm_panel_head[k];
-        g->grad[h] += gx;
-        g->grad[h + 1] += gy;
-        g->grad[t] -= gx;
-        g->grad[t + 1] -= gy;
-    }
+    w->vp[0] = q * w->sig_p[0];
+    w->vp[1] = q * w->sig_p[1];
+    w->vp[2] = q * w->sig_p[2];
+    w->vp[3] = q * w->sig_p[3];
+    dmm_panel_edge_grad(w, 0, &g0x, &g0y);
+    dmm_panel_edge_grad(w, 1, &g1x, &g1y);
+    dmm_panel_edge_grad(w, 2, &g2x, &g2y);
+    dmm_panel_edge_grad(w, 3, &g3x, &g3y);
+    /* node n: the signed sum of its edges (tail -, head +) */
+    g->grad[0] = -g0x - g2x;
+    g->grad[1] = -g0y - g2y;
+    g->grad[2] = g0x - g3x;
+    g->grad[3] = g0y - g3y;
+    g->grad[4] = -g1x + g2x;
+    g->grad[5] = -g1y + g2y;
+    g->grad[6] = g1x + g3x;
+    g->grad[7] = g1y + g3y;
 }
 
 /* ---------------------------------------------------------- Hessian
@@ -112,129 +137,144 @@ static void dmm_panel_first(dmm_panel_work *w, dmm_panel_geom *g)
  * plus, on the diagonal, [[0, -d_k], [-d_k, V_fk / f_k]], d_k = c0 sig q_k
  * / f_k.  V_ff is S sig^2 / 4 for a fibre-sheath pair, A sig^2 / 4 for
  * two sheaths, 0 for two fibres; sig_pp is nonzero on the diagonal and
- * for fibre-sheath pairs only.  A node block is the signed sum of the
- * blocks of its two edges and the other node's two. */
+ * for fibre-sheath pairs only (sn[a][b] / 4).  A node block is the signed
+ * sum of the blocks of its two edges and the other node's two. */
+
+typedef struct {
+    float q[4], alpha[4];
+    float c0, c0sig;
+    float ff_fs, ff_ss; /* V_ff: fibre-sheath, sheath-sheath */
+    float blk[4][4][4]; /* edge blocks, row-major 2x2 */
+} dmm_panel_hess;
+
+/* B_kl = R_k N R_l', R = [[ux, -uy], [uy, ux]]; and B_lk = B_kl'. */
+static inline void dmm_panel_rotate(const dmm_panel_work *w, dmm_panel_hess *h,
+                                    int k, int l, float n00, float n01, float n10,
+                                    float n11)
+{
+    float *b = h->blk[k][l];
+    float *t = h->blk[l][k];
+    float t00 = n00 * w->ux[l] - n01 * w->uy[l];
+    float t01 = n00 * w->uy[l] + n01 * w->ux[l];
+    float t10 = n10 * w->ux[l] - n11 * w->uy[l];
+    float t11 = n10 * w->uy[l] + n11 * w->ux[l];
+    b[0] = w->ux[k] * t00 - w->uy[k] * t10;
+    b[1] = w->ux[k] * t01 - w->uy[k] * t11;
+    b[2] = w->uy[k] * t00 + w->ux[k] * t10;
+    b[3] = w->uy[k] * t01 + w->ux[k] * t11;
+    t[0] = b[0];
+    t[1] = b[2];
+    t[2] = b[1];
+    t[3] = b[3];
+}
+
+/* The off-diagonal pair k < l; spp = sig_pp[k][l]. */
+static inline void dmm_panel_pair_block(const dmm_panel_work *w, dmm_panel_hess *h,
+                                        int k, int l, float ff, float spp)
+{
+    dmm_panel_rotate(w, h, k, l, ff, h->alpha[k] * h->q[l], h->alpha[l] * h->q[k],
+                     h->c0 * h->q[k] * h->q[l] + h->c0sig * spp * w->inv[k] * w->inv[l]);
+}
+
+/* The diagonal block k; spp = sig_pp[k][k], vf = hs V_fk. */
+static inline void dmm_panel_diag_block(const dmm_panel_work *w, dmm_panel_hess *h,
+                                        int k, float ff, float spp, float vf)
+{
+    float d = h->c0sig * h->q[k] * w->inv[k];
+    float n01 = h->alpha[k] * h->q[k] - d;
+    dmm_panel_rotate(w, h, k, k, ff, n01, n01,
+                     h->c0 * h->q[k] * h->q[k] +
+                         h->c0sig * spp * w->inv[k] * w->inv[k] + vf * w->inv[k]);
+}
+
+static void dmm_panel_edge_blocks(const dmm_panel_work *w, float hs, dmm_panel_hess *h)
+{
+    float sig2 = w->sig * w->sig;
+    float af = hs * 0.25f * w->S * w->S * w->sig;
+    float as = hs * 0.5f * w->A * w->S * w->sig;
+    int k;
+    h->c0 = hs * 0.25f * w->A * w->S * w->S;
+    h->c0sig = h->c0 * w->sig;
+    h->ff_fs = hs * 0.25f * w->S * sig2;
+    h->ff_ss = hs * 0.25f * w->A * sig2;
+    for (k = 0; k < 4; k++) {
+        h->q[k] = w->sig_p[k] * w->inv[k];
+    }
+    h->alpha[0] = h->alpha[1] = af;
+    h->alpha[2] = h->alpha[3] = as;
+    dmm_panel_diag_block(w, h, 0, 0.0f, -0.25f * (w->sn[0][0] + w->sn[0][1]), hs * w->vf[0]);
+    dmm_panel_diag_block(w, h, 1, 0.0f, -0.25f * (w->sn[1][0] + w->sn[1][1]), hs * w->vf[1]);
+    dmm_panel_diag_block(w, h, 2, h->ff_ss, -0.25f * (w->sn[0][0] + w->sn[1][0]),
+                         hs * w->vf[2]);
+    dmm_panel_diag_block(w, h, 3, h->ff_ss, -0.25f * (w->sn[0][1] + w->sn[1][1]),
+                         hs * w->vf[3]);
+    dmm_panel_pair_block(w, h, 0, 1, 0.0f, 0.0f);
+    dmm_panel_pair_block(w, h, 0, 2, h->ff_fs, 0.25f * w->sn[0][0]);
+    dmm_panel_pair_block(w, h, 0, 3, h->ff_fs, 0.25f * w->sn[0][1]);
+    dmm_panel_pair_block(w, h, 1, 2, h->ff_fs, 0.25f * w->sn[1][0]);
+    dmm_panel_pair_block(w, h, 1, 3, h->ff_fs, 0.25f * w->sn[1][1]);
+    dmm_panel_pair_block(w, h, 2, 3, h->ff_ss, 0.0f);
+}
 
 /* Edges at each node, and the node's sign in each. */
 static const uint8_t dmm_panel_inc_edge[4][2] = {{0, 2}, {0, 3}, {1, 2}, {1, 3}};
 static const float dmm_panel_inc_sign[4][2] = {
     {-1.0f, -1.0f}, {1.0f, -1.0f}, {-1.0f, 1.0f}, {1.0f, 1.0f}};
 
-typedef struct {
-    float q[4], alpha[4];
-    float n00[4][4];  /* V_ff */
-    float n11c[4][4]; /* c0 sig sig_pp[kl] / (f_k f_l) */
-    float c0;
-} dmm_panel_coef;
-
-static void dmm_panel_coefs(const dmm_panel_work *w, float hs, dmm_panel_coef *c)
+/* Node block (n, m) = sum over the edges e of n and f of m of
+ * s_e s_f B_ef, into hess at (n, m) and, transposed, at (m, n). */
+static inline void dmm_panel_node_block(const dmm_panel_hess *h, int n, int m,
+                                        float *hess)
 {
-    float sig2 = w->sig * w->sig;
-    float c0sig;
-    int k, l;
-    c->c0 = hs * 0.25f * w->A * w->S * w->S;
-    c0sig = c->c0 * w->sig;
-    for (k = 0; k < 4; k++) {
-        c->q[k] = w->sig_p[k] * w->inv[k];
-        c->alpha[k] = k < 2 ? hs * 0.25f * w->S * w->S * w->sig
-                            : hs * 0.5f * w->A * w->S * w->sig;
-        for (l = 0; l < 4; l++) {
-            c->n00[k][l] = 0.0f;
-            c->n11c[k][l] = 0.0f;
-        }
+    const float *b00 = h->blk[dmm_panel_inc_edge[n][0]][dmm_panel_inc_edge[m][0]];
+    const float *b01 = h->blk[dmm_panel_inc_edge[n][0]][dmm_panel_inc_edge[m][1]];
+    const float *b10 = h->blk[dmm_panel_inc_edge[n][1]][dmm_panel_inc_edge[m][0]];
+    const float *b11 = h->blk[dmm_panel_inc_edge[n][1]][dmm_panel_inc_edge[m][1]];
+    float s00 = dmm_panel_inc_sign[n][0] * dmm_panel_inc_sign[m][0];
+    float s01 = dmm_panel_inc_sign[n][0] * dmm_panel_inc_sign[m][1];
+    float s10 = dmm_panel_inc_sign[n][1] * dmm_panel_inc_sign[m][0];
+    float s11 = dmm_panel_inc_sign[n][1] * dmm_panel_inc_sign[m][1];
+    float r[4];
+    int i;
+    for (i = 0; i < 4; i++) {
+        r[i] = (s00 * b00[i] + s01 * b01[i]) + (s10 * b10[i] + s11 * b11[i]);
     }
-    for (k = 0; k < 2; k++) {
-        for (l = 2; l < 4; l++) {
-            c->n00[k][l] = c->n00[l][k] = hs * 0.25f * w->S * sig2;
-            c->n11c[k][l] = c->n11c[l][k] =
-                c0sig * 0.25f * w->sn[k][l - 2] * w->inv[k] * w->inv[l];
-        }
-        c->n11c[k][k] = -c0sig * 0.25f * (w->sn[k][0] + w->sn[k][1]) * w->inv[k] * w->inv[k];
-        c->n11c[k + 2][k + 2] =
-            -c0sig * 0.25f * (w->sn[0][k] + w->sn[1][k]) * w->inv[k + 2] * w->inv[k + 2];
-    }
-    c->n00[2][3] = c->n00[3][2] = c->n00[2][2] = c->n00[3][3] = hs * 0.25f * w->A * sig2;
+    hess[16 * n + 2 * m] = r[0];
+    hess[16 * n + 2 * m + 1] = r[1];
+    hess[16 * n + 8 + 2 * m] = r[2];
+    hess[16 * n + 8 + 2 * m + 1] = r[3];
+    hess[16 * m + 2 * n] = r[0];
+    hess[16 * m + 2 * n + 1] = r[2];
+    hess[16 * m + 8 + 2 * n] = r[1];
+    hess[16 * m + 8 + 2 * n + 1] = r[3];
 }
 
-/* B_kl = R_k N R_l', R = [[ux, -uy], [uy, ux]], into blk (row-major). */
-static void dmm_panel_rotate(const dmm_panel_work *w, int k, int l, float n00,
-                             float n01, float n10, float n11, float blk[4])
-{
-    float t00 = n00 * w->ux[l] - n01 * w->uy[l];
-    float t01 = n00 * w->uy[l] + n01 * w->ux[l];
-    float t10 = n10 * w->ux[l] - n11 * w->uy[l];
-    float t11 = n10 * w->uy[l] + n11 * w->ux[l];
-    blk[0] = w->ux[k] * t00 - w->uy[k] * t10;
-    blk[1] = w->ux[k] * t01 - w->uy[k] * t11;
-    blk[2] = w->uy[k] * t00 + w->ux[k] * t10;
-    blk[3] = w->uy[k] * t01 + w->ux[k] * t11;
-}
-
-/* All edge blocks B_kl (k <= l computed, k > l by transposition). */
-static void dmm_panel_edge_blocks(const dmm_panel_work *w, float hs, float blk[4][4][4])
-{
-    dmm_panel_coef c;
-    int k, l;
-    dmm_panel_coefs(w, hs, &c);
-    for (k = 0; k < 4; k++) {
-        float d = c.c0 * w->sig * c.q[k] * w->inv[k];
-        dmm_panel_rotate(w, k, k, c.n00[k][k], c.alpha[k] * c.q[k] - d,
-                         c.alpha[k] * c.q[k] - d,
-                         c.c0 * c.q[k] * c.q[k] + c.n11c[k][k] + hs * w->vf[k] * w->inv[k],
-                         blk[k][k]);
-        for (l = k + 1; l < 4; l++) {
-            float *b = blk[k][l];
-            float *t = blk[l][k];
-            dmm_panel_rotate(w, k, l, c.n00[k][l], c.alpha[k] * c.q[l], c.alpha[l] * c.q[k],
-                             c.c0 * c.q[k] * c.q[l] + c.n11c[k][l], b);
-            t[0] = b[0];
-            t[1] = b[2];
-            t[2] = b[1];
-            t[3] = b[3];
-        }
-    }
-}
-
-/* Node blocks (n, m) of the nodes with a free DOF (bit n of nodes). */
+/* Node blocks (n, m) of the nodes with a free DOF (bit n of nodes),
+ * written out so that every block's edges and signs are constants. */
 static void dmm_panel_hessian(const dmm_panel_work *w, float hs, unsigned nodes,
                               float *hess)
 {
-    float blk[4][4][4];
-    int n, m, i, j;
-    dmm_panel_edge_blocks(w, hs, blk);
-    for (n = 0; n < 4; n++) {
-        if (((nodes >> n) & 1u) == 0u) {
-            continue;
-        }
-        for (m = n; m < 4; m++) {
-            float h0 = 0.0f, h1 = 0.0f, h2 = 0.0f, h3 = 0.0f;
-            float *r0, *r1;
-            if (((nodes >> m) & 1u) == 0u) {
-                continue;
-            }
-            for (i = 0; i < 2; i++) {
-                for (j = 0; j < 2; j++) {
-                    float sg = dmm_panel_inc_sign[n][i] * dmm_panel_inc_sign[m][j];
-                    const float *b = blk[dmm_panel_inc_edge[n][i]][dmm_panel_inc_edge[m][j]];
-                    h0 += sg * b[0];
-                    h1 += sg * b[1];
-                    h2 += sg * b[2];
-                    h3 += sg * b[3];
-                }
-            }
-            r0 = hess + 16 * n + 2 * m;
-            r1 = r0 + 8;
-            r0[0] = h0;
-            r0[1] = h1;
-            r1[0] = h2;
-            r1[1] = h3;
-            r0 = hess + 16 * m + 2 * n; /* (m, n) = (n, m)' */
-            r1 = r0 + 8;
-            r0[0] = h0;
-            r0[1] = h2;
-            r1[0] = h1;
-            r1[1] = h3;
-        }
+    dmm_panel_hess h;
+    unsigned n0 = nodes & 1u, n1 = (nodes >> 1) & 1u;
+    unsigned n2 = (nodes >> 2) & 1u, n3 = (nodes >> 3) & 1u;
+    dmm_panel_edge_blocks(w, hs, &h);
+    if (n0) {
+        dmm_panel_node_block(&h, 0, 0, hess);
+        if (n1) dmm_panel_node_block(&h, 0, 1, hess);
+        if (n2) dmm_panel_node_block(&h, 0, 2, hess);
+        if (n3) dmm_panel_node_block(&h, 0, 3, hess);
+    }
+    if (n1) {
+        dmm_panel_node_block(&h, 1, 1, hess);
+        if (n2) dmm_panel_node_block(&h, 1, 2, hess);
+        if (n3) dmm_panel_node_block(&h, 1, 3, hess);
+    }
+    if (n2) {
+        dmm_panel_node_block(&h, 2, 2, hess);
+        if (n3) dmm_panel_node_block(&h, 2, 3, hess);
+    }
+    if (n3) {
+        dmm_panel_node_block(&h, 3, 3, hess);
     }
 }
 
@@ -242,14 +282,8 @@ static void dmm_panel_hessian(const dmm_panel_work *w, float hs, unsigned nodes,
  * c): the Hessian is computed by node blocks. */
 static unsigned dmm_panel_nodes_of(unsigned dofs)
 {
-    unsigned nodes = 0u;
-    int n;
-    for (n = 0; n < 4; n++) {
-        if (((dofs >> (2 * n)) & 3u) != 0u) {
-            nodes |= 1u << n;
-        }
-    }
-    return nodes;
+    return ((dofs & 3u) != 0u) | (unsigned)((dofs & 0xCu) != 0u) << 1 |
+           (unsigned)((dofs & 0x30u) != 0u) << 2 | (unsigned)((dofs & 0xC0u) != 0u) << 3;
 }
 
 int dmm_panel_eval_nodes(const float p[8], dmm_panel_geom *g, float *hess,

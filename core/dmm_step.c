@@ -168,6 +168,11 @@ static void dmm_carve(dmm_instance *s, float *mem, uint16_t *piv)
     dmm_carve_outputs(&s->next, &cur, m);
     s->piv = piv;
     dmm_carve_free(s, piv + m->n_unknowns);
+    s->reach = piv + 2u * m->n_unknowns;
+    dmm_asm_profile(m, s->reach);
+    dmm_lu_reach(s->reach, m->n_unknowns,
+                 m->jac_kind == (uint8_t)DMM_JAC_BAND ? m->band_lower
+                                                      : m->n_unknowns - 1u);
 }
 
 /* Bar outputs at the candidate state; the bars' x force on the insertion. */
@@ -332,16 +337,19 @@ dmm_status dmm_init(dmm_instance *s, const dmm_model *model,
 }
 
 /* Factors the assembled Jacobian, dense or band as the model says. */
-static dmm_outcome dmm_factor(dmm_instance *s)
+/* The Jacobian's storage as the LU sees it. */
+static dmm_lu_shape dmm_shape(const dmm_instance *s)
 {
     const dmm_model *m = s->model;
-    uint32_t bad;
     if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
-        bad = dmm_lu_band_factor(s->jac, m->n_unknowns, m->band_lower,
-                                 m->band_upper, s->piv);
-    } else {
-        bad = dmm_lu_factor(s->jac, m->n_unknowns, s->piv);
+        return dmm_lu_band(m->n_unknowns, m->band_lower, m->band_upper, s->reach);
     }
+    return dmm_lu_dense(m->n_unknowns, s->reach);
+}
+
+static dmm_outcome dmm_factor(dmm_instance *s, const dmm_lu_shape *sh)
+{
+    uint32_t bad = dmm_lu_factor(s->jac, sh, s->piv);
     if (bad != 0u) {
         s->info.failed_unknown = (int16_t)(bad - 1u);
         return DMM_SINGULAR;
@@ -353,16 +361,12 @@ static dmm_outcome dmm_factor(dmm_instance *s)
 static dmm_outcome dmm_newton_solve(dmm_instance *s)
 {
     const dmm_model *m = s->model;
+    dmm_lu_shape sh = dmm_shape(s);
     uint32_t k;
-    if (dmm_factor(s) != DMM_CONVERGED) {
+    if (dmm_factor(s, &sh) != DMM_CONVERGED) {
         return DMM_SINGULAR;
     }
-    if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
-        dmm_lu_band_solve(s->jac, m->n_unknowns, m->band_lower, m->band_upper,
-                          s->piv, s->rhs);
-    } else {
-        dmm_lu_solve(s->jac, m->n_unknowns, s->piv, s->rhs);
-    }
+    dmm_lu_solve(s->jac, &sh, s->piv, s->rhs);
     for (k = 0; k < m->n_unknowns; k++) {
         s->dz[k] = s->rhs[k];
         if (!dmm_isfinite(s->dz[k])) {
@@ -665,7 +669,8 @@ dmm_status dmm_probe_mechanism(dmm_instance *s)
     }
     o = dmm_asm_rigidity(s);
     if (o == DMM_CONVERGED) {
-        o = dmm_factor(s);
+        dmm_lu_shape sh = dmm_shape(s);
+        o = dmm_factor(s, &sh);
     }
     s->info.outcome = (uint8_t)o;
     return o == DMM_CONVERGED ? DMM_OK : DMM_ERR_STEP_FAILED;

@@ -179,8 +179,9 @@ dmm_config dmm_config_default(float dt);
     (18u * (uint32_t)(n_nodes) + 6u * (uint32_t)(n_bars) +                   \
      6u * (uint32_t)(n_panels) + 2u * (uint32_t)(n_unknowns) +                \
      (uint32_t)(jac_len))
-/* Index entries of caller storage: the LU pivots and the list of free DOFs. */
-#define DMM_PIV_LEN(n_unknowns) (2u * (uint32_t)(n_unknowns))
+/* Index entries of caller storage: the LU pivots, the list of free DOFs
+ * and the LU's reach (two per unknown). */
+#define DMM_PIV_LEN(n_unknowns) (4u * (uint32_t)(n_unknowns))
 
 /* Values at the committed state, recomputed after every successful step.
  * They are double-buffered: read them through dmm_instance.out after each
@@ -240,6 +241,9 @@ typedef struct {
     uint16_t *piv;        /* [n_unknowns] LU pivots */
     uint16_t *free_dof;   /* [n_free] the free DOFs, in unknown order */
     uint32_t n_free;
+    uint16_t *reach;      /* [2 n_unknowns] the last row and column each LU
+                             step can find nonzero, from the Jacobian's
+                             sparsity pattern (set up by dmm_init) */
     dmm_outputs out;      /* published outputs */
     dmm_outputs next;     /* candidate outputs */
     dmm_step_info info;

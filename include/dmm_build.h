@@ -52,8 +52,8 @@ typedef struct {
     const dmm_desc_bar *bar;  /* [n_bars] */
     const dmm_desc_panel *panel; /* [n_panels] */
     dmm_material mat;
-    uint8_t jacobian; /* 0: band when it is at most half the dense storage,
-                         else dense; 1: dense; 2: band */
+    uint8_t jacobian; /* 0: band when its storage is smaller than the
+                         dense one, else dense; 1: dense; 2: band */
 } dmm_desc;
 
 /* Storage a built model points into (host-sized, see dmm_config.h). */

@@ -103,7 +103,9 @@ CROSS_UNIT_SRC ?= $(shell grep -L -E 'include "($(CROSS_HOST_ONLY))"' \
                     $(wildcard tests/unit/test_*.c tests/unit/xfail_*.c) /dev/null \
                     | grep -v /dev/null)
 CROSS_UNIT_BIN := $(patsubst tests/unit/%.c,$(CROSS_DIR)/tests/%,$(CROSS_UNIT_SRC))
-CROSS_CORE_OBJ := $(patsubst %.c,$(CROSS_DIR)/obj/%.o,$(wildcard core/*.c))
+# the core, and the tick API with the shipped model tables (test_faults)
+CROSS_CORE_OBJ := $(patsubst %.c,$(CROSS_DIR)/obj/%.o,$(wildcard core/*.c) \
+                    $(wildcard port/baremetal/*.c port/baremetal/models/*.c))
 CROSS_CFLAGS := $(CROSS_ARCH) -O2 -g -ffp-contract=off $(FW_WARN) \
                 -isystem $(CROSS_DIR)/include
 

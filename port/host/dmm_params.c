@@ -13,7 +13,7 @@ const char *const dmm_key_name[DMM_KEY_COUNT] = {
     "start_time", "duration", "dt", "ramp_time", "activation_file",
     "integrator", "theta", "beta", "gamma", "velocity_dependence",
     "force_length", "optimum_muscle_length", "origin_node", "insertion_node",
-    "iterations"};
+    "iterations", "jacobian"};
 
 static const char *const dmm_integrators[4] = {"wilson", "newmark", "velocity",
                                                "static"};
@@ -74,7 +74,7 @@ static int dmm_params_assign(dmm_input *in, dmm_raw *raw, char *text,
                     "density, activation, start_time, duration, dt, ramp_time, "
                     "activation_file, integrator, theta, beta, gamma, "
                     "velocity_dependence, force_length, optimum_muscle_length, "
-                    "origin_node, insertion_node, iterations)",
+                    "origin_node, insertion_node, iterations, jacobian)",
                     key);
         return -1;
     }
@@ -278,6 +278,14 @@ static int dmm_params_solver(const dmm_pctx *c)
                    !c->in->p.given[DMM_KEY_ITERATIONS] || (it >= 1 && it <= 1000),
                    "must be a whole number from 1 to 1000")) {
         return -1;
+    }
+    {
+        static const char *const kinds[3] = {"auto", "dense", "band"};
+        int jk = 0;
+        if (dmm_pword(c, DMM_KEY_JACOBIAN, kinds, 3, &jk) != 0) {
+            return -1;
+        }
+        c->in->p.jacobian = (uint8_t)jk;
     }
     cfg->iterations = (uint16_t)it;
     /* a fixed count is the device's iteration: its result is the result */

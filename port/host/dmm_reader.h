@@ -33,7 +33,7 @@ typedef enum {
     DMM_KEY_DT, DMM_KEY_RAMP_TIME, DMM_KEY_ACTIVATION_FILE, DMM_KEY_INTEGRATOR,
     DMM_KEY_THETA, DMM_KEY_BETA, DMM_KEY_GAMMA, DMM_KEY_VELOCITY_DEPENDENCE,
     DMM_KEY_FORCE_LENGTH, DMM_KEY_OPTIMUM_MUSCLE_LENGTH, DMM_KEY_ORIGIN_NODE,
-    DMM_KEY_INSERTION_NODE, DMM_KEY_ITERATIONS, DMM_KEY_COUNT
+    DMM_KEY_INSERTION_NODE, DMM_KEY_ITERATIONS, DMM_KEY_JACOBIAN, DMM_KEY_COUNT
 } dmm_key;
 
 /* Run parameters: PARAMS.DAT with --set on top. */
@@ -42,6 +42,7 @@ typedef struct {
     dmm_config cfg;
     dmm_schedule sched;
     uint32_t steps;            /* round((duration - start_time) / dt) */
+    uint8_t jacobian;          /* dmm_desc.jacobian: 0 auto, 1 dense, 2 band */
     uint8_t given[DMM_KEY_COUNT];
     dmm_param_src src[DMM_KEY_COUNT];
     char activation_file[DMM_TEXT_PATH]; /* resolved path, "" if none */

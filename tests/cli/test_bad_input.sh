@@ -172,6 +172,8 @@ m=$(model vdep); printf 'velocity_dependence = maybe\n' >"$m/PARAMS.DAT"
 refuse vdep "PARAMS\.DAT:1: velocity_dependence 'maybe' is not one of"
 m=$(model fl); printf 'force_length = cubic\n' >"$m/PARAMS.DAT"
 refuse fl "PARAMS\.DAT:1: force_length 'cubic' is not one of: parabola, piecewise"
+m=$(model jac); printf 'jacobian = sparse\n' >"$m/PARAMS.DAT"
+refuse jac "PARAMS\.DAT:1: jacobian 'sparse' is not one of: auto, dense, band"
 m=$(model duration); printf 'start_time = 2\nduration = 1\n' >"$m/PARAMS.DAT"
 refuse duration 'PARAMS\.DAT:2: duration = 1: must be later than start_time'
 m=$(model same-ends); printf 'origin_node = 2\ninsertion_node = 2\n' >"$m/PARAMS.DAT"

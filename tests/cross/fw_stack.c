@@ -54,7 +54,7 @@ static uint32_t fw_used(uintptr_t top)
 /* -------------------------------------------- the tick under a limit */
 
 #define FW_LIMIT_MAX 8192u
-#define FW_GUARD_BYTES 512u
+#define FW_GUARD_BYTES 4096u /* more than half of any tick's stack */
 /* The limited stack: FW_GUARD_BYTES of guard pattern below the limit. */
 static uint32_t fw_region[(FW_GUARD_BYTES + FW_LIMIT_MAX) / 4u];
 static uint32_t fw_limit_bad;

@@ -1,13 +1,32 @@
 /*
  * test_band.c - the band LU with partial pivoting against known solutions
  * and against the dense LU, and a many-panel muscle stepped with a band
- * Jacobian against the same muscle with a dense one.
+ * Jacobian against the same muscle with a dense one; the reach table
+ * against the LU without it, and the Jacobian's sparsity pattern against
+ * the entries assembly actually writes.
  */
 #include <math.h>
 #include <string.h>
 
+#include "dmm_assemble.h"
 #include "dmm_lu.h"
+#include "dmm_step.h"
 #include "dmm_test.h"
+
+/* The band LU over its whole bandwidth (no reach table). */
+static uint32_t band_factor(float *a, uint32_t n, uint32_t kl, uint32_t ku,
+                            uint16_t *piv)
+{
+    dmm_lu_shape sh = dmm_lu_band(n, kl, ku, NULL);
+    return dmm_lu_factor(a, &sh, piv);
+}
+
+static void band_solve(const float *lu, uint32_t n, uint32_t kl, uint32_t ku,
+                       const uint16_t *piv, float *b)
+{
+    dmm_lu_shape sh = dmm_lu_band(n, kl, ku, NULL);
+    dmm_lu_solve(lu, &sh, piv, b);
+}
 
 #define BAND_NMAX 60
 
@@ -51,8 +70,8 @@ static void band_check_solve(uint32_t n, uint32_t b, double tol)
         }
         rhs[i] = (float)s;
     }
-    assert_int_equal(dmm_lu_band_factor(band_a, n, b, b, piv), 0);
-    dmm_lu_band_solve(band_a, n, b, b, piv, rhs);
+    assert_int_equal(band_factor(band_a, n, b, b, piv), 0);
+    band_solve(band_a, n, b, b, piv, rhs);
     for (i = 0; i < n; i++) {
         assert_close(rhs[i], x[i], tol, 0.0);
     }
@@ -89,10 +108,10 @@ static void test_band_singular(void **state)
     for (j = 8; j <= 12; j++) { /* row 10 = 0: singular at column 10 or before */
         band_a[DMM_LU_BAND_INDEX(10u, j, 2u, 2u)] = 0.0f;
     }
-    assert_true(dmm_lu_band_factor(band_a, 20, 2, 2, piv) != 0u);
+    assert_true(band_factor(band_a, 20, 2, 2, piv) != 0u);
     band_random(20, 2, &seed, 0);
     band_a[DMM_LU_BAND_INDEX(5u, 5u, 2u, 2u)] = NAN;
-    assert_true(dmm_lu_band_factor(band_a, 20, 2, 2, piv) != 0u);
+    assert_true(band_factor(band_a, 20, 2, 2, piv) != 0u);
 }
 
 /* ------------------------------------------------------------- a muscle */
@@ -182,6 +201,167 @@ static void test_band_muscle_matches_dense(void **state)
     assert_true(s[0].out.muscle_force > 1.0f); /* the muscle did pull */
 }
 
+
+/* ------------------------------------------------------------ the reach */
+
+#define REACH_N 48
+
+/* A sparse matrix as a finite-element one is: a sum of small dense blocks
+ * over random index sets (at most 5 indices, spread at most b), with
+ * random values, or zeros on the diagonal; prof gets each row's first and
+ * last column. */
+static void reach_random(float *dense, uint16_t *prof, uint32_t n, uint32_t b,
+                         uint32_t *seed, int zero_diag)
+{
+    uint32_t e, i, j, k;
+    memset(dense, 0, sizeof(float) * n * n);
+    for (i = 0; i < n; i++) {
+        prof[2 * i] = prof[2 * i + 1] = (uint16_t)i;
+        dense[i * n + i] = zero_diag ? 0.0f : (float)dmm_test_uniform(seed, 4.0, 5.0);
+    }
+    for (e = 0; e < n; e++) {
+        uint32_t idx[5], lo = e, m = 1u + (uint32_t)dmm_test_uniform(seed, 1.0, 4.999);
+        idx[0] = lo;
+        for (k = 1; k < m; k++) {
+            idx[k] = lo + (uint32_t)dmm_test_uniform(seed, 0.0, (double)b + 0.999);
+            idx[k] = idx[k] < n ? idx[k] : n - 1u;
+        }
+        for (i = 0; i < m; i++) {
+            for (j = 0; j < m; j++) {
+                uint32_t r = idx[i], c = idx[j];
+                if (r != c || !zero_diag) {
+                    dense[r * n + c] += (float)dmm_test_uniform(seed, -1.0, 1.0);
+                }
+                prof[2 * r] = prof[2 * r] < c ? prof[2 * r] : (uint16_t)c;
+                prof[2 * r + 1] = prof[2 * r + 1] > c ? prof[2 * r + 1] : (uint16_t)c;
+            }
+        }
+    }
+}
+
+/* Skipping the steps' known zeros changes nothing: the same pivots, the
+ * same factors and the same solution (== between floats: the skipped
+ * operations are subtractions of exact zeros), dense and band, with and
+ * without zeros on the diagonal.  And it does skip: the reach is
+ * narrower than the bandwidth somewhere. */
+static void test_reach_skips_only_zeros(void **state)
+{
+    static float dense[REACH_N * REACH_N], lu[2][REACH_N * REACH_N];
+    static float band[2][REACH_N * (3 * 8 + 1)];
+    static uint16_t prof[2 * REACH_N], piv[2][REACH_N];
+    uint32_t seed = 2024u, n = REACH_N, b = 6u, pass, i, j, narrower = 0;
+    (void)state;
+    for (pass = 0; pass < 8; pass++) {
+        float x[2][REACH_N], y[2][REACH_N];
+        int zd = (int)(pass & 1u);
+        reach_random(dense, prof, n, b, &seed, zd);
+        for (i = 0; i < n; i++) {
+            assert_true(prof[2 * i] + b >= i && prof[2 * i + 1] <= i + b);
+        }
+        dmm_lu_reach(prof, n, b);
+        for (i = 0; i < n; i++) {
+            narrower += prof[2 * i] < (i + b < n ? i + b : n - 1u);
+            x[0][i] = x[1][i] = y[0][i] = y[1][i] = (float)i - 7.5f;
+        }
+        for (i = 0; i < 2; i++) { /* dense: without and with the reach */
+            dmm_lu_shape sh = dmm_lu_dense(n, i ? prof : NULL);
+            memcpy(lu[i], dense, sizeof dense);
+            assert_int_equal(dmm_lu_factor(lu[i], &sh, piv[i]), 0);
+            dmm_lu_solve(lu[i], &sh, piv[i], x[i]);
+        }
+        for (i = 0; i < 2; i++) { /* band, kl = ku = b */
+            dmm_lu_shape sh = dmm_lu_band(n, b, b, i ? prof : NULL);
+            memset(band[i], 0, sizeof band[i]);
+            for (j = 0; j < n * n; j++) {
+                uint32_t r = j / n, c = j % n;
+                if (c + b >= r && c <= r + b) {
+                    band[i][DMM_LU_BAND_INDEX(r, c, b, b)] = dense[j];
+                }
+            }
+            assert_int_equal(dmm_lu_factor(band[i], &sh, piv[i]), 0);
+            dmm_lu_solve(band[i], &sh, piv[i], y[i]);
+        }
+        for (i = 0; i < n; i++) {
+            assert_true(x[0][i] == x[1][i] && isfinite(x[0][i]));
+            assert_true(y[0][i] == y[1][i] && isfinite(y[0][i]));
+            assert_close(y[0][i], x[0][i], 1e-4, 1e-3); /* band = dense */
+        }
+        for (j = 0; j < n * n; j++) {
+            assert_true(lu[0][j] == lu[1][j]);
+        }
+    }
+    assert_true(narrower > 0u);
+}
+
+/* A reach that is too short is caught by the same comparison: the test
+ * above would fail if dmm_lu_reach dropped a row (here by hand). */
+static void test_reach_too_short_differs(void **state)
+{
+    static float dense[REACH_N * REACH_N], lu[2][REACH_N * REACH_N];
+    static uint16_t prof[2 * REACH_N], piv[2][REACH_N];
+    uint32_t seed = 77u, n = REACH_N, i, differ = 0;
+    (void)state;
+    reach_random(dense, prof, n, 6u, &seed, 0);
+    dmm_lu_reach(prof, n, 6u);
+    for (i = 0; i < n; i++) {
+        if (prof[2 * i] > i) {
+            prof[2 * i]--; /* one row fewer at every step that has rows */
+        }
+    }
+    for (i = 0; i < 2; i++) {
+        dmm_lu_shape sh = dmm_lu_dense(n, i ? prof : NULL);
+        memcpy(lu[i], dense, sizeof dense);
+        assert_int_equal(dmm_lu_factor(lu[i], &sh, piv[i]), 0);
+    }
+    for (i = 0; i < n * n; i++) {
+        differ += lu[0][i] != lu[1][i];
+    }
+    assert_true(differ > 0u);
+}
+
+/* Every entry assembly writes lies inside the pattern dmm_asm_profile
+ * gives, and the pattern is not wider than the model's bandwidth: a
+ * muscle mid-contraction (stressed, moving, multipliers nonzero, so every
+ * term of the Jacobian is present), dense storage. */
+static void test_profile_covers_assembly(void **state)
+{
+    static dmm_model_store st;
+    static dmm_test_storage mem;
+    static uint16_t prof[2 * DMM_MAX_UNKNOWNS];
+    dmm_model m;
+    dmm_instance s;
+    dmm_config c = dmm_config_default(0.002f);
+    dmm_desc d = band_muscle(1);
+    dmm_asm_norms nrm;
+    uint32_t k, r, col, n, inside = 0;
+    (void)state;
+    assert_int_equal(dmm_build(&d, &st, &m, NULL), DMM_BUILD_OK);
+    dmm_test_init(&s, &m, &c, &mem);
+    for (k = 1; k <= 20; k++) {
+        assert_int_equal(dmm_step(&s, (float)k / 40.0f), DMM_OK);
+    }
+    (void)dmm_step_start(&s, 0.5f);
+    assert_int_equal(dmm_asm_eval(&s, 0.5f, 1, &nrm), DMM_CONVERGED);
+    dmm_asm_profile(&m, prof);
+    n = m.n_unknowns;
+    for (r = 0; r < n; r++) {
+        assert_true(prof[2 * r] <= r && prof[2 * r + 1] >= r);
+        assert_true(prof[2 * r] + m.band_lower >= r && prof[2 * r + 1] <= r + m.band_upper);
+        for (col = 0; col < n; col++) {
+            float v = s.jac[r * n + col];
+            if (v != 0.0f) {
+                if (col < prof[2 * r] || col > prof[2 * r + 1]) {
+                    print_error("J(%u, %u) = %g outside columns %u..%u\n", (unsigned)r,
+                                (unsigned)col, (double)v, prof[2 * r], prof[2 * r + 1]);
+                    fail();
+                }
+                inside++;
+            }
+        }
+    }
+    assert_true(inside > 4u * n); /* the matrix was really assembled */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -189,6 +369,9 @@ int main(void)
         cmocka_unit_test(test_band_needs_pivoting),
         cmocka_unit_test(test_band_singular),
         cmocka_unit_test(test_band_muscle_matches_dense),
+        cmocka_unit_test(test_reach_skips_only_zeros),
+        cmocka_unit_test(test_reach_too_short_differs),
+        cmocka_unit_test(test_profile_covers_assembly),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

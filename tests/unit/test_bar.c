@@ -152,7 +152,7 @@ static void test_length_direction_rate(void **state)
     dmm_bar b = make_bar(DMM_BAR_SHEATH, 1.0);
     bar_dofs q = {{0.1f, -0.2f, 0.35f, 0.15f}, {5.0f, -12.0f, -8.0f, 15.0f}};
     double u[4], v[4];
-    dmm_bar_state s;
+    dmm_bar_state s = DMM_BAR_STATE_ZERO;
     ref_state r;
     (void)state;
     to_double(q.u, u, 4);
@@ -197,7 +197,7 @@ static void test_rigid_motion_sheath(void **state)
     static const double t[2] = {3.7, -1.9};
     dmm_bar b = make_bar(DMM_BAR_SHEATH, 1.0);
     bar_dofs q = {{0}, {1.0f, 2.0f, 1.0f, 2.0f}};
-    dmm_bar_state s;
+    dmm_bar_state s = DMM_BAR_STATE_ZERO;
     size_t k;
     (void)state;
     for (k = 0; k < 4; k++) {
@@ -217,7 +217,7 @@ static void test_rigid_motion_fibre(void **state)
     const double w = 3.0; /* rad/s: v = w x (x - 0), purely rotational */
     dmm_bar b = make_bar(DMM_BAR_FIBRE, 1.07);
     bar_dofs q;
-    dmm_bar_state s, s0;
+    dmm_bar_state s = DMM_BAR_STATE_ZERO, s0 = DMM_BAR_STATE_ZERO;
     bar_dofs rest = {{0}, {0}};
     size_t k;
     int c;
@@ -250,7 +250,7 @@ static void check_fibre_force(dmm_force_length fl, double lam0, int use_fv,
 {
     dmm_bar b = make_bar(DMM_BAR_FIBRE, lam0);
     double u[4], v[4];
-    dmm_bar_state s;
+    dmm_bar_state s = DMM_BAR_STATE_ZERO;
     ref_state r;
     to_double(q->u, u, 4);
     to_double(q->v, v, 4);
@@ -278,7 +278,7 @@ static void test_collapsed_bar(void **state)
 {
     dmm_bar b = make_bar(DMM_BAR_SHEATH, 1.0);
     bar_dofs q = {{0.0f, 0.0f, 0.0f, 0.0f}, {0}};
-    dmm_bar_state s;
+    dmm_bar_state s = DMM_BAR_STATE_ZERO;
     (void)state;
     q.u[2] = -b.d0[0];
     q.u[3] = -b.d0[1];
@@ -320,7 +320,7 @@ static void core_f_moved(const tangent_case *t, int c, double h, double f[2],
                          double *step)
 {
     bar_dofs q = t->q;
-    dmm_bar_state s;
+    dmm_bar_state s = DMM_BAR_STATE_ZERO;
     float up = (float)((double)q.u[2 + c] + h);
     q.v[2 + c] = (float)((double)q.v[2 + c] + t->c_v * ((double)up - (double)q.u[2 + c]));
     *step = (double)up - (double)q.u[2 + c];
@@ -351,7 +351,7 @@ static void check_tangent_exact(const tangent_case *t)
 {
     const double h = 1e-5;
     float kb[4];
-    dmm_bar_state s;
+    dmm_bar_state s = DMM_BAR_STATE_ZERO;
     double fp[2], fm[2];
     int r, c;
     core_tangent(t, kb, &s);
@@ -378,7 +378,7 @@ static void check_tangent_float_fd(const tangent_case *t)
 {
     const double h = 1e-2, h3 = 2e-2;
     float kb[4];
-    dmm_bar_state s;
+    dmm_bar_state s = DMM_BAR_STATE_ZERO;
     double fp[2], fm[2], r1[2], r2[2], r3[2], r4[2], sp, sm;
     int r, c;
     core_tangent(t, kb, &s);
@@ -462,7 +462,7 @@ static void test_tangent_unsymmetric_with_fv(void **state)
 {
     tangent_case t = make_case(DMM_BAR_FIBRE, DMM_FL_PARABOLA, 1.05, 1, c_v_wilson);
     float kb[4];
-    dmm_bar_state s;
+    dmm_bar_state s = DMM_BAR_STATE_ZERO;
     (void)state;
     core_tangent(&t, kb, &s);
     assert_true(fabs((double)kb[1] - (double)kb[2]) >

@@ -342,7 +342,7 @@ static void row_noise(dmm_instance *in, float act, double *noise)
     int b, d, p, c, j;
     memset(noise, 0, sizeof(double) * m->n_unknowns);
     for (b = 0; b < m->n_bars; b++) {
-        dmm_bar_state s;
+        dmm_bar_state s = DMM_BAR_STATE_ZERO;
         double mag;
         assert_int_equal(dmm_bar_eval(&m->bar[b], (dmm_force_length)m->force_length,
                                       in->us, in->vs, act, in->use_fv, &s), 0);

@@ -20,6 +20,26 @@
 #include "dmm_lu.h"
 #include "dmm_test.h"
 
+/* The dense and band LU over their whole bandwidth (no reach table). */
+static uint32_t lu_factor(float *a, uint32_t n, uint16_t *piv)
+{
+    dmm_lu_shape sh = dmm_lu_dense(n, NULL);
+    return dmm_lu_factor(a, &sh, piv);
+}
+
+static void lu_solve(const float *lu, uint32_t n, const uint16_t *piv, float *b)
+{
+    dmm_lu_shape sh = dmm_lu_dense(n, NULL);
+    dmm_lu_solve(lu, &sh, piv, b);
+}
+
+static uint32_t band_factor(float *a, uint32_t n, uint32_t kl, uint32_t ku,
+                            uint16_t *piv)
+{
+    dmm_lu_shape sh = dmm_lu_band(n, kl, ku, NULL);
+    return dmm_lu_factor(a, &sh, piv);
+}
+
 #define UROUND (0.5 * (double)FLT_EPSILON)
 #define NMAX 40
 
@@ -125,8 +145,8 @@ static void check_solve(const lu_case *c)
         bd[i] = (double)b[i];
     }
     memcpy(lu, c->a, sizeof(float) * (size_t)(n * n));
-    assert_int_equal(dmm_lu_factor(lu, (uint32_t)n, piv), 0);
-    dmm_lu_solve(lu, (uint32_t)n, piv, b);
+    assert_int_equal(lu_factor(lu, (uint32_t)n, piv), 0);
+    lu_solve(lu, (uint32_t)n, piv, b);
     for (i = 0; i < n; i++) {
         double r = bd[i];
         assert_true(isfinite(b[i]));
@@ -230,9 +250,9 @@ static void test_needs_row_exchange(void **state)
     float b[2] = {3.0f, -7.0f};
     uint16_t piv[2];
     (void)state;
-    assert_int_equal(dmm_lu_factor(lu, 2, piv), 0);
+    assert_int_equal(lu_factor(lu, 2, piv), 0);
     assert_int_equal(piv[0], 1);
-    dmm_lu_solve(lu, 2, piv, b);
+    lu_solve(lu, 2, piv, b);
     assert_true(b[0] == -7.0f && b[1] == 3.0f); /* exact: a permutation */
     set_matrix(&c, 2, swap2);
     c.x[0] = 0.25;
@@ -250,7 +270,7 @@ static uint32_t factor_of(const float *a, uint32_t n)
     float lu[16];
     uint16_t piv[4];
     memcpy(lu, a, sizeof(float) * n * n);
-    return dmm_lu_factor(lu, n, piv);
+    return lu_factor(lu, n, piv);
 }
 
 static void test_singular_reports_column(void **state)
@@ -306,13 +326,13 @@ static void test_overflow_during_elimination(void **state)
     float band[2 * 4] = {0};
     uint16_t piv[2];
     (void)state;
-    assert_true(dmm_lu_factor(a, 2, piv) != 0u);
+    assert_true(lu_factor(a, 2, piv) != 0u);
     /* the same matrix in band storage, kl = ku = 1 (width 4) */
     band[DMM_LU_BAND_INDEX(0u, 0u, 1u, 1u)] = 2e38f;
     band[DMM_LU_BAND_INDEX(0u, 1u, 1u, 1u)] = 3e38f;
     band[DMM_LU_BAND_INDEX(1u, 0u, 1u, 1u)] = 3e38f;
     band[DMM_LU_BAND_INDEX(1u, 1u, 1u, 1u)] = -3e38f;
-    assert_true(dmm_lu_band_factor(band, 2, 1, 1, piv) != 0u);
+    assert_true(band_factor(band, 2, 1, 1, piv) != 0u);
 }
 
 static void test_scale(void **state)

@@ -85,14 +85,13 @@ static double newton_update(dmm_instance *in, float act)
     dmm_asm_norms n;
     int d;
     assert_int_equal(dmm_asm_eval(in, act, 1, &n), DMM_CONVERGED);
-    if (m->jac_kind == DMM_JAC_BAND) {
-        assert_int_equal(dmm_lu_band_factor(in->jac, m->n_unknowns, m->band_lower,
-                                            m->band_upper, in->piv), 0);
-        dmm_lu_band_solve(in->jac, m->n_unknowns, m->band_lower, m->band_upper,
-                          in->piv, in->rhs);
-    } else {
-        assert_int_equal(dmm_lu_factor(in->jac, m->n_unknowns, in->piv), 0);
-        dmm_lu_solve(in->jac, m->n_unknowns, in->piv, in->rhs);
+    {
+        dmm_lu_shape sh = m->jac_kind == DMM_JAC_BAND
+                              ? dmm_lu_band(m->n_unknowns, m->band_lower,
+                                            m->band_upper, in->reach)
+                              : dmm_lu_dense(m->n_unknowns, in->reach);
+        assert_int_equal(dmm_lu_factor(in->jac, &sh, in->piv), 0);
+        dmm_lu_solve(in->jac, &sh, in->piv, in->rhs);
     }
     for (d = 0; d < 2 * m->n_nodes; d++) {
         if (m->unk[d] >= 0) in->dus[d] += in->rhs[m->unk[d]];
