@@ -26,8 +26,9 @@ static void dmm_asm_clear(dmm_instance *inst, int want_jac)
     for (k = 0; k < m->n_unknowns; k++) {
         inst->rhs[k] = 0.0f;
     }
-    for (k = 0; want_jac && k < m->jac_len; k++) {
-        inst->jac[k] = 0.0f;
+    if (want_jac) {
+        dmm_lu_shape sh = dmm_asm_shape(inst);
+        dmm_lu_zero(inst->jac, &sh); /* all the LU will read */
     }
 }
 
@@ -275,7 +276,7 @@ static void dmm_asm_couple(uint16_t *prof, const int16_t *idx, int count)
     }
     for (c = 0; c < count; c++) {
         if (idx[c] >= 0) {
-            uint16_t *r = prof + 2 * idx[c];
+            uint16_t *r = prof + DMM_LU_REACH_STRIDE * (uint32_t)idx[c];
             r[0] = r[0] < (uint16_t)lo ? r[0] : (uint16_t)lo;
             r[1] = r[1] > (uint16_t)hi ? r[1] : (uint16_t)hi;
         }
@@ -286,8 +287,8 @@ void dmm_asm_profile(const dmm_model *m, uint16_t *prof)
 {
     uint32_t k;
     for (k = 0; k < m->n_unknowns; k++) {
-        prof[2u * k] = (uint16_t)k; /* the diagonal: mass, or the pivot */
-        prof[2u * k + 1u] = (uint16_t)k;
+        prof[DMM_LU_REACH_STRIDE * k] = (uint16_t)k; /* the diagonal */
+        prof[DMM_LU_REACH_STRIDE * k + 1u] = (uint16_t)k;
     }
     for (k = 0; k < m->n_bars; k++) {
         dmm_asm_couple(prof, m->bar[k].unk, 4);

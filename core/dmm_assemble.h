@@ -39,10 +39,20 @@ dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
  * Into inst->jac; returns DMM_CONVERGED or DMM_COLLAPSED. */
 dmm_outcome dmm_asm_rigidity(dmm_instance *inst);
 
-/* The Jacobian's sparsity pattern: prof[2r] and prof[2r + 1] are the first
+/* The Jacobian's sparsity pattern: prof[3r] and prof[3r + 1] are the first
  * and last column of row r that can be nonzero (bars couple the unknowns
  * of their two nodes; panels those of their four nodes and multiplier). */
 void dmm_asm_profile(const dmm_model *m, uint16_t *prof);
+
+/* The Jacobian's storage as the LU sees it. */
+static inline dmm_lu_shape dmm_asm_shape(const dmm_instance *inst)
+{
+    const dmm_model *m = inst->model;
+    if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
+        return dmm_lu_band(m->n_unknowns, m->band_lower, m->band_upper, inst->reach);
+    }
+    return dmm_lu_dense(m->n_unknowns, inst->reach);
+}
 
 /* Index of Jacobian entry (row r, column c) in inst->jac. */
 static inline uint32_t dmm_asm_jac_index(const dmm_model *m, uint32_t r,

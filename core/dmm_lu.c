@@ -11,24 +11,34 @@
 
 #include "dmm_math.h"
 
-/* max |a_i| by the bit patterns: with the sign bit cleared, the order of
+/* max |a_i| as a bit pattern: with the sign bit cleared, the order of
  * IEEE floats is the order of their bits as integers, and any NaN sorts
  * above Inf (0x7F800000). */
-float dmm_lu_scale(const float *a, uint32_t len)
+static uint32_t dmm_lu_max_bits(const float *a, uint32_t len)
 {
     uint32_t big = 0u, i;
-    float out;
     for (i = 0; i < len; i++) {
         uint32_t b;
         memcpy(&b, &a[i], sizeof b);
         b &= 0x7FFFFFFFu;
         big = b > big ? b : big;
     }
+    return big;
+}
+
+static float dmm_lu_bits_float(uint32_t big)
+{
+    float out;
     if (big > 0x7F800000u) {
         big = 0x7FC00000u; /* some entry was NaN: say so with a quiet NaN */
     }
     memcpy(&out, &big, sizeof out);
     return out;
+}
+
+float dmm_lu_scale(const float *a, uint32_t len)
+{
+    return dmm_lu_bits_float(dmm_lu_max_bits(a, len));
 }
 
 static uint32_t dmm_lu_min(uint32_t a, uint32_t b)
@@ -67,12 +77,53 @@ static void dmm_lu_limits(const dmm_lu_shape *s, uint32_t k, uint32_t *row,
                           uint32_t *col)
 {
     if (s->reach != 0) {
-        *row = s->reach[2u * k];
-        *col = s->reach[2u * k + 1u];
+        *row = s->reach[DMM_LU_REACH_STRIDE * k];
+        *col = s->reach[DMM_LU_REACH_STRIDE * k + 1u];
     } else {
         *row = dmm_lu_min(s->n - 1u, k + s->kl);
         *col = dmm_lu_min(s->n - 1u, k + s->ku);
     }
+}
+
+/* The columns of row i the factorisation can touch: from the first step
+ * whose rows include i to the last column of step i.  Row i holds no
+ * nonzero left of it, ever. */
+static void dmm_lu_row_span(const dmm_lu_shape *s, uint32_t i, uint32_t *first,
+                            uint32_t *last)
+{
+    uint32_t row;
+    if (s->reach != 0) {
+        *first = s->reach[DMM_LU_REACH_STRIDE * i + 2u];
+    } else {
+        *first = i > s->kl ? i - s->kl : 0u;
+    }
+    dmm_lu_limits(s, i, &row, last);
+}
+
+void dmm_lu_zero(float *a, const dmm_lu_shape *s)
+{
+    uint32_t i, first, last;
+    for (i = 0; i < s->n; i++) {
+        float *r = a + i * s->stride + s->offset;
+        uint32_t j;
+        dmm_lu_row_span(s, i, &first, &last);
+        for (j = first; j <= last; j++) {
+            r[j] = 0.0f; /* rows are short: a loop beats a call of memset */
+        }
+    }
+}
+
+/* max |a_ij| over what the factorisation reads. */
+static float dmm_lu_matrix_scale(const float *a, const dmm_lu_shape *s)
+{
+    uint32_t i, first, last, big = 0u;
+    for (i = 0; i < s->n; i++) {
+        uint32_t b;
+        dmm_lu_row_span(s, i, &first, &last);
+        b = dmm_lu_max_bits(a + i * s->stride + s->offset + first, last - first + 1u);
+        big = b > big ? b : big;
+    }
+    return dmm_lu_bits_float(big);
 }
 
 /* Swaps columns k .. last of rows k and p. */
@@ -88,7 +139,7 @@ static void dmm_lu_swap(float *rk, float *rp, uint32_t k, uint32_t last)
 
 uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
 {
-    float thr = DMM_LU_PIVOT_TOL * dmm_lu_scale(a, s->len);
+    float thr = DMM_LU_PIVOT_TOL * dmm_lu_matrix_scale(a, s);
     uint32_t k, i, j;
 
     if (!dmm_isfinite(thr)) {
@@ -111,9 +162,9 @@ uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
             return k + 1u; /* tiny, NaN, or overflowed during elimination */
         }
         piv[k] = (uint16_t)p;
-        if (p != k) {
-            dmm_lu_swap(rk, a + p * s->stride + s->offset, k, last);
-        }
+        /* even when p == k: the same work whichever row wins, so that a
+           factorisation costs the same every time (p == k swaps nothing) */
+        dmm_lu_swap(rk, a + p * s->stride + s->offset, k, last);
         inv = 1.0f / rk[k];
         for (i = k + 1u; i <= rows; i++) {
             float *ri = a + i * s->stride + s->offset;
@@ -135,12 +186,9 @@ void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv, f
         uint32_t p = piv[k];
         float bk;
         dmm_lu_limits(s, k, &rows, &last);
-        if (p != k) {
-            float t = b[k];
-            b[k] = b[p];
-            b[p] = t;
-        }
-        bk = b[k];
+        bk = b[p]; /* the exchange, unconditional as in the factorisation */
+        b[p] = b[k];
+        b[k] = bk;
         for (i = k + 1u; i <= rows; i++) {
             b[i] -= lu[i * s->stride + s->offset + k] * bk;
         }
@@ -157,31 +205,39 @@ void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv, f
     }
 }
 
-/* From prof[2i] = first and prof[2i + 1] = last column of row i to the
+/* From prof[3i] = first and prof[3i + 1] = last column of row i to the
  * reach of each step.  Step k touches the rows whose first column is at
  * most k: partial pivoting only exchanges such rows among themselves, and
  * eliminating gives every one of them a nonzero at column k.  Rows below
  * kl never qualify, so the scan for step k stops at k + kl.  Step k's
  * rows reach no further right than the furthest of them; their extents
  * only ever grow to that.  Both reaches are running maxima, and row k's
- * own entries are read before step k overwrites them. */
+ * own entries are read before step k overwrites them.  Then each row's
+ * first touched column: the first step whose rows include it. */
 void dmm_lu_reach(uint16_t *prof, uint32_t n, uint32_t kl)
 {
+    const uint32_t w = DMM_LU_REACH_STRIDE;
     uint32_t k, i, row = 0u, col = 0u, seen = 0u; /* rows 0 .. seen-1 counted */
     for (k = 0; k < n; k++) {
         uint32_t top = dmm_lu_min(n - 1u, k + kl);
         row = row > k ? row : k;
         for (i = row + 1u; i <= top; i++) {
-            if (prof[2u * i] <= k) {
+            if (prof[w * i] <= k) {
                 row = i;
             }
         }
         for (; seen <= row; seen++) {
-            uint32_t c = prof[2u * seen + 1u];
+            uint32_t c = prof[w * seen + 1u];
             col = c > col ? c : col;
         }
         col = col > k ? col : k;
-        prof[2u * k] = (uint16_t)row;
-        prof[2u * k + 1u] = (uint16_t)col;
+        prof[w * k] = (uint16_t)row;
+        prof[w * k + 1u] = (uint16_t)col;
+    }
+    for (i = 0, k = 0; i < n; i++) {
+        while (prof[w * k] < i) {
+            k++;
+        }
+        prof[w * i + 2u] = (uint16_t)k;
     }
 }

@@ -4,8 +4,9 @@
  *
  * Pivot test (the one place singularity is decided): a pivot p passes when
  *   |p| > DMM_LU_PIVOT_TOL * max|a_ij|,
- * the largest magnitude being taken over the whole matrix before any
- * elimination.  The comparison is written so that a NaN pivot (or a NaN or
+ * the largest magnitude being taken before any elimination over every
+ * entry the factorisation reads (with a reach table, those outside it are
+ * known zeros, not part of the matrix).  The comparison is written so that a NaN pivot (or a NaN or
  * Inf anywhere in the matrix, which makes the scale NaN or Inf) fails it,
  * and so does a pivot that overflowed to Inf during the elimination.
  */
@@ -22,8 +23,10 @@
  * band storage (below) stride 2 kl + ku and offset kl.  kl and ku bound
  * L's and U's bandwidths (n - 1 for dense; U's includes the fill of
  * pivoting).  reach, when not NULL, holds for each step k the last row
- * (reach[2k]) and last column (reach[2k + 1]) the step can find nonzero:
+ * (reach[3k]) and last column (reach[3k + 1]) the step can find nonzero,
+ * and the first column of row k it can touch (reach[3k + 2]):
  * see dmm_lu_reach.  Without it every step works to the bandwidths. */
+#define DMM_LU_REACH_STRIDE 3u /* reach entries per unknown */
 typedef struct {
     uint32_t n, stride, offset, len; /* len: floats of storage */
     uint32_t kl, ku;
@@ -43,6 +46,11 @@ typedef struct {
 dmm_lu_shape dmm_lu_dense(uint32_t n, const uint16_t *reach);
 dmm_lu_shape dmm_lu_band(uint32_t n, uint32_t kl, uint32_t ku, const uint16_t *reach);
 
+/* Zeroes every entry the factorisation reads or writes (and no other): the
+ * Jacobian's storage before assembly.  Entries outside stay as they were
+ * and are never read. */
+void dmm_lu_zero(float *a, const dmm_lu_shape *s);
+
 /* Factors the matrix in place: L (unit diagonal) below, U on and above
  * the diagonal; piv[k] is the row exchanged with row k at step k.
  * Returns 0, or k + 1 when the pivot of column k fails the test (then a
@@ -53,9 +61,9 @@ uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv);
 void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv,
                   float *b);
 
-/* Turns prof[2i], prof[2i + 1] = the first and last column where row i of
+/* Turns prof[3i], prof[3i + 1] = the first and last column where row i of
  * the matrix can be nonzero (before any elimination) into the reach of
- * each step, in place.  kl: the matrix's lower bandwidth (row i's first
+ * each step, in place (prof[3i + 2] is only written).  kl: the matrix's lower bandwidth (row i's first
  * column is at least i - kl).  The reach depends on the sparsity pattern
  * alone, never on the values, so it costs the same every factorisation,
  * and it skips only products with exact zeros: the factors are the same

@@ -148,7 +148,7 @@ static void dmm_carve_free(dmm_instance *s, uint16_t *list)
 static void dmm_carve(dmm_instance *s, float *mem, uint16_t *piv)
 {
     const dmm_model *m = s->model;
-    uint32_t nd = 2u * m->n_nodes;
+    uint32_t nd = 2u * m->n_nodes, k;
     float *cur = mem;
     s->u = dmm_take(&cur, nd);
     s->v = dmm_take(&cur, nd);
@@ -168,6 +168,9 @@ static void dmm_carve(dmm_instance *s, float *mem, uint16_t *piv)
     dmm_carve_outputs(&s->next, &cur, m);
     s->piv = piv;
     dmm_carve_free(s, piv + m->n_unknowns);
+    for (k = 0; k < m->jac_len; k++) {
+        s->jac[k] = 0.0f; /* what assembly never clears stays zero */
+    }
     s->reach = piv + 2u * m->n_unknowns;
     dmm_asm_profile(m, s->reach);
     dmm_lu_reach(s->reach, m->n_unknowns,
@@ -337,16 +340,6 @@ dmm_status dmm_init(dmm_instance *s, const dmm_model *model,
 }
 
 /* Factors the assembled Jacobian, dense or band as the model says. */
-/* The Jacobian's storage as the LU sees it. */
-static dmm_lu_shape dmm_shape(const dmm_instance *s)
-{
-    const dmm_model *m = s->model;
-    if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
-        return dmm_lu_band(m->n_unknowns, m->band_lower, m->band_upper, s->reach);
-    }
-    return dmm_lu_dense(m->n_unknowns, s->reach);
-}
-
 static dmm_outcome dmm_factor(dmm_instance *s, const dmm_lu_shape *sh)
 {
     uint32_t bad = dmm_lu_factor(s->jac, sh, s->piv);
@@ -361,7 +354,7 @@ static dmm_outcome dmm_factor(dmm_instance *s, const dmm_lu_shape *sh)
 static dmm_outcome dmm_newton_solve(dmm_instance *s)
 {
     const dmm_model *m = s->model;
-    dmm_lu_shape sh = dmm_shape(s);
+    dmm_lu_shape sh = dmm_asm_shape(s);
     uint32_t k;
     if (dmm_factor(s, &sh) != DMM_CONVERGED) {
         return DMM_SINGULAR;
@@ -618,15 +611,20 @@ static int dmm_accepted(const dmm_instance *s, dmm_outcome o)
            s->cfg.accept_unconverged != 0u;
 }
 
-/* Newton at the solve point, then the candidate state and its outputs. */
-static dmm_outcome dmm_step_solve(dmm_instance *s, float activation)
+/* The built-in Newton: a fixed count, or to convergence on the host. */
+static dmm_outcome dmm_newton(dmm_instance *s, float act, dmm_asm_norms *n)
 {
-    dmm_asm_norms n = {0.0f, 0.0f};
-    float act_s = dmm_step_start(s, activation);
-    dmm_outcome o = s->cfg.iterations != 0u ? dmm_newton_fixed(s, act_s, &n)
-                                            : dmm_newton_converge(s, act_s, &n);
-    s->info.residual = n.residual;
-    s->info.constraint = n.constraint;
+    return s->cfg.iterations != 0u ? dmm_newton_fixed(s, act, n)
+                                   : dmm_newton_converge(s, act, n);
+}
+
+/* After Newton ended with outcome o and norms n: the candidate state and
+ * its outputs, then the commit, or the failure with the state untouched. */
+static dmm_status dmm_step_end(dmm_instance *s, float activation, dmm_outcome o,
+                               const dmm_asm_norms *n)
+{
+    s->info.residual = n->residual;
+    s->info.constraint = n->constraint;
     if (o == DMM_CONVERGED || o == DMM_INACCURATE || dmm_accepted(s, o)) {
         dmm_outcome out;
         dmm_advance(s);
@@ -635,16 +633,6 @@ static dmm_outcome dmm_step_solve(dmm_instance *s, float activation)
             o = out;
         }
     }
-    return o;
-}
-
-dmm_status dmm_step(dmm_instance *s, float activation)
-{
-    dmm_outcome o;
-    if (s == 0 || s->model == 0 || !dmm_activation_valid(activation)) {
-        return DMM_ERR_ARGUMENT;
-    }
-    o = dmm_step_solve(s, activation);
     s->info.outcome = (uint8_t)o;
     if (o != DMM_CONVERGED && o != DMM_INACCURATE && !dmm_accepted(s, o)) {
         s->info.failed_steps++;
@@ -654,6 +642,31 @@ dmm_status dmm_step(dmm_instance *s, float activation)
     s->t += s->cfg.dt;
     s->info.steps++;
     return DMM_OK;
+}
+
+dmm_status dmm_step(dmm_instance *s, float activation)
+{
+    dmm_asm_norms n = {0.0f, 0.0f};
+    dmm_outcome o;
+    if (s == 0 || s->model == 0 || !dmm_activation_valid(activation)) {
+        return DMM_ERR_ARGUMENT;
+    }
+    o = dmm_newton(s, dmm_step_start(s, activation), &n);
+    return dmm_step_end(s, activation, o, &n);
+}
+
+/* The same with another Newton; a separate function (not dmm_step through
+ * a pointer) so that the tick's call graph stays static for the stack
+ * bound, and the firmware does not link it unless it is used. */
+dmm_status dmm_step_with(dmm_instance *s, float activation, dmm_newton_fn fn, void *ctx)
+{
+    dmm_asm_norms n = {0.0f, 0.0f};
+    dmm_outcome o;
+    if (s == 0 || s->model == 0 || fn == 0 || !dmm_activation_valid(activation)) {
+        return DMM_ERR_ARGUMENT;
+    }
+    o = fn(s, dmm_step_start(s, activation), &n, ctx);
+    return dmm_step_end(s, activation, o, &n);
 }
 
 dmm_status dmm_probe_mechanism(dmm_instance *s)
@@ -669,7 +682,7 @@ dmm_status dmm_probe_mechanism(dmm_instance *s)
     }
     o = dmm_asm_rigidity(s);
     if (o == DMM_CONVERGED) {
-        dmm_lu_shape sh = dmm_shape(s);
+        dmm_lu_shape sh = dmm_asm_shape(s);
         o = dmm_factor(s, &sh);
     }
     s->info.outcome = (uint8_t)o;

@@ -180,8 +180,8 @@ dmm_config dmm_config_default(float dt);
      6u * (uint32_t)(n_panels) + 2u * (uint32_t)(n_unknowns) +                \
      (uint32_t)(jac_len))
 /* Index entries of caller storage: the LU pivots, the list of free DOFs
- * and the LU's reach (two per unknown). */
-#define DMM_PIV_LEN(n_unknowns) (4u * (uint32_t)(n_unknowns))
+ * and the LU's reach (three per unknown). */
+#define DMM_PIV_LEN(n_unknowns) (5u * (uint32_t)(n_unknowns))
 
 /* Values at the committed state, recomputed after every successful step.
  * They are double-buffered: read them through dmm_instance.out after each
@@ -241,9 +241,9 @@ typedef struct {
     uint16_t *piv;        /* [n_unknowns] LU pivots */
     uint16_t *free_dof;   /* [n_free] the free DOFs, in unknown order */
     uint32_t n_free;
-    uint16_t *reach;      /* [2 n_unknowns] the last row and column each LU
-                             step can find nonzero, from the Jacobian's
-                             sparsity pattern (set up by dmm_init) */
+    uint16_t *reach;      /* [3 n_unknowns] where each LU step can find
+                             nonzeros, from the Jacobian's sparsity
+                             pattern (core/dmm_lu.h; set up by dmm_init) */
     dmm_outputs out;      /* published outputs */
     dmm_outputs next;     /* candidate outputs */
     dmm_step_info info;

@@ -216,7 +216,7 @@ static void reach_random(float *dense, uint16_t *prof, uint32_t n, uint32_t b,
     uint32_t e, i, j, k;
     memset(dense, 0, sizeof(float) * n * n);
     for (i = 0; i < n; i++) {
-        prof[2 * i] = prof[2 * i + 1] = (uint16_t)i;
+        prof[3 * i] = prof[3 * i + 1] = (uint16_t)i;
         dense[i * n + i] = zero_diag ? 0.0f : (float)dmm_test_uniform(seed, 4.0, 5.0);
     }
     for (e = 0; e < n; e++) {
@@ -232,8 +232,8 @@ static void reach_random(float *dense, uint16_t *prof, uint32_t n, uint32_t b,
                 if (r != c || !zero_diag) {
                     dense[r * n + c] += (float)dmm_test_uniform(seed, -1.0, 1.0);
                 }
-                prof[2 * r] = prof[2 * r] < c ? prof[2 * r] : (uint16_t)c;
-                prof[2 * r + 1] = prof[2 * r + 1] > c ? prof[2 * r + 1] : (uint16_t)c;
+                prof[3 * r] = prof[3 * r] < c ? prof[3 * r] : (uint16_t)c;
+                prof[3 * r + 1] = prof[3 * r + 1] > c ? prof[3 * r + 1] : (uint16_t)c;
             }
         }
     }
@@ -248,7 +248,7 @@ static void test_reach_skips_only_zeros(void **state)
 {
     static float dense[REACH_N * REACH_N], lu[2][REACH_N * REACH_N];
     static float band[2][REACH_N * (3 * 8 + 1)];
-    static uint16_t prof[2 * REACH_N], piv[2][REACH_N];
+    static uint16_t prof[3 * REACH_N], piv[2][REACH_N];
     uint32_t seed = 2024u, n = REACH_N, b = 6u, pass, i, j, narrower = 0;
     (void)state;
     for (pass = 0; pass < 8; pass++) {
@@ -256,11 +256,11 @@ static void test_reach_skips_only_zeros(void **state)
         int zd = (int)(pass & 1u);
         reach_random(dense, prof, n, b, &seed, zd);
         for (i = 0; i < n; i++) {
-            assert_true(prof[2 * i] + b >= i && prof[2 * i + 1] <= i + b);
+            assert_true(prof[3 * i] + b >= i && prof[3 * i + 1] <= i + b);
         }
         dmm_lu_reach(prof, n, b);
         for (i = 0; i < n; i++) {
-            narrower += prof[2 * i] < (i + b < n ? i + b : n - 1u);
+            narrower += prof[3 * i] < (i + b < n ? i + b : n - 1u);
             x[0][i] = x[1][i] = y[0][i] = y[1][i] = (float)i - 7.5f;
         }
         for (i = 0; i < 2; i++) { /* dense: without and with the reach */
@@ -298,14 +298,14 @@ static void test_reach_skips_only_zeros(void **state)
 static void test_reach_too_short_differs(void **state)
 {
     static float dense[REACH_N * REACH_N], lu[2][REACH_N * REACH_N];
-    static uint16_t prof[2 * REACH_N], piv[2][REACH_N];
+    static uint16_t prof[3 * REACH_N], piv[2][REACH_N];
     uint32_t seed = 77u, n = REACH_N, i, differ = 0;
     (void)state;
     reach_random(dense, prof, n, 6u, &seed, 0);
     dmm_lu_reach(prof, n, 6u);
     for (i = 0; i < n; i++) {
-        if (prof[2 * i] > i) {
-            prof[2 * i]--; /* one row fewer at every step that has rows */
+        if (prof[3 * i] > i) {
+            prof[3 * i]--; /* one row fewer at every step that has rows */
         }
     }
     for (i = 0; i < 2; i++) {
@@ -327,7 +327,7 @@ static void test_profile_covers_assembly(void **state)
 {
     static dmm_model_store st;
     static dmm_test_storage mem;
-    static uint16_t prof[2 * DMM_MAX_UNKNOWNS];
+    static uint16_t prof[3 * DMM_MAX_UNKNOWNS];
     dmm_model m;
     dmm_instance s;
     dmm_config c = dmm_config_default(0.002f);
@@ -345,14 +345,14 @@ static void test_profile_covers_assembly(void **state)
     dmm_asm_profile(&m, prof);
     n = m.n_unknowns;
     for (r = 0; r < n; r++) {
-        assert_true(prof[2 * r] <= r && prof[2 * r + 1] >= r);
-        assert_true(prof[2 * r] + m.band_lower >= r && prof[2 * r + 1] <= r + m.band_upper);
+        assert_true(prof[3 * r] <= r && prof[3 * r + 1] >= r);
+        assert_true(prof[3 * r] + m.band_lower >= r && prof[3 * r + 1] <= r + m.band_upper);
         for (col = 0; col < n; col++) {
             float v = s.jac[r * n + col];
             if (v != 0.0f) {
-                if (col < prof[2 * r] || col > prof[2 * r + 1]) {
+                if (col < prof[3 * r] || col > prof[3 * r + 1]) {
                     print_error("J(%u, %u) = %g outside columns %u..%u\n", (unsigned)r,
-                                (unsigned)col, (double)v, prof[2 * r], prof[2 * r + 1]);
+                                (unsigned)col, (double)v, prof[3 * r], prof[3 * r + 1]);
                     fail();
                 }
                 inside++;
