@@ -163,3 +163,4 @@ clean:
 # rule files.
 -include port/baremetal/firmware.mk
 -include examples/figures.mk
+-include tools/bench/bench.mk

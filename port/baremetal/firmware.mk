@@ -76,6 +76,24 @@ $(FW_STACK_ELF): $(FW_DIR)/obj/port/baremetal/cm4/startup.o \
 	$(Q)$(FW_CC) $(FW_ARCH) --specs=rdimon.specs -T $(FW_LD_SCRIPT) -Wl,--gc-sections \
 	    $(filter %.o %.a,$^) -lm -o $@
 
+# The instruction-count firmware of tests/cross/test_tick_count.sh:
+# tools/bench/bench_fw.c on the appendix-B tables, generated under the name
+# "bench" that program expects (the shipped tables are appendix_b_*).
+FW_COUNT_ELF := $(FW_DIR)/dmm-count.elf
+FW_COUNT_GEN := $(FW_DIR)/count
+$(FW_COUNT_GEN)/bench_model.c: $(BUILD)/dmmgen $(wildcard examples/appendix-b/*)
+	@mkdir -p $(dir $@)
+	$(Q)./$(BUILD)/dmmgen examples/appendix-b --name bench -o $(FW_COUNT_GEN) >/dev/null
+$(FW_COUNT_GEN)/bench_model.h: $(FW_COUNT_GEN)/bench_model.c
+$(FW_COUNT_ELF): tools/bench/bench_fw.c $(FW_COUNT_GEN)/bench_model.c \
+                 $(FW_DIR)/obj/port/baremetal/dmm_tick.o \
+                 $(FW_DIR)/obj/port/baremetal/cm4/startup.o $(FW_LIBCORE) $(FW_HEADERS)
+	$(Q)$(FW_CC) $(FW_CPPFLAGS) -I$(FW_COUNT_GEN) $(FW_ARCH) -O2 -g -ffp-contract=off \
+	    -ffunction-sections -fdata-sections $(FW_WARN) --specs=rdimon.specs \
+	    -T $(FW_LD_SCRIPT) -Wl,--gc-sections tools/bench/bench_fw.c \
+	    $(FW_COUNT_GEN)/bench_model.c $(FW_DIR)/obj/port/baremetal/dmm_tick.o \
+	    $(FW_DIR)/obj/port/baremetal/cm4/startup.o $(FW_LIBCORE) -lm -o $@
+
 # stdin from /dev/null: QEMU's -nographic console must not take the terminal.
 run-firmware: $(FW_ELF)
 	@$(FW_QEMU) -kernel $(FW_ELF) >$(FW_CSV) </dev/null || \
@@ -141,10 +159,11 @@ cross-unit-list:
 have_tool = $(shell command -v $(1) >/dev/null 2>&1 && echo yes)
 cross-bins:
 	@rm -f $(CROSS_UNIT_BIN) $(CROSS_DIR)/libdmm.a $(FW_ELF) $(FW_LIBCORE) \
-	    $(FW_FAULT_ELF) $(FW_STACK_ELF)
+	    $(FW_FAULT_ELF) $(FW_STACK_ELF) $(FW_COUNT_ELF)
 	-@$(MAKE) --no-print-directory -k cross-bins-build
 cross-bins-build: \
-    $(if $(call have_tool,$(FW_CC)),$(FW_ELF) $(FW_LIBCORE) $(FW_FAULT_ELF) $(FW_STACK_ELF)) \
+    $(if $(call have_tool,$(FW_CC)),$(FW_ELF) $(FW_LIBCORE) $(FW_FAULT_ELF) $(FW_STACK_ELF) \
+        $(FW_COUNT_ELF)) \
     $(if $(and $(call have_tool,$(CROSS_CC)),$(wildcard $(CROSS_CMOCKA_LIB))),cross-unit-bins,cross-unit-list)
 
 # The cross suites, in the normal configuration only (not under SAN=1):

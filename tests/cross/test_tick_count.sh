@@ -1,0 +1,72 @@
+#!/bin/sh
+# Deterministic timing on the Cortex-M4F: the appendix-B schedule through
+# dmm_tick_step at the default iteration count, every tick's executed
+# instructions counted exactly under QEMU (tools/bench/count.awk on the
+# -d in_asm,nochain,exec trace; see docs/benchmarks.md).  Asserts:
+#  - every tick was counted and none failed;
+#  - the dearest tick costs at most 1 % more than the cheapest;
+#  - a second run gives the same count for every tick.
+# Counting instructions is exact, so this is a test, not a timing.
+# Prints TAP.  usage: test_tick_count.sh BUILD_DIR  (after make cross-bins)
+set -u
+BUILD=$1
+FW="$BUILD/firmware"
+ELF="$FW/dmm-count.elf"
+ROOT="$(dirname "$0")/../.."
+QEMU="qemu-system-arm -M mps2-an386 -nographic -semihosting-config enable=on,target=native"
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+n=0
+fails=0
+ok() {
+    n=$((n + 1))
+    if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fails=$((fails + 1)); fi
+}
+finish() {
+    echo "1..$n"
+    [ "$fails" -eq 0 ]
+    exit
+}
+
+for t in qemu-system-arm arm-none-eabi-gcc; do
+    if ! command -v "$t" >/dev/null 2>&1; then
+        ok 1 "missing tool: $t (make deps installs it)"
+        finish
+    fi
+done
+if [ ! -f "$ELF" ]; then
+    ok 1 "$ELF not built (see the make output above)"
+    finish
+fi
+
+# count RUN: per-tick counts into $TMP/RUN.counts, output into $TMP/RUN.out
+count() {
+    rm -f "$TMP/fifo"
+    mkfifo "$TMP/fifo"
+    awk -f "$ROOT/tools/bench/count.awk" "$TMP/fifo" >"$TMP/$1.counts" &
+    apid=$!
+    timeout 300 $QEMU -kernel "$ELF" -d in_asm,nochain,exec -D "$TMP/fifo" \
+        </dev/null >"$TMP/$1.out" 2>&1
+    rc=$?
+    wait "$apid" || rc=1
+    return $rc
+}
+
+count one
+rc=$?
+steps=$(awk '$1 == "#define" && $2 == "BENCH_STEPS" { sub(/u$/, "", $3); print $3 }' \
+    "$FW/count/bench_model.h")
+got=$(wc -l <"$TMP/one.counts" | tr -d ' ')
+[ $rc -eq 0 ] && grep -q "failed 0 " "$TMP/one.out" && [ -n "$steps" ] && [ "$got" -eq "$steps" ]
+ok $? "the appendix-B firmware runs its $steps ticks without a failure, each counted ($got counts)"
+[ $rc -eq 0 ] || sed 's/^/# /' "$TMP/one.out" | head -5
+
+set -- $(sort -n "$TMP/one.counts" | awk '{ a[NR] = $1 } END { print a[1], a[NR] }')
+lo=${1:-0} hi=${2:-0}
+awk -v lo="$lo" -v hi="$hi" 'BEGIN { exit !(lo > 0 && (hi - lo) <= 0.01 * lo) }'
+ok $? "cheapest tick $lo, dearest $hi instructions: within 1 % ($(awk -v lo="$lo" -v hi="$hi" 'BEGIN { if (lo > 0) printf "%.3f", 100 * (hi - lo) / lo }') %)"
+
+count two
+cmp -s "$TMP/one.counts" "$TMP/two.counts"
+ok $? "a second run counts the same instructions for every tick"
+finish

@@ -1,0 +1,24 @@
+# tools/bench/bench.mk - `make bench` (docs/benchmarks.md).  Included by the
+# top Makefile after port/baremetal/firmware.mk, whose compiler and flags
+# it uses for the Cortex-M4F programs.
+#
+#   make bench   models, host runs, QEMU instruction counts; writes
+#                $(BUILD)/bench/results.csv and docs/benchmarks.md
+
+BENCH_DIR := $(BUILD)/bench
+BENCH_HOST := $(BENCH_DIR)/bench_host
+
+$(BENCH_HOST): tools/bench/bench_host.c tools/bench/dmm_baseline.c \
+               tools/bench/dmm_baseline.h $(LIBHOST) $(LIBCORE)
+	@mkdir -p $(dir $@)
+	@$(if $(V),,echo "  LD      $@")
+	$(Q)$(CC) $(CPPFLAGS) -Itools/bench $(HOST_CFLAGS) tools/bench/bench_host.c \
+	    tools/bench/dmm_baseline.c $(LIBHOST) $(LIBCORE) $(LDLIBS) -o $@
+
+.PHONY: bench
+bench: deps $(BENCH_HOST) $(BUILD)/dmm-mkmuscle $(BUILD)/dmmgen \
+       $(FW_LIBCORE) $(FW_DIR)/obj/port/baremetal/dmm_tick.o \
+       $(FW_DIR)/obj/port/baremetal/cm4/startup.o
+	@FW_CC="$(FW_CC)" FW_CFLAGS="$(FW_CFLAGS)" FW_CPPFLAGS="$(FW_CPPFLAGS)" \
+	    FW_ARCH="$(FW_ARCH)" FW_LD_SCRIPT="$(FW_LD_SCRIPT)" \
+	    tools/bench/bench.sh $(BUILD)

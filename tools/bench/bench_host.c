@@ -1,0 +1,182 @@
+/*
+ * bench_host.c - the host half of `make bench` (tools/bench/bench.sh):
+ * for one model directory, how far the fixed-count trajectories are from
+ * the converged one, for our Newton and for the thesis's (dmm_baseline.h),
+ * the smallest iteration counts that stay within 1e-4, and host
+ * nanoseconds per tick.
+ *
+ *   bench_host MODEL_DIR [--set key=value]...
+ *
+ * Prints "key value" lines (tools/bench/bench.sh reads them).  The
+ * deviation of a run is the larger of max_t |F - F_c| / max_t |F_c| (the
+ * muscle force) and max_t,dof |u - u_c| / max_t,dof |u_c| (every node
+ * displacement), F_c and u_c from the run to convergence.
+ */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "dmm_baseline.h"
+#include "dmm_cli.h"
+#include "dmm_reader.h"
+
+#define BH_MAX_STEPS 4000u
+#define BH_MAX_K_OURS 8u
+#define BH_MAX_K_BASE 12u
+#define BH_TOL 1e-4
+#define BH_TIMING_RUNS 15 /* ours; the baseline's are long: 3 */
+
+static dmm_input bh_in;
+static float bh_force[BH_MAX_STEPS + 1u];
+static float bh_u[BH_MAX_STEPS + 1u][DMM_MAX_DOFS];
+static float bh_mem[DMM_MEM_LEN(DMM_MAX_NODES, DMM_MAX_BARS, DMM_MAX_PANELS,
+                                DMM_MAX_UNKNOWNS, DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)];
+static uint16_t bh_piv[DMM_PIV_LEN(DMM_MAX_UNKNOWNS)];
+static float bh_base_mem[DMM_BASELINE_MEM_LEN(DMM_MAX_NODES, DMM_MAX_PANELS)];
+static uint16_t bh_base_piv[DMM_BASELINE_N(DMM_MAX_NODES, DMM_MAX_PANELS)];
+static uint16_t bh_base_row[DMM_MAX_UNKNOWNS];
+static double bh_tick_ns[BH_MAX_STEPS];
+
+typedef struct {
+    double dev;      /* relative deviation from the converged run */
+    double ns;       /* median host ns per tick */
+    uint32_t failed; /* steps that failed */
+} bh_result;
+
+static double bh_now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
+}
+
+static int bh_cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return x < y ? -1 : x > y;
+}
+
+/* One run: iterations 0 (converged), or K with our Newton (base 0) or
+ * the baseline's (base 1).  record: keep the trajectory as the reference;
+ * else measure the deviation from it.  Times every tick into bh_tick_ns. */
+static bh_result bh_run(uint32_t iterations, int base, int record)
+{
+    const dmm_model *m = &bh_in.model;
+    dmm_config c = bh_in.p.cfg;
+    dmm_instance s;
+    dmm_baseline b;
+    bh_result r = {0.0, 0.0, 0u};
+    double fmax = 0.0, umax = 0.0, fdev = 0.0, udev = 0.0;
+    uint32_t k, d, nd = 2u * m->n_nodes, steps = bh_in.p.steps;
+    c.iterations = (uint16_t)iterations; /* the baseline: for the commit rule */
+    c.accept_unconverged = (uint8_t)(iterations != 0u);
+    if (dmm_init(&s, m, &c, bh_mem, (uint32_t)(sizeof bh_mem / sizeof bh_mem[0]), bh_piv,
+                 DMM_PIV_LEN(DMM_MAX_UNKNOWNS)) != DMM_OK ||
+        dmm_reset(&s, dmm_run_activation(&bh_in.p.sched, 0u)) != DMM_OK ||
+        dmm_baseline_init(&b, &s, iterations, bh_base_mem,
+                          (uint32_t)(sizeof bh_base_mem / sizeof bh_base_mem[0]),
+                          bh_base_piv, bh_base_row) != 0) {
+        fprintf(stderr, "bench_host: %s: cannot set the model up\n", bh_in.dir);
+        exit(1);
+    }
+    for (k = 1; k <= steps; k++) {
+        float a = dmm_run_activation(&bh_in.p.sched, k);
+        double t0 = bh_now_ns();
+        dmm_status st = base ? dmm_step_with(&s, a, dmm_baseline_newton, &b)
+                             : dmm_step(&s, a);
+        bh_tick_ns[k - 1u] = bh_now_ns() - t0;
+        r.failed += st != DMM_OK;
+        if (record) {
+            bh_force[k] = s.out.muscle_force;
+            for (d = 0; d < nd; d++) {
+                bh_u[k][d] = s.u[d];
+            }
+            continue;
+        }
+        fmax = fmax > fabs((double)bh_force[k]) ? fmax : fabs((double)bh_force[k]);
+        fdev = fdev > fabs((double)(s.out.muscle_force - bh_force[k]))
+                   ? fdev
+                   : fabs((double)(s.out.muscle_force - bh_force[k]));
+        for (d = 0; d < nd; d++) {
+            double e = fabs((double)(s.u[d] - bh_u[k][d]));
+            umax = umax > fabs((double)bh_u[k][d]) ? umax : fabs((double)bh_u[k][d]);
+            udev = udev > e ? udev : e;
+        }
+    }
+    qsort(bh_tick_ns, steps, sizeof bh_tick_ns[0], bh_cmp);
+    r.ns = bh_tick_ns[steps / 2u];
+    fdev = fmax > 0.0 ? fdev / fmax : fdev;
+    udev = umax > 0.0 ? udev / umax : udev;
+    r.dev = r.failed != 0u ? 1.0 : (fdev > udev ? fdev : udev);
+    return r;
+}
+
+/* The median over several runs of the per-run median tick time. */
+static double bh_time(uint32_t iterations, int base)
+{
+    double t[BH_TIMING_RUNS] = {0.0};
+    int i, runs = base ? 3 : BH_TIMING_RUNS;
+    for (i = 0; i < runs; i++) {
+        t[i] = bh_run(iterations, base, 0).ns;
+    }
+    qsort(t, (size_t)runs, sizeof t[0], bh_cmp);
+    return t[runs / 2];
+}
+
+/* Deviations for K = 1 .. max; prints them and returns the first K within
+ * BH_TOL (0 if none). */
+static uint32_t bh_sweep(const char *name, uint32_t max, int base)
+{
+    uint32_t k, found = 0u;
+    for (k = 1; k <= max; k++) {
+        bh_result r = bh_run(k, base, 0);
+        printf("dev_%s_%u %.3g\n", name, (unsigned)k, r.dev);
+        if (r.dev <= BH_TOL) {
+            found = k;
+            break;
+        }
+    }
+    printf("k_%s %u\n", name, (unsigned)found);
+    return found;
+}
+
+int main(int argc, char **argv)
+{
+    char *rest[64];
+    int n_rest = 0;
+    const dmm_model *m = &bh_in.model;
+    uint32_t k_ours, k_base;
+    bh_result conv;
+    if (argc < 2 || dmm_cli_load(argc - 1, argv + 1, "bench", &bh_in, rest, &n_rest) != 0 ||
+        n_rest != 0) {
+        fprintf(stderr, "usage: bench_host MODEL_DIR [--set key=value]...\n");
+        return 2;
+    }
+    if (bh_in.p.steps > BH_MAX_STEPS) {
+        fprintf(stderr, "bench_host: %s: more than %u steps\n", bh_in.dir,
+                (unsigned)BH_MAX_STEPS);
+        return 2;
+    }
+    printf("unknowns %u\n", (unsigned)m->n_unknowns);
+    printf("baseline_unknowns %u\n", (unsigned)DMM_BASELINE_N(m->n_nodes, m->n_panels));
+    printf("jacobian %s\n", m->jac_kind == DMM_JAC_BAND ? "band" : "dense");
+    printf("half_bandwidth %u\n", (unsigned)m->band_lower);
+    printf("steps %u\n", (unsigned)bh_in.p.steps);
+    printf("dt %g\n", (double)bh_in.p.cfg.dt);
+    conv = bh_run(0u, 0, 1);
+    if (conv.failed != 0u) {
+        fprintf(stderr, "bench_host: %s: the converged run failed %u steps\n", bh_in.dir,
+                (unsigned)conv.failed);
+        return 1;
+    }
+    k_ours = bh_sweep("ours", BH_MAX_K_OURS, 0);
+    printf("dev_ours_default %.3g\n", bh_run(DMM_DEVICE_ITERATIONS, 0, 0).dev);
+    k_base = bh_sweep("base", BH_MAX_K_BASE, 1);
+    printf("ns_ours %.0f\n", bh_time(DMM_DEVICE_ITERATIONS, 0));
+    printf("ns_base %.0f\n", bh_time(k_base != 0u ? k_base : BH_MAX_K_BASE, 1));
+    (void)k_ours;
+    return 0;
+}
