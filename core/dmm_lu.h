@@ -46,9 +46,7 @@ typedef struct {
 dmm_lu_shape dmm_lu_dense(uint32_t n, const uint16_t *reach);
 dmm_lu_shape dmm_lu_band(uint32_t n, uint32_t kl, uint32_t ku, const uint16_t *reach);
 
-/* Zeroes every entry the factorisation reads or writes (and no other): the
- * Jacobian's storage before assembly.  Entries outside stay as they were
- * and are never read. */
+/* Zeroes the storage (all s->len floats): the Jacobian before assembly. */
 void dmm_lu_zero(float *a, const dmm_lu_shape *s);
 
 /* Factors the matrix in place: L (unit diagonal) below, U on and above
