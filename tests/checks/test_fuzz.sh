@@ -10,12 +10,8 @@ RUNS=${2:-${FUZZ_RUNS:-30000}}
 ROOT="$(dirname "$0")/../.."
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-n=0
-fails=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fails=$((fails + 1)); fi
-}
+# shellcheck source=tests/tap.sh
+. "$(dirname "$0")/../tap.sh"
 mkdir -p "$TMP/corpus" "$TMP/art"
 cp "$ROOT"/tests/fuzz/corpus/* "$TMP/corpus/"
 "$FUZZ" "$TMP/corpus" -runs="$RUNS" -max_len=8192 -timeout=10 -seed=1 \

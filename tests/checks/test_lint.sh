@@ -4,12 +4,8 @@
 set -u
 ROOT="$(dirname "$0")/../.."
 cd "$ROOT" || exit 1
-n=0
-fails=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fails=$((fails + 1)); fi
-}
+# shellcheck source=tests/tap.sh
+. tests/tap.sh
 INC="-Iinclude -Icore -Iport/common -Iport/baremetal -Iport/baremetal/models -Iport/host"
 SRC_CORE="core/*.c port/baremetal/*.c port/baremetal/models/*.c port/common/*.c"
 SRC_HOST="port/host/*.c tools/*.c"

@@ -8,12 +8,8 @@ GEN="$1/dmmgen"
 ROOT="$(dirname "$0")/../.."
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-n=0
-fails=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fails=$((fails + 1)); fi
-}
+# shellcheck source=tests/tap.sh
+. "$(dirname "$0")/../tap.sh"
 
 mkdir -p "$TMP/a" "$TMP/b"
 "$GEN" "$ROOT/examples/appendix-b" --name appendix_b -o "$TMP/a"

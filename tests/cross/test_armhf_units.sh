@@ -9,17 +9,8 @@
 # BUILD_DIR/cross/suites.list)
 set -u
 CROSS="$1/cross"
-n=0
-fails=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fails=$((fails + 1)); fi
-}
-finish() {
-    echo "1..$n"
-    [ "$fails" -eq 0 ]
-    exit
-}
+# shellcheck source=tests/tap.sh
+. "$(dirname "$0")/../tap.sh"
 
 missing=""
 for tool in qemu-arm arm-linux-gnueabihf-gcc; do

@@ -7,24 +7,10 @@
 # usage: test_core_symbols.sh BUILD_DIR
 set -u
 LIB="$1/firmware/libdmm-core.a"
-n=0
-fails=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fails=$((fails + 1)); fi
-}
-finish() {
-    echo "1..$n"
-    [ "$fails" -eq 0 ]
-    exit
-}
+# shellcheck source=tests/tap.sh
+. "$(dirname "$0")/../tap.sh"
 
-for tool in arm-none-eabi-nm arm-none-eabi-size; do
-    if ! command -v "$tool" >/dev/null 2>&1; then
-        ok 1 "core symbols: missing tool $tool (tools/install-deps.sh)"
-        finish
-    fi
-done
+need arm-none-eabi-nm arm-none-eabi-size
 if [ ! -f "$LIB" ]; then
     ok 1 "core symbols: $LIB not built (make firmware)"
     finish

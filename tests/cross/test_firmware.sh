@@ -17,17 +17,8 @@ BUILD=$1
 FW="$BUILD/firmware"
 ROOT="$(dirname "$0")/../.."
 QEMU="qemu-system-arm -M mps2-an386 -nographic -semihosting-config enable=on,target=native"
-n=0
-fails=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fails=$((fails + 1)); fi
-}
-finish() {
-    echo "1..$n"
-    [ "$fails" -eq 0 ]
-    exit
-}
+# shellcheck source=tests/tap.sh
+. "$(dirname "$0")/../tap.sh"
 # First differing row and columns of two CSV files, as TAP comments.
 explain_diff() {
     awk -F, 'NR == FNR { a[FNR] = $0; next }

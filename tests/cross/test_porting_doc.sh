@@ -6,12 +6,8 @@
 set -u
 ROOT="$(dirname "$0")/../.."
 DOC="$ROOT/docs/porting.md"
-n=0
-fails=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fails=$((fails + 1)); fi
-}
+# shellcheck source=tests/tap.sh
+. "$(dirname "$0")/../tap.sh"
 if ! command -v arm-none-eabi-gcc >/dev/null 2>&1; then
     ok 1 "porting examples: missing tool arm-none-eabi-gcc (tools/install-deps.sh)"
     echo "1..$n"

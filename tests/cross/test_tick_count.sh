@@ -16,24 +16,10 @@ ROOT="$(dirname "$0")/../.."
 QEMU="qemu-system-arm -M mps2-an386 -nographic -semihosting-config enable=on,target=native"
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-n=0
-fails=0
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then echo "ok $n - $2"; else echo "not ok $n - $2"; fails=$((fails + 1)); fi
-}
-finish() {
-    echo "1..$n"
-    [ "$fails" -eq 0 ]
-    exit
-}
+# shellcheck source=tests/tap.sh
+. "$(dirname "$0")/../tap.sh"
 
-for t in qemu-system-arm arm-none-eabi-gcc; do
-    if ! command -v "$t" >/dev/null 2>&1; then
-        ok 1 "missing tool: $t (make deps installs it)"
-        finish
-    fi
-done
+need qemu-system-arm arm-none-eabi-gcc
 if [ ! -f "$ELF" ]; then
     ok 1 "$ELF not built (see the make output above)"
     finish
