@@ -74,10 +74,16 @@ awk -F, '
     END {
         print "| target | measured | |"
         print "|---|---|---|"
-        printf "| appendix-B: at most 10,000 instructions per tick at the default K | max %s | %s |\n", mx["appendix-b"], verdict(mx["appendix-b"] <= 10000)
-        printf "| 8 panels with a tendon: at most 100,000 per tick | max %s | %s |\n", mx["pinnate-8"], verdict(mx["pinnate-8"] <= 100000)
-        g = med["pinnate-32"] / med["pinnate-8"]
-        printf "| 8 to 32 panels: at most 4.5 times | %.2f times | %s |\n", g, verdict(g <= 4.5)
+        printf "| appendix-B: at most 10,000 instructions per tick at the default K | %s | %s |\n", "max " mx["appendix-b"], verdict(mx["appendix-b"] <= 10000)
+        if ("pinnate-8" in mx)
+            printf "| 8 panels with a tendon: at most 100,000 per tick | max %s | %s |\n", mx["pinnate-8"], verdict(mx["pinnate-8"] <= 100000)
+        else
+            print "| 8 panels with a tendon: at most 100,000 per tick | not measured (BENCH_PANELS) | |"
+        if (("pinnate-8" in med) && ("pinnate-32" in med)) {
+            g = med["pinnate-32"] / med["pinnate-8"]
+            printf "| 8 to 32 panels: at most 4.5 times | %.2f times | %s |\n", g, verdict(g <= 4.5)
+        } else
+            print "| 8 to 32 panels: at most 4.5 times | not measured (BENCH_PANELS) | |"
         printf "| cheapest to dearest tick: at most 1 %% | worst %.3f %% (%s) | %s |\n", worst, wm, verdict(worst <= 1)
         printf "| default K = the smallest within 1e-4 on every model | K = %s | see below |\n", kd
     }' "$CSV" >"$BLK/targets"
