@@ -22,3 +22,6 @@ bench: deps $(BENCH_HOST) $(BUILD)/dmm-mkmuscle $(BUILD)/dmmgen \
 	@FW_CC="$(FW_CC)" FW_CFLAGS="$(FW_CFLAGS)" FW_CPPFLAGS="$(FW_CPPFLAGS)" \
 	    FW_ARCH="$(FW_ARCH)" FW_LD_SCRIPT="$(FW_LD_SCRIPT)" \
 	    tools/bench/bench.sh $(BUILD)
+
+# tests/cli/test_bench.sh runs bench_host on small models in make check.
+test-bins: $(BENCH_HOST)
