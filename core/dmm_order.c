@@ -127,16 +127,15 @@ static uint32_t dmm_order_far_node(const dmm_order_work *w)
     return best;
 }
 
-static int dmm_order_panel_done(const dmm_order_work *w, const dmm_desc_panel *p,
+/* Has the panel two of its nodes ranked at or before upto? */
+static int dmm_order_panel_half(const dmm_order_work *w, const dmm_desc_panel *p,
                                 uint32_t upto)
 {
-    int c;
+    int c, seen = 0;
     for (c = 0; c < 4; c++) {
-        if (w->rank[p->node[c]] > upto) {
-            return 0;
-        }
+        seen += w->rank[p->node[c]] <= upto;
     }
-    return 1;
+    return seen >= 2;
 }
 
 static uint32_t dmm_order_number(const dmm_order_work *w, dmm_panel *panel,
@@ -160,7 +159,7 @@ static uint32_t dmm_order_number(const dmm_order_work *w, dmm_panel *panel,
             }
         }
         for (k = 0; k < d->n_panels; k++) {
-            if (panel[k].lam == DMM_FIXED && dmm_order_panel_done(w, &d->panel[k], i)) {
+            if (panel[k].lam == DMM_FIXED && dmm_order_panel_half(w, &d->panel[k], i)) {
                 panel[k].lam = (int16_t)pos++;
             }
         }

@@ -1,8 +1,9 @@
 /*
  * dmm_order.h - numbering of the unknowns so that the Jacobian is banded:
  * nodes in Cuthill-McKee order from a pseudo-peripheral node, their free
- * DOFs in that order, and each panel's multiplier right after the last of
- * its four nodes.
+ * DOFs in that order, and each panel's multiplier right after the second
+ * of its four nodes (in the middle of the panel's unknowns: its row and
+ * column then reach least far).
  */
 #ifndef DMM_ORDER_H
 #define DMM_ORDER_H

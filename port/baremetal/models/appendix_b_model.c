@@ -10,7 +10,7 @@ static const float appendix_b_x0[8] = {
     19.7280006f, -3.28800011f, 30.4139996f, 0.0f};
 
 static const int16_t appendix_b_unk[8] = {
-    -1, -1, 2, 3, 0, 1, -1, -1};
+    -1, -1, 3, 4, 0, 1, -1, -1};
 
 static const float appendix_b_mass[4] = {
     8.99507711e-07f, 8.99507711e-07f, 8.99507654e-07f, 8.99507654e-07f};
@@ -20,13 +20,13 @@ static const float appendix_b_force[8] = {
     0.0f, 0.0f, 0.0f, 0.0f};
 
 static const dmm_bar appendix_b_bar[4] = {
-    {.node = {0, 1}, .unk = {-1, -1, 2, 3}, .type = 1,
+    {.node = {0, 1}, .unk = {-1, -1, 3, 4}, .type = 1,
      .d0 = {10.6859999f, 3.28800011f}, .len0 = 11.1804085f, .stiff = 63.3470726f,
      .inv_lopt = 0.0894421712f, .inv_vmax = 0.0111802714f},
     {.node = {0, 2}, .unk = {-1, -1, 0, 1}, .type = 2,
      .d0 = {19.7280006f, -3.28800011f}, .len0 = 20.000124f, .stiff = 42.5997353f,
      .inv_lopt = 0.0f, .inv_vmax = 0.0f},
-    {.node = {1, 3}, .unk = {2, 3, -1, -1}, .type = 2,
+    {.node = {1, 3}, .unk = {3, 4, -1, -1}, .type = 2,
      .d0 = {19.7280006f, -3.28800011f}, .len0 = 20.000124f, .stiff = 42.5997353f,
      .inv_lopt = 0.0f, .inv_vmax = 0.0f},
     {.node = {2, 3}, .unk = {0, 1, -1, -1}, .type = 1,
@@ -36,7 +36,7 @@ static const dmm_bar appendix_b_bar[4] = {
 
 static const dmm_panel appendix_b_panel[1] = {
     {.node = {0, 1, 2, 3},
-     .unk = {-1, -1, 2, 3, 0, 1, -1, -1}, .lam = 4,
+     .unk = {-1, -1, 3, 4, 0, 1, -1, -1}, .lam = 2,
      .vol0 = 894.44397f, .orient = 1.0f},
 };
 
