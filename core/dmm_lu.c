@@ -161,7 +161,22 @@ uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
            factorisation costs the same every time (p == k swaps nothing) */
         dmm_lu_swap(rk, a + p * s->stride + s->offset, k, last);
         inv = 1.0f / rk[k];
-        for (i = k + 1u; i <= rows; i++) {
+        /* two rows at a time, sharing each load of the pivot row's entry
+           (the same operations on every entry as one row at a time) */
+        for (i = k + 1u; i + 1u <= rows; i += 2u) {
+            float *r0 = a + i * s->stride + s->offset;
+            float *r1 = r0 + s->stride;
+            float l0 = r0[k] * inv;
+            float l1 = r1[k] * inv;
+            r0[k] = l0;
+            r1[k] = l1;
+            for (j = k + 1u; j <= last; j++) {
+                float x = rk[j];
+                r0[j] -= l0 * x;
+                r1[j] -= l1 * x;
+            }
+        }
+        if (i == rows) {
             float *ri = a + i * s->stride + s->offset;
             float l = ri[k] * inv;
             ri[k] = l;
