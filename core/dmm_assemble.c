@@ -119,51 +119,41 @@ static void dmm_asm_panel_coords(const dmm_instance *inst, const dmm_panel *p,
     }
 }
 
-/* A panel's free coordinates: their unknowns q[i] and local indices
- * loc[i] (0..7 for x1..y4), nf of them; returns the bit mask of loc. */
-static unsigned dmm_asm_panel_free(const dmm_panel *p, int16_t q[8], uint8_t loc[8],
-                                   int *nf)
+/* The panel's rows and columns in the Jacobian, for its volume Hessian. */
+static void dmm_asm_panel_sink(dmm_instance *inst, const dmm_panel *p,
+                               dmm_panel_sink *k)
 {
-    unsigned mask = 0u;
-    int r, n = 0;
+    int r;
+    k->all_free = 1u;
     for (r = 0; r < 8; r++) {
-        if (p->unk[r] >= 0) {
-            q[n] = p->unk[r];
-            loc[n] = (uint8_t)r;
-            n++;
-            mask |= 1u << r;
-        }
+        k->col[r] = p->unk[r];
+        k->row[r] = p->unk[r] >= 0 ? dmm_asm_row(inst, p->unk[r]) : 0;
+        k->all_free = (uint8_t)(k->all_free & (p->unk[r] >= 0));
     }
-    *nf = n;
-    return mask;
 }
 
-/* lambda grad V and the constraint row into -rhs; the Jacobian's
- * lambda Hessian V, grad V column and grad V' row. */
+/* lambda grad V and the constraint row into -rhs; the Jacobian's grad V
+ * column and grad V' row (the lambda Hessian of V is already in). */
 static void dmm_asm_panel_add(dmm_instance *inst, const dmm_panel *p, float lam,
-                              const dmm_panel_geom *g, const float *hess,
-                              const int16_t q[8], const uint8_t loc[8], int nf)
+                              const dmm_panel_geom *g, const dmm_panel_sink *k)
 {
-    int i, j;
-    for (i = 0; i < nf; i++) {
-        inst->rhs[q[i]] -= lam * g->grad[loc[i]];
+    int r;
+    for (r = 0; r < 8; r++) {
+        if (p->unk[r] >= 0) {
+            inst->rhs[p->unk[r]] -= lam * g->grad[r];
+        }
     }
     inst->rhs[p->lam] = -(g->vol - p->vol0);
-    if (hess == 0) {
+    if (k == 0) {
         return;
-    }
-    for (i = 0; i < nf; i++) {
-        float *row = dmm_asm_row(inst, q[i]);
-        const float *h = hess + 8 * loc[i];
-        for (j = 0; j < nf; j++) {
-            row[q[j]] += h[loc[j]];
-        }
-        row[p->lam] += g->grad[loc[i]];
     }
     {
         float *lrow = dmm_asm_row(inst, p->lam);
-        for (i = 0; i < nf; i++) {
-            lrow[q[i]] += g->grad[loc[i]];
+        for (r = 0; r < 8; r++) {
+            if (k->row[r] != 0) {
+                k->row[r][p->lam] += g->grad[r];
+                lrow[p->unk[r]] += g->grad[r];
+            }
         }
     }
 }
@@ -172,22 +162,20 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
                                   float *constraint)
 {
     const dmm_model *m = inst->model;
-    float hess[64];
     uint32_t k;
     *constraint = 0.0f;
     for (k = 0; k < m->n_panels; k++) {
         const dmm_panel *p = &m->panel[k];
         float lam = inst->lams[k];
         float x[8], sine;
-        int16_t q[8];
-        uint8_t loc[8];
-        int nf, bad;
-        unsigned dofs = dmm_asm_panel_free(p, q, loc, &nf);
+        dmm_panel_sink sink;
         dmm_panel_geom g;
+        int bad;
         dmm_asm_panel_coords(inst, p, x);
-        /* hess is output only (cppcheck takes it for an input) */
-        /* cppcheck-suppress legacyUninitvar */
-        bad = dmm_panel_eval_nodes(x, &g, want_jac ? hess : 0, lam, dofs);
+        if (want_jac) {
+            dmm_asm_panel_sink(inst, p, &sink);
+        }
+        bad = dmm_panel_eval_into(x, &g, lam, want_jac ? &sink : 0);
         if (bad != 0) {
             return dmm_asm_fault(bad);
         }
@@ -195,7 +183,7 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
         if (!(sine > 0.0f) || !(sine < DMM_ASM_SINE_MAX)) {
             return DMM_COLLAPSED;
         }
-        dmm_asm_panel_add(inst, p, lam, &g, want_jac ? hess : 0, q, loc, nf);
+        dmm_asm_panel_add(inst, p, lam, &g, want_jac ? &sink : 0);
         *constraint = dmm_maxf(*constraint, dmm_absf(g.vol / p->vol0 - 1.0f));
     }
     return DMM_CONVERGED;

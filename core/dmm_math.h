@@ -9,6 +9,15 @@
 
 #include <math.h>
 
+/* For the few small helpers whose arguments must be constants at every
+ * call for the code to be tight (the panel's node blocks): GCC otherwise
+ * keeps them out of line once they grow past its inlining limit. */
+#if defined(__GNUC__)
+#define DMM_ALWAYS_INLINE static inline __attribute__((always_inline))
+#else
+#define DMM_ALWAYS_INLINE static inline
+#endif
+
 /* Nonzero when x is neither NaN nor +-Inf (no libm call). */
 static inline int dmm_isfinite(float x)
 {

@@ -221,10 +221,20 @@ static const uint8_t dmm_panel_inc_edge[4][2] = {{0, 2}, {0, 3}, {1, 2}, {1, 3}}
 static const float dmm_panel_inc_sign[4][2] = {
     {-1.0f, -1.0f}, {1.0f, -1.0f}, {-1.0f, 1.0f}, {1.0f, 1.0f}};
 
+/* hess (r, c) += v, where both coordinates are free; check is a constant
+ * (0 when the sink says every coordinate is). */
+DMM_ALWAYS_INLINE void dmm_panel_add(const dmm_panel_sink *k, int check, int r, int c,
+                                     float v)
+{
+    if (!check || (k->row[r] != 0 && k->col[c] >= 0)) {
+        k->row[r][k->col[c]] += v;
+    }
+}
+
 /* Node block (n, m) = sum over the edges e of n and f of m of
- * s_e s_f B_ef, into hess at (n, m) and, transposed, at (m, n). */
-static inline void dmm_panel_node_block(const dmm_panel_hess *h, int n, int m,
-                                        float *hess)
+ * s_e s_f B_ef, added at (n, m) and, transposed, at (m, n). */
+DMM_ALWAYS_INLINE void dmm_panel_node_block(const dmm_panel_hess *h, int n, int m,
+                                            const dmm_panel_sink *k, int check)
 {
     const float *b00 = h->blk[dmm_panel_inc_edge[n][0]][dmm_panel_inc_edge[m][0]];
     const float *b01 = h->blk[dmm_panel_inc_edge[n][0]][dmm_panel_inc_edge[m][1]];
@@ -239,55 +249,64 @@ static inline void dmm_panel_node_block(const dmm_panel_hess *h, int n, int m,
     for (i = 0; i < 4; i++) {
         r[i] = (s00 * b00[i] + s01 * b01[i]) + (s10 * b10[i] + s11 * b11[i]);
     }
-    hess[16 * n + 2 * m] = r[0];
-    hess[16 * n + 2 * m + 1] = r[1];
-    hess[16 * n + 8 + 2 * m] = r[2];
-    hess[16 * n + 8 + 2 * m + 1] = r[3];
-    hess[16 * m + 2 * n] = r[0];
-    hess[16 * m + 2 * n + 1] = r[2];
-    hess[16 * m + 8 + 2 * n] = r[1];
-    hess[16 * m + 8 + 2 * n + 1] = r[3];
+    dmm_panel_add(k, check, 2 * n, 2 * m, r[0]);
+    dmm_panel_add(k, check, 2 * n, 2 * m + 1, r[1]);
+    dmm_panel_add(k, check, 2 * n + 1, 2 * m, r[2]);
+    dmm_panel_add(k, check, 2 * n + 1, 2 * m + 1, r[3]);
+    if (n != m) {
+        dmm_panel_add(k, check, 2 * m, 2 * n, r[0]);
+        dmm_panel_add(k, check, 2 * m, 2 * n + 1, r[2]);
+        dmm_panel_add(k, check, 2 * m + 1, 2 * n, r[1]);
+        dmm_panel_add(k, check, 2 * m + 1, 2 * n + 1, r[3]);
+    }
 }
 
-/* Node blocks (n, m) of the nodes with a free DOF (bit n of nodes),
- * written out so that every block's edges and signs are constants. */
-static void dmm_panel_hessian(const dmm_panel_work *w, float hs, unsigned nodes,
-                              float *hess)
+/* Node blocks (n, m) of the nodes with a free coordinate, written out so
+ * that every block's edges and signs are constants; check as for
+ * dmm_panel_add. */
+DMM_ALWAYS_INLINE void dmm_panel_node_blocks(const dmm_panel_hess *h,
+                                             const dmm_panel_sink *k, int check)
 {
-    dmm_panel_hess h;
-    unsigned n0 = nodes & 1u, n1 = (nodes >> 1) & 1u;
-    unsigned n2 = (nodes >> 2) & 1u, n3 = (nodes >> 3) & 1u;
-    dmm_panel_edge_blocks(w, hs, &h);
+    int n0 = !check || k->row[0] != 0 || k->row[1] != 0;
+    int n1 = !check || k->row[2] != 0 || k->row[3] != 0;
+    int n2 = !check || k->row[4] != 0 || k->row[5] != 0;
+    int n3 = !check || k->row[6] != 0 || k->row[7] != 0;
     if (n0) {
-        dmm_panel_node_block(&h, 0, 0, hess);
-        if (n1) dmm_panel_node_block(&h, 0, 1, hess);
-        if (n2) dmm_panel_node_block(&h, 0, 2, hess);
-        if (n3) dmm_panel_node_block(&h, 0, 3, hess);
+        dmm_panel_node_block(h, 0, 0, k, check);
+        if (n1) dmm_panel_node_block(h, 0, 1, k, check);
+        if (n2) dmm_panel_node_block(h, 0, 2, k, check);
+        if (n3) dmm_panel_node_block(h, 0, 3, k, check);
     }
     if (n1) {
-        dmm_panel_node_block(&h, 1, 1, hess);
-        if (n2) dmm_panel_node_block(&h, 1, 2, hess);
-        if (n3) dmm_panel_node_block(&h, 1, 3, hess);
+        dmm_panel_node_block(h, 1, 1, k, check);
+        if (n2) dmm_panel_node_block(h, 1, 2, k, check);
+        if (n3) dmm_panel_node_block(h, 1, 3, k, check);
     }
     if (n2) {
-        dmm_panel_node_block(&h, 2, 2, hess);
-        if (n3) dmm_panel_node_block(&h, 2, 3, hess);
+        dmm_panel_node_block(h, 2, 2, k, check);
+        if (n3) dmm_panel_node_block(h, 2, 3, k, check);
     }
     if (n3) {
-        dmm_panel_node_block(&h, 3, 3, hess);
+        dmm_panel_node_block(h, 3, 3, k, check);
     }
 }
 
-/* Nodes of the panel with a free coordinate (bit c of dofs for coordinate
- * c): the Hessian is computed by node blocks. */
-static unsigned dmm_panel_nodes_of(unsigned dofs)
+/* The Hessian into the sink: without a test per entry when every
+ * coordinate is free (a panel away from the supports), with one else. */
+static void dmm_panel_hessian(const dmm_panel_work *w, float hs,
+                              const dmm_panel_sink *k)
 {
-    return ((dofs & 3u) != 0u) | (unsigned)((dofs & 0xCu) != 0u) << 1 |
-           (unsigned)((dofs & 0x30u) != 0u) << 2 | (unsigned)((dofs & 0xC0u) != 0u) << 3;
+    dmm_panel_hess h;
+    dmm_panel_edge_blocks(w, hs, &h);
+    if (k->all_free) {
+        dmm_panel_node_blocks(&h, k, 0);
+    } else {
+        dmm_panel_node_blocks(&h, k, 1);
+    }
 }
 
-int dmm_panel_eval_nodes(const float p[8], dmm_panel_geom *g, float *hess,
-                         float hscale, unsigned dofs)
+int dmm_panel_eval_into(const float p[8], dmm_panel_geom *g, float hscale,
+                        const dmm_panel_sink *sink)
 {
     dmm_panel_work w;
     int bad = dmm_panel_edges(p, &w);
@@ -298,8 +317,8 @@ int dmm_panel_eval_nodes(const float p[8], dmm_panel_geom *g, float *hess,
     if (!dmm_isfinite(g->vol)) {
         return 2;
     }
-    if (hess != 0) {
-        dmm_panel_hessian(&w, hscale, dmm_panel_nodes_of(dofs), hess);
+    if (sink != 0) {
+        dmm_panel_hessian(&w, hscale, sink);
     }
     return 0;
 }
@@ -307,5 +326,19 @@ int dmm_panel_eval_nodes(const float p[8], dmm_panel_geom *g, float *hess,
 int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
                    float hscale)
 {
-    return dmm_panel_eval_nodes(p, g, hess, hscale, 0xFFu);
+    dmm_panel_sink k;
+    int r;
+    if (hess == 0) {
+        return dmm_panel_eval_into(p, g, hscale, 0);
+    }
+    for (r = 0; r < 8; r++) {
+        int c;
+        k.row[r] = hess + 8 * r;
+        k.col[r] = (int16_t)r;
+        k.all_free = 1u;
+        for (c = 0; c < 8; c++) {
+            hess[8 * r + c] = 0.0f;
+        }
+    }
+    return dmm_panel_eval_into(p, g, hscale, &k);
 }

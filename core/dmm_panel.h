@@ -15,6 +15,8 @@
 #ifndef DMM_PANEL_H
 #define DMM_PANEL_H
 
+#include <stdint.h>
+
 typedef struct {
     float vol;      /* V (mm^3) */
     float sine;     /* mean sine of the pinnation angle */
@@ -28,10 +30,20 @@ typedef struct {
 int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
                    float hscale);
 
-/* The same, with the Hessian written only at the entries (r, c) whose
- * coordinates both have their bit set in dofs (bit r: coordinate r of
- * x1, y1, ..., y4); the other entries are undefined. */
-int dmm_panel_eval_nodes(const float p[8], dmm_panel_geom *g, float *hess,
-                         float hscale, unsigned dofs);
+/* Where the Hessian goes when it is added straight into a larger matrix:
+ * entry (r, c) of hscale * d2V/dp2 (r, c = 0..7 for x1, y1, ..., y4) is
+ * added to row[r][col[c]], for every r whose row is not NULL and every c
+ * whose col is not negative (a fixed coordinate has neither).  all_free
+ * is nonzero when every one of the eight is free (then nothing is tested). */
+typedef struct {
+    float *row[8];
+    int16_t col[8];
+    uint8_t all_free;
+} dmm_panel_sink;
+
+/* The same as dmm_panel_eval, with the Hessian added into sink (none if
+ * sink is NULL).  The assembly uses this: no 8x8 copy in between. */
+int dmm_panel_eval_into(const float p[8], dmm_panel_geom *g, float hscale,
+                        const dmm_panel_sink *sink);
 
 #endif /* DMM_PANEL_H */
