@@ -180,7 +180,7 @@ static dmm_build_error dmm_build_check_panel_geometry(const dmm_desc *d,
     float p[8];
     int c;
     dmm_build_panel_coords(d, d->panel[k].node, p);
-    if (dmm_panel_eval(p, &g, 0, 0.0f) != 0 || !(g.vol > 0.0f) ||
+    if (dmm_panel_eval_into(p, &g, 0.0f, 0) != 0 || !(g.vol > 0.0f) ||
         !(dmm_absf(g.sine) > 1.0e-3f)) {
         return dmm_build_fail(r, DMM_BUILD_PANEL_DEGENERATE, (int32_t)k, 0,
                               "panel is degenerate (zero volume or zero pinnation)");
@@ -341,7 +341,7 @@ static void dmm_build_panels(const dmm_desc *d, dmm_model_store *s)
             o->node[c] = d->panel[k].node[c];
         }
         dmm_build_panel_coords(d, o->node, p);
-        (void)dmm_panel_eval(p, &g, 0, 0.0f);
+        (void)dmm_panel_eval_into(p, &g, 0.0f, 0);
         o->vol0 = g.vol;
         o->orient = g.sine > 0.0f ? 1.0f : -1.0f;
     }

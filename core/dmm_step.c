@@ -223,7 +223,7 @@ static dmm_outcome dmm_outputs_panels(dmm_instance *s, float *fx)
             x[2 * c] = m->x0[q] + s->un[q];
             x[2 * c + 1] = m->x0[q + 1] + s->un[q + 1];
         }
-        bad = dmm_panel_eval(x, &g, 0, 0.0f);
+        bad = dmm_panel_eval_into(x, &g, 0.0f, 0);
         if (bad != 0) {
             return dmm_asm_fault(bad);
         }

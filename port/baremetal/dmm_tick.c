@@ -134,7 +134,7 @@ static void dmm_tick_latch(dmm_tick *t)
         for (c = 0; c < 8; c++) {
             x[c] = m->x0[2u * m->panel[k].node[c >> 1] + (uint32_t)(c & 1)];
         }
-        (void)dmm_panel_eval(x, &g, 0, 0.0f); /* the reference: validated */
+        (void)dmm_panel_eval_into(x, &g, 0.0f, 0); /* the reference: validated */
         safe->panel_alpha[k] = DMM_DEG_PER_RAD * dmm_asinf(g.sine);
         safe->panel_volume[k] = 1.0f;
         s->lams[k] = 0.0f;
