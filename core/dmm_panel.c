@@ -292,7 +292,7 @@ DMM_ALWAYS_INLINE void dmm_panel_node_blocks(const dmm_panel_hess *h,
 }
 
 /* The Hessian into the sink: without a test per entry when every
- * coordinate is free (a panel away from the supports), with one else. */
+ * coordinate is free, as in a panel away from the supports; with one else. */
 static void dmm_panel_hessian(const dmm_panel_work *w, float hs,
                               const dmm_panel_sink *k)
 {

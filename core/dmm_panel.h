@@ -34,7 +34,7 @@ int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
  * entry (r, c) of hscale * d2V/dp2 (r, c = 0..7 for x1, y1, ..., y4) is
  * added to row[r][col[c]], for every r whose row is not NULL and every c
  * whose col is not negative (a fixed coordinate has neither).  all_free
- * is nonzero when every one of the eight is free (then nothing is tested). */
+ * is nonzero when every one of the eight is free: then nothing is tested. */
 typedef struct {
     float *row[8];
     int16_t col[8];
