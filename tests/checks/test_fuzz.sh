@@ -27,5 +27,4 @@ for f in "$ROOT"/tests/fuzz/regressions/*; do
     "$FUZZ" "$f" >"$TMP/one" 2>&1
     ok $? "regression input $(basename "$f") runs clean"
 done
-echo "1..$n"
-[ "$fails" -eq 0 ]
+finish

@@ -34,5 +34,4 @@ rc=$?
 ok $rc "clang-tidy on the host CLI and tools"
 [ $rc -eq 0 ] || echo "$out" | grep -E 'warning|error' | sed 's/^/# /'
 
-echo "1..$n"
-[ "$fails" -eq 0 ]
+finish

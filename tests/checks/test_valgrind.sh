@@ -7,8 +7,8 @@ B="$1"
 ROOT="$(dirname "$0")/../.."
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-n=0
-fails=0
+# shellcheck source=tests/tap.sh
+. "$(dirname "$0")/../tap.sh"
 VG="valgrind --quiet --error-exitcode=99 --leak-check=full --show-leak-kinds=all \
     --errors-for-leak-kinds=all --track-origins=yes"
 
@@ -42,5 +42,4 @@ check 0 "dmmgen" "$B/dmmgen" "$ROOT/examples/appendix-b" --name appendix_b -o "$
 check 0 "dmm-mkmuscle" "$B/dmm-mkmuscle" --panels 4 --sheath-length 40 --fibre-length 12 \
     --pennation 25 --depth 10 -o "$TMP/mk"
 
-echo "1..$n"
-[ "$fails" -eq 0 ]
+finish

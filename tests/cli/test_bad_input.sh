@@ -8,8 +8,8 @@ DMM="$1/dmm"
 BASE="$(dirname "$0")/../../examples/appendix-b"
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-n=0
-fails=0
+# shellcheck source=tests/tap.sh
+. "$(dirname "$0")/../tap.sh"
 
 # fresh copy of the appendix-B model in $TMP/$1, without PARAMS.DAT's run
 # length (short runs keep the suite fast)
@@ -213,5 +213,4 @@ refuse loose-node 'SUPPORT\.DAT: the structure is a mechanism: node 5 x \(u5x\) 
 m=$(model static-mechanism); printf '1 1 0\n1 2 0\n' >"$m/SUPPORT.DAT"; printf 'integrator = static\n' >>"$m/PARAMS.DAT"
 refuse static-mechanism 'SUPPORT\.DAT: the structure is a mechanism: node [0-9] [xy] \(u[0-9][xy]\) is unrestrained'
 
-echo "1..$n"
-[ "$fails" -eq 0 ]
+finish

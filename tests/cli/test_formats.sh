@@ -10,18 +10,8 @@ DMM="$1/dmm"
 BASE="$(dirname "$0")/../../examples/appendix-b"
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-n=0
-fails=0
-
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then
-        echo "ok $n - $2"
-    else
-        echo "not ok $n - $2"
-        fails=$((fails + 1))
-    fi
-}
+# shellcheck source=tests/tap.sh
+. "$(dirname "$0")/../tap.sh"
 
 copy() {
     rm -rf "${TMP:?}/$1"
@@ -114,5 +104,4 @@ rc=$?
 ok $? "a failing run exits 1, says which step failed, writes no file"
 [ $rc -eq 1 ] || { echo "# rc=$rc"; sed 's/^/# /' "$TMP/err"; }
 
-echo "1..$n"
-[ "$fails" -eq 0 ]
+finish

@@ -15,18 +15,8 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 PY=/usr/bin/python3
 [ -x "$PY" ] || PY=python3
-n=0
-fails=0
-
-ok() {
-    n=$((n + 1))
-    if [ "$1" -eq 0 ]; then
-        echo "ok $n - $2"
-    else
-        echo "not ok $n - $2"
-        fails=$((fails + 1))
-    fi
-}
+# shellcheck source=tests/tap.sh
+. "$(dirname "$0")/../tap.sh"
 
 # Last value of a column of a CSV.
 last() { awk -F, -v name="$2" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == name) c = i; next }
@@ -268,5 +258,4 @@ ok $? "dmm plot: a missing column is an error naming the file; no figure left be
 [ $? -eq 2 ] && [ ! -e "$TMP/x.svg" ] && grep -q "c4.csv: no column 'u12x'" "$TMP/err"
 ok $? "dmm plot config: a result of another model is refused"
 
-echo "1..$n"
-[ "$fails" -eq 0 ]
+finish

@@ -4,6 +4,7 @@
 #include "dmm_test.h"
 
 #include <math.h>
+#include <string.h>
 
 int dmm_test_close(double actual, double expected, double abs_tol,
                    double rel_tol)
@@ -27,7 +28,7 @@ void dmm_test_assert_close(double actual, double expected, double abs_tol,
     }
 }
 
-void dmm_test_appendix_b(dmm_model_store *store, dmm_model *model)
+void dmm_test_appendix_b_desc(dmm_desc *d)
 {
     static const float xy[8] = {0.0f, 0.0f, 10.686f, 3.288f,
                                 19.728f, -3.288f, 30.414f, 0.0f};
@@ -37,18 +38,24 @@ void dmm_test_appendix_b(dmm_model_store *store, dmm_model *model)
                                          {{1, 3}, 2, 0.1f, 14.2f},
                                          {{2, 3}, 1, 14.2f, 14.2f}};
     static const dmm_desc_panel panel[1] = {{{0, 1, 2, 3}}};
+    memset(d, 0, sizeof *d);
+    d->n_nodes = 4;
+    d->n_bars = 4;
+    d->n_panels = 1;
+    d->xy = xy;
+    d->fixed = fixed;
+    d->force = NULL;
+    d->bar = bars;
+    d->panel = panel;
+    d->mat = dmm_material_default();
+    d->jacobian = 0;
+}
+
+void dmm_test_appendix_b(dmm_model_store *store, dmm_model *model)
+{
     dmm_desc d;
     dmm_build_report r;
-    d.n_nodes = 4;
-    d.n_bars = 4;
-    d.n_panels = 1;
-    d.xy = xy;
-    d.fixed = fixed;
-    d.force = NULL;
-    d.bar = bars;
-    d.panel = panel;
-    d.mat = dmm_material_default();
-    d.jacobian = 0;
+    dmm_test_appendix_b_desc(&d);
     assert_int_equal(dmm_build(&d, store, model, &r), DMM_BUILD_OK);
 }
 
@@ -69,4 +76,33 @@ double dmm_test_uniform(uint32_t *state, double lo, double hi)
     x ^= x << 5;
     *state = x;
     return lo + (hi - lo) * ((double)x / 4294967296.0);
+}
+
+/* SPEC.md section 3, in double, from the text (not from the core). */
+double dmm_test_ref_fl(int fl, double l)
+{
+    double f;
+    if (fl == DMM_FL_PIECEWISE) {
+        if (l <= 0.6 || l >= 1.72) return 0.0;
+        if (l < 0.8) return 4.421 * l - 2.653;
+        if (l < 0.94) return 1.067 * l - 0.03;
+        if (l < 1.06) return 1.0;
+        return -1.515 * l + 2.606;
+    }
+    f = -6.25 * l * l + 12.5 * l - 5.25;
+    return f > 0.0 ? f : 0.0;
+}
+
+double dmm_test_ref_fp(double l)
+{
+    double e = 3.289e-6 * exp(9.037 * (l <= 1.72 ? l : 1.72));
+    return l <= 1.72 ? e - 0.02766 : e - 0.02766 + 9.037 * e * (l - 1.72);
+}
+
+double dmm_test_ref_fv(double r)
+{
+    if (r <= -1.0) return 0.0;
+    if (r <= 0.0) return (1.0 + r) / (1.0 - 4.0 * r);
+    if (r <= 1.0) return 2.0 - (1.0 - r) / (1.0 + 4.0 * r);
+    return 2.0;
 }

@@ -55,36 +55,6 @@ static dmm_bar make_bar(uint8_t type, double lam0)
     return b;
 }
 
-/* ------------------------------------------- double reference (SPEC) */
-
-static double ref_fl(dmm_force_length fl, double l)
-{
-    double f;
-    if (fl == DMM_FL_PIECEWISE) {
-        if (l <= 0.6 || l >= 1.72) return 0.0;
-        if (l < 0.8) return 4.421 * l - 2.653;
-        if (l < 0.94) return 1.067 * l - 0.03;
-        if (l < 1.06) return 1.0;
-        return -1.515 * l + 2.606;
-    }
-    f = -6.25 * l * l + 12.5 * l - 5.25;
-    return f > 0.0 ? f : 0.0;
-}
-
-static double ref_fp(double l)
-{
-    double e = 3.289e-6 * exp(9.037 * (l <= 1.72 ? l : 1.72));
-    return l <= 1.72 ? e - 0.02766 : e - 0.02766 + 9.037 * e * (l - 1.72);
-}
-
-static double ref_fv(double r)
-{
-    if (r <= -1.0) return 0.0;
-    if (r <= 0.0) return (1.0 + r) / (1.0 - 4.0 * r);
-    if (r <= 1.0) return 2.0 - (1.0 - r) / (1.0 + 4.0 * r);
-    return 2.0;
-}
-
 typedef struct {
     double n[2], len, rate, force, f[2]; /* f = N n */
 } ref_state;
@@ -101,8 +71,9 @@ static void ref_bar(const dmm_bar *b, dmm_force_length fl, const double u[4],
     s->rate = s->n[0] * (v[2] - v[0]) + s->n[1] * (v[3] - v[1]);
     if (b->type == DMM_BAR_FIBRE) {
         double l = s->len * (double)b->inv_lopt;
-        double fv = use_fv ? ref_fv(s->rate * (double)b->inv_vmax) : 1.0;
-        s->force = (double)b->stiff * (act * ref_fl(fl, l) * fv + ref_fp(l));
+        double fv = use_fv ? dmm_test_ref_fv(s->rate * (double)b->inv_vmax) : 1.0;
+        s->force = (double)b->stiff *
+                   (act * dmm_test_ref_fl(fl, l) * fv + dmm_test_ref_fp(l));
     } else {
         s->force = (double)b->stiff * (s->len - (double)b->len0);
     }

@@ -19,42 +19,8 @@
 #define EPS ((double)FLT_EPSILON)
 #define PI 3.14159265358979323846
 
-static struct {
-    dmm_model_store store;
-    dmm_model model;
-    dmm_instance inst;
-    dmm_test_storage mem;
-} fx;
+static dmm_test_fixture fx;
 
-/* ---------------------------------------------- SPEC laws in double */
-
-static double ref_fl(int fl, double l)
-{
-    double f;
-    if (fl == DMM_FL_PIECEWISE) {
-        if (l <= 0.6 || l >= 1.72) return 0.0;
-        if (l < 0.8) return 4.421 * l - 2.653;
-        if (l < 0.94) return 1.067 * l - 0.03;
-        if (l < 1.06) return 1.0;
-        return -1.515 * l + 2.606;
-    }
-    f = -6.25 * l * l + 12.5 * l - 5.25;
-    return f > 0.0 ? f : 0.0;
-}
-
-static double ref_fp(double l)
-{
-    double e = 3.289e-6 * exp(9.037 * (l <= 1.72 ? l : 1.72));
-    return l <= 1.72 ? e - 0.02766 : e - 0.02766 + 9.037 * e * (l - 1.72);
-}
-
-static double ref_fv(double r)
-{
-    if (r <= -1.0) return 0.0;
-    if (r <= 0.0) return (1.0 + r) / (1.0 - 4.0 * r);
-    if (r <= 1.0) return 2.0 - (1.0 - r) / (1.0 + 4.0 * r);
-    return 2.0;
-}
 
 /* ------------------------------------------- (a) fibre and tendon */
 
@@ -90,8 +56,8 @@ static void build_series(int fl, float density)
 static double series_fibre(int fl, double act, double u, double rate, int use_fv)
 {
     double lam = (LF + u) / LF;
-    double fv = use_fv ? ref_fv(rate / (8.0 * LF)) : 1.0;
-    return SIGMA_A * (act * ref_fl(fl, lam) * fv + ref_fp(lam));
+    double fv = use_fv ? dmm_test_ref_fv(rate / (8.0 * LF)) : 1.0;
+    return SIGMA_A * (act * dmm_test_ref_fl(fl, lam) * fv + dmm_test_ref_fp(lam));
 }
 
 /* g(u) = fibre force - tendon force: increasing in u on the ascending
@@ -178,7 +144,7 @@ static void test_series_reference_by_hand(void **state)
     (void)state;
     assert_close(u, -1.26076, 1e-5, 0.0);
     assert_close(-K_T * u, 7.56455, 1e-5, 0.0);
-    assert_close(SIGMA_A * (-6.25 * lam * lam + 12.5 * lam - 5.25 + ref_fp(lam)),
+    assert_close(SIGMA_A * (-6.25 * lam * lam + 12.5 * lam - 5.25 + dmm_test_ref_fp(lam)),
                  -K_T * u, 1e-9, 0.0);
 }
 

@@ -35,12 +35,7 @@
 
 enum { APPENDIX_B = 0, THREE_PANELS = 1 };
 
-static struct {
-    dmm_model_store store;
-    dmm_model model;
-    dmm_instance inst;
-    dmm_test_storage mem;
-} fx;
+static dmm_test_fixture fx;
 
 /* ------------------------------------------------------------ models */
 
@@ -51,24 +46,8 @@ static uint8_t storage = 1;
 /* Thesis appendix B with a chosen f_L and lambda0 (L_opt = L_m0 / lam0). */
 static void build_appendix_b(dmm_force_length fl, double lam0)
 {
-    static const float xy[8] = {0.0f, 0.0f, 10.686f, 3.288f,
-                                19.728f, -3.288f, 30.414f, 0.0f};
-    static const uint8_t fixed[8] = {1, 1, 0, 0, 0, 0, 1, 1};
-    static const dmm_desc_bar bars[4] = {{{0, 1}, 1, 14.2f, 14.2f},
-                                         {{0, 2}, 2, 0.1f, 14.2f},
-                                         {{1, 3}, 2, 0.1f, 14.2f},
-                                         {{2, 3}, 1, 14.2f, 14.2f}};
-    static const dmm_desc_panel panel[1] = {{{0, 1, 2, 3}}};
     dmm_desc d;
-    memset(&d, 0, sizeof d);
-    d.n_nodes = 4;
-    d.n_bars = 4;
-    d.n_panels = 1;
-    d.xy = xy;
-    d.fixed = fixed;
-    d.bar = bars;
-    d.panel = panel;
-    d.mat = dmm_material_default();
+    dmm_test_appendix_b_desc(&d);
     d.mat.force_length = (uint8_t)fl;
     d.mat.optimum_muscle_length = (float)(30.414 / lam0);
     d.jacobian = storage;
@@ -140,35 +119,6 @@ static void setup(int model, dmm_force_length fl, uint8_t integ, int fv)
     dmm_test_init(&fx.inst, &fx.model, &cfg, &fx.mem);
 }
 
-/* ---------------------------------------------- SPEC laws in double */
-
-static double ref_fl(dmm_force_length fl, double l)
-{
-    double f;
-    if (fl == DMM_FL_PIECEWISE) {
-        if (l <= 0.6 || l >= 1.72) return 0.0;
-        if (l < 0.8) return 4.421 * l - 2.653;
-        if (l < 0.94) return 1.067 * l - 0.03;
-        if (l < 1.06) return 1.0;
-        return -1.515 * l + 2.606;
-    }
-    f = -6.25 * l * l + 12.5 * l - 5.25;
-    return f > 0.0 ? f : 0.0;
-}
-
-static double ref_fp(double l)
-{
-    double e = 3.289e-6 * exp(9.037 * (l <= 1.72 ? l : 1.72));
-    return l <= 1.72 ? e - 0.02766 : e - 0.02766 + 9.037 * e * (l - 1.72);
-}
-
-static double ref_fv(double r)
-{
-    if (r <= -1.0) return 0.0;
-    if (r <= 0.0) return (1.0 + r) / (1.0 - 4.0 * r);
-    if (r <= 1.0) return 2.0 - (1.0 - r) / (1.0 + 4.0 * r);
-    return 2.0;
-}
 
 /* ------------------------------------------ panel volume, complex */
 
@@ -274,9 +224,9 @@ static double ref_bar(const dmm_instance *in, const dmm_bar *b, const ref_kin *k
         return (double)b->stiff * (len - (double)b->len0);
     }
     return (double)b->stiff *
-           (act * ref_fl((dmm_force_length)in->model->force_length, *lam) *
-                (ref_use_fv(in) ? ref_fv(*r) : 1.0) +
-            ref_fp(*lam));
+           (act * dmm_test_ref_fl((dmm_force_length)in->model->force_length, *lam) *
+                (ref_use_fv(in) ? dmm_test_ref_fv(*r) : 1.0) +
+            dmm_test_ref_fp(*lam));
 }
 
 static void ref_add(double *R, int16_t q, double x)

@@ -27,12 +27,7 @@
  * solution, so a jump gives the iteration something to converge from. */
 #define NEXT_ACT 0.6f
 
-static struct {
-    dmm_model_store store;
-    dmm_model model;
-    dmm_instance inst;
-    dmm_test_storage mem;
-} fx;
+static dmm_test_fixture fx;
 
 /* Activation of the thesis ramp at step k (40 steps from 0 to 1). */
 static float ramp(int k)

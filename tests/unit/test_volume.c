@@ -24,12 +24,7 @@
 #define RAMP 40
 #define HOLD 40
 
-static struct {
-    dmm_model_store store;
-    dmm_model model;
-    dmm_instance inst;
-    dmm_test_storage mem;
-} fx;
+static dmm_test_fixture fx;
 
 /* SPEC.md 4 in double. */
 static double ref_volume(const double p[8])
