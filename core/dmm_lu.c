@@ -85,21 +85,6 @@ static void dmm_lu_limits(const dmm_lu_shape *s, uint32_t k, uint32_t *row,
     }
 }
 
-/* The columns of row i the factorisation can touch: from the first step
- * whose rows include i to the last column of step i.  Row i holds no
- * nonzero left of it, ever. */
-static void dmm_lu_row_span(const dmm_lu_shape *s, uint32_t i, uint32_t *first,
-                            uint32_t *last)
-{
-    uint32_t row;
-    if (s->reach != 0) {
-        *first = s->reach[DMM_LU_REACH_STRIDE * i + 2u];
-    } else {
-        *first = i > s->kl ? i - s->kl : 0u;
-    }
-    dmm_lu_limits(s, i, &row, last);
-}
-
 void dmm_lu_zero(float *a, const dmm_lu_shape *s)
 {
     /* the whole storage at once: the C library's memset stores several
@@ -108,13 +93,23 @@ void dmm_lu_zero(float *a, const dmm_lu_shape *s)
     memset(a, 0, sizeof(float) * s->len);
 }
 
-/* max |a_ij| over what the factorisation reads. */
+/* max |a_ij| over what the factorisation reads.  Dense storage is all
+ * read: one flat scan.  A band holds more zeros than entries outside the
+ * rows' spans, so it is scanned a span at a time. */
 static float dmm_lu_matrix_scale(const float *a, const dmm_lu_shape *s)
 {
-    uint32_t i, first, last, big = 0u;
+    uint32_t i, big = 0u;
+    if (s->offset == 0u) {
+        return dmm_lu_bits_float(dmm_lu_max_bits(a, s->len));
+    }
     for (i = 0; i < s->n; i++) {
-        uint32_t b;
-        dmm_lu_row_span(s, i, &first, &last);
+        uint32_t first, last, row, b;
+        if (s->reach != 0) {
+            first = s->reach[DMM_LU_REACH_STRIDE * i + 2u];
+        } else {
+            first = i > s->kl ? i - s->kl : 0u;
+        }
+        dmm_lu_limits(s, i, &row, &last);
         b = dmm_lu_max_bits(a + i * s->stride + s->offset + first, last - first + 1u);
         big = b > big ? b : big;
     }
@@ -132,10 +127,59 @@ static void dmm_lu_swap(float *rk, float *rp, uint32_t k, uint32_t last)
     }
 }
 
+/* The rows below the pivot, DMM_LU_GROUP at a time: each row's multiplier
+ * l = a_ik / a_kk goes where a_ik was, then a_ij -= l a_kj for the m
+ * columns j right of the pivot.  One pass over the pivot row serves the
+ * whole group, its multipliers and row pointers held in registers: the
+ * group's size is a constant in each expansion, so the loops over it
+ * unroll.  The same operations on every entry, in the same order, as one
+ * row at a time. */
+#define DMM_LU_GROUP 8u
+DMM_ALWAYS_INLINE void dmm_lu_group(float *first, uint32_t stride, const float *pivot_row,
+                                    uint32_t m, float inv, const uint32_t count)
+{
+    float *r[DMM_LU_GROUP];
+    float l[DMM_LU_GROUP];
+    uint32_t i, j;
+    for (i = 0; i < count; i++) {
+        r[i] = first + i * stride;
+        l[i] = r[i][0] * inv;
+        r[i][0] = l[i];
+    }
+    for (j = 1; j <= m; j++) {
+        float x = pivot_row[j - 1u];
+        for (i = 0; i < count; i++) {
+            r[i][j] -= l[i] * x;
+        }
+    }
+}
+
+/* Eliminates below the pivot: rows of the group size while more remain,
+ * then the rest.  first: (k + 1, k); pivot_row: (k, k + 1). */
+DMM_ALWAYS_INLINE void dmm_lu_eliminate(float *first, uint32_t stride, const float *pivot_row,
+                             uint32_t m, float inv, uint32_t count)
+{
+    for (; count > DMM_LU_GROUP; count -= DMM_LU_GROUP) {
+        dmm_lu_group(first, stride, pivot_row, m, inv, DMM_LU_GROUP);
+        first += DMM_LU_GROUP * stride;
+    }
+    switch (count) {
+    case 8: dmm_lu_group(first, stride, pivot_row, m, inv, 8u); break;
+    case 7: dmm_lu_group(first, stride, pivot_row, m, inv, 7u); break;
+    case 6: dmm_lu_group(first, stride, pivot_row, m, inv, 6u); break;
+    case 5: dmm_lu_group(first, stride, pivot_row, m, inv, 5u); break;
+    case 4: dmm_lu_group(first, stride, pivot_row, m, inv, 4u); break;
+    case 3: dmm_lu_group(first, stride, pivot_row, m, inv, 3u); break;
+    case 2: dmm_lu_group(first, stride, pivot_row, m, inv, 2u); break;
+    case 1: dmm_lu_group(first, stride, pivot_row, m, inv, 1u); break;
+    default: break;
+    }
+}
+
 uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
 {
     float thr = DMM_LU_PIVOT_TOL * dmm_lu_matrix_scale(a, s);
-    uint32_t k, i, j;
+    uint32_t k, i;
 
     if (!dmm_isfinite(thr)) {
         return 1;
@@ -161,29 +205,8 @@ uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
            factorisation costs the same every time (p == k swaps nothing) */
         dmm_lu_swap(rk, a + p * s->stride + s->offset, k, last);
         inv = 1.0f / rk[k];
-        /* two rows at a time, sharing each load of the pivot row's entry
-           (the same operations on every entry as one row at a time) */
-        for (i = k + 1u; i + 1u <= rows; i += 2u) {
-            float *r0 = a + i * s->stride + s->offset;
-            float *r1 = r0 + s->stride;
-            float l0 = r0[k] * inv;
-            float l1 = r1[k] * inv;
-            r0[k] = l0;
-            r1[k] = l1;
-            for (j = k + 1u; j <= last; j++) {
-                float x = rk[j];
-                r0[j] -= l0 * x;
-                r1[j] -= l1 * x;
-            }
-        }
-        if (i == rows) {
-            float *ri = a + i * s->stride + s->offset;
-            float l = ri[k] * inv;
-            ri[k] = l;
-            for (j = k + 1u; j <= last; j++) {
-                ri[j] -= l * rk[j];
-            }
-        }
+        dmm_lu_eliminate(rk + s->stride + k, s->stride, rk + k + 1u, last - k,
+                         inv, rows - k);
     }
     return 0;
 }

@@ -23,7 +23,7 @@ NM=${NM:-arm-none-eabi-nm}
 SIZE=${SIZE:-arm-none-eabi-size}
 here=$(dirname "$0")
 
-echo "Cortex-M4F firmware $elf (arm-none-eabi-gcc -O2, --gc-sections)"
+echo "Cortex-M4F firmware $elf (arm-none-eabi-gcc ${FW_OPT:-?}, --gc-sections)"
 echo
 awk '
     /^Linker script and memory map/ { inmap = 1; next }

@@ -24,7 +24,11 @@ FW_WARN := -std=c99 -Wall -Wextra -Wdouble-promotion -Wconversion -Wshadow \
 # (dmm_build, the host-side builder in core/, is not).  -fstack-usage and
 # -fcallgraph-info=su leave NAME.su / NAME.ci beside each object for
 # tools/stack-depth.sh.
-FW_CFLAGS := $(FW_ARCH) -O2 -g -ffp-contract=off -ffunction-sections \
+# -O3: about 7 % fewer instructions a tick than -O2 (docs/benchmarks.md),
+# for about 2.4 KB more code; the results are the same bits (no
+# reassociation, no contraction).
+FW_OPT ?= -O3
+FW_CFLAGS := $(FW_ARCH) $(FW_OPT) -g -ffp-contract=off -ffunction-sections \
              -fdata-sections -fstack-usage -fcallgraph-info=su $(FW_WARN)
 FW_CPPFLAGS := -Iinclude -Icore -Iport/common -Iport/baremetal \
                -Iport/baremetal/models -Iport/baremetal/cm4
@@ -88,7 +92,7 @@ $(FW_COUNT_GEN)/bench_model.h: $(FW_COUNT_GEN)/bench_model.c
 $(FW_COUNT_ELF): tools/bench/bench_fw.c $(FW_COUNT_GEN)/bench_model.c \
                  $(FW_DIR)/obj/port/baremetal/dmm_tick.o \
                  $(FW_DIR)/obj/port/baremetal/cm4/startup.o $(FW_LIBCORE) $(FW_HEADERS)
-	$(Q)$(FW_CC) $(FW_CPPFLAGS) -I$(FW_COUNT_GEN) $(FW_ARCH) -O2 -g -ffp-contract=off \
+	$(Q)$(FW_CC) $(FW_CPPFLAGS) -I$(FW_COUNT_GEN) $(FW_ARCH) $(FW_OPT) -g -ffp-contract=off \
 	    -ffunction-sections -fdata-sections $(FW_WARN) --specs=rdimon.specs \
 	    -T $(FW_LD_SCRIPT) -Wl,--gc-sections tools/bench/bench_fw.c \
 	    $(FW_COUNT_GEN)/bench_model.c $(FW_DIR)/obj/port/baremetal/dmm_tick.o \
@@ -101,7 +105,7 @@ run-firmware: $(FW_ELF)
 	@echo "run-firmware: $$(($$(wc -l <$(FW_CSV)) - 1)) rows in $(FW_CSV)"
 
 size: $(FW_ELF)
-	@tools/firmware-size.sh $(FW_DIR)
+	@FW_OPT="$(FW_OPT)" tools/firmware-size.sh $(FW_DIR)
 
 # ---------------------------------------------------------------- cross
 # The numerical CMocka suites for a Cortex-A7 (armhf, hard float) under
@@ -124,7 +128,7 @@ CROSS_UNIT_BIN := $(patsubst tests/unit/%.c,$(CROSS_DIR)/tests/%,$(CROSS_UNIT_SR
 # the core, and the tick API with the shipped model tables (test_faults)
 CROSS_CORE_OBJ := $(patsubst %.c,$(CROSS_DIR)/obj/%.o,$(wildcard core/*.c) \
                     $(wildcard port/baremetal/*.c port/baremetal/models/*.c))
-CROSS_CFLAGS := $(CROSS_ARCH) -O2 -g -ffp-contract=off $(FW_WARN) \
+CROSS_CFLAGS := $(CROSS_ARCH) $(FW_OPT) -g -ffp-contract=off $(FW_WARN) \
                 -isystem $(CROSS_DIR)/include
 
 $(CROSS_DIR)/include/cmocka.h: $(CROSS_CMOCKA_H)

@@ -102,7 +102,7 @@ fi
     echo "- made by: \`make bench\` ($(date -u +%Y-%m-%d))"
     echo "- host: $(uname -srm); $(awk -F': ' '/^model name/ { print $2; exit }' /proc/cpuinfo 2>/dev/null || echo unknown CPU)"
     echo "- host compiler: $(gcc --version | head -1), -O2"
-    echo "- target compiler: $(arm-none-eabi-gcc --version | head -1), -O2 -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard"
+    echo "- target compiler: $(arm-none-eabi-gcc --version | head -1), ${FW_OPT:-?} -mcpu=cortex-m4 -mfpu=fpv4-sp-d16 -mfloat-abi=hard"
     echo "- QEMU: $(qemu-system-arm --version | head -1), machine mps2-an386 (Cortex-M4F)"
 } >"$BLK/machine"
 
