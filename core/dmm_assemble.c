@@ -7,15 +7,23 @@
 #include "dmm_math.h"
 #include "dmm_panel.h"
 
-/* us = u + dus for the geometry, and v_s from the increment itself. */
+/* us = u + dus for the geometry, and v_s from the increment itself.  The
+ * arrays and coefficients are read into locals first: a store through
+ * one float pointer could otherwise alias every other one, and the
+ * compiler would reload them all each time round (this runs in every
+ * Newton iteration). */
 static void dmm_asm_trial_velocity(dmm_instance *inst)
 {
-    uint32_t i;
-    for (i = 0; i < inst->n_free; i++) { /* fixed DOFs: us = vs = 0 always */
-        uint32_t d = inst->free_dof[i];
-        inst->us[d] = inst->u[d] + inst->dus[d];
-        inst->vs[d] = inst->c_v * inst->dus[d] + inst->kv_v * inst->v[d] +
-                      inst->kv_a * inst->a[d];
+    const uint16_t *free_dof = inst->free_dof;
+    const float *u = inst->u, *dus = inst->dus, *v = inst->v, *a = inst->a;
+    float *us = inst->us, *vs = inst->vs;
+    const float c_v = inst->c_v, kv_v = inst->kv_v, kv_a = inst->kv_a;
+    uint32_t i, n = inst->n_free;
+    for (i = 0; i < n; i++) { /* fixed DOFs: us = vs = 0 always */
+        uint32_t d = free_dof[i];
+        float du = dus[d], vd = v[d], ad = a[d];
+        us[d] = u[d] + du;
+        vs[d] = c_v * du + kv_v * vd + kv_a * ad;
     }
 }
 
@@ -50,7 +58,7 @@ static inline void dmm_asm_bar_row(dmm_instance *inst, int16_t r, const int16_t 
     if (q[3] >= 0) row[q[3]] -= ky;
 }
 
-/* The bar's tangent into the rows of its free DOFs. */
+/* The bar's tangent into the rows of its free DOFs, a test per entry. */
 static inline void dmm_asm_bar_jac(dmm_instance *inst, const dmm_bar *b,
                                    const float kb[4])
 {
@@ -59,6 +67,52 @@ static inline void dmm_asm_bar_jac(dmm_instance *inst, const dmm_bar *b,
     if (q[1] >= 0) dmm_asm_bar_row(inst, q[1], q, kb[2], kb[3]);
     if (q[2] >= 0) dmm_asm_bar_row(inst, q[2], q, -kb[0], -kb[1]);
     if (q[3] >= 0) dmm_asm_bar_row(inst, q[3], q, -kb[2], -kb[3]);
+}
+
+/* A node's two unknowns, x then y: 1 when both are free and next to each
+ * other (as the ordering puts them), 0 when both are fixed, -1 else. */
+static inline int dmm_asm_node_kind(const int16_t q[2])
+{
+    if (q[0] >= 0 && q[1] == q[0] + 1) {
+        return 1;
+    }
+    return q[0] < 0 && q[1] < 0 ? 0 : -1;
+}
+
+/* sign kb added at rows r, r + 1 and columns c, c + 1. */
+static inline void dmm_asm_block(float *row_r, uint32_t row_len, int16_t c,
+                                 const float kb[4], float sign)
+{
+    float *p = row_r + c;
+    p[0] += sign * kb[0];
+    p[1] += sign * kb[1];
+    p[row_len] += sign * kb[2];
+    p[row_len + 1u] += sign * kb[3];
+}
+
+/* The bar's tangent, a 2 x 2 block at a time when each of its nodes is
+ * either free in both directions or fixed in both (every bar of the
+ * muscles dmm-mkmuscle draws but a roller's): no test per entry.  The
+ * same sums as dmm_asm_bar_jac (sign * kb is exact for a sign of +-1). */
+static inline void dmm_asm_bar_jac_fast(dmm_instance *inst, const dmm_bar *b,
+                                        const float kb[4])
+{
+    const int16_t *q = b->unk;
+    int fi = dmm_asm_node_kind(q), fj = dmm_asm_node_kind(q + 2);
+    if (fi < 0 || fj < 0) {
+        dmm_asm_bar_jac(inst, b, kb);
+        return;
+    }
+    if (fi) {
+        float *ri = dmm_asm_row(inst, q[0]);
+        dmm_asm_block(ri, inst->jac_row, q[0], kb, 1.0f);
+        if (fj) dmm_asm_block(ri, inst->jac_row, q[2], kb, -1.0f);
+    }
+    if (fj) {
+        float *rj = dmm_asm_row(inst, q[2]);
+        if (fi) dmm_asm_block(rj, inst->jac_row, q[0], kb, -1.0f);
+        dmm_asm_block(rj, inst->jac_row, q[2], kb, 1.0f);
+    }
 }
 
 static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
@@ -83,26 +137,33 @@ static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
         if (want_jac) {
             float kb[4];
             dmm_bar_tangent(&s, inst->c_v, kb);
-            dmm_asm_bar_jac(inst, b, kb);
+            dmm_asm_bar_jac_fast(inst, b, kb);
         }
     }
     return DMM_CONVERGED;
 }
 
-/* Inertia M a_s and the external load F on every free DOF. */
+/* Inertia M a_s and the external load F on every free DOF (locals as in
+ * dmm_asm_trial_velocity). */
 static void dmm_asm_nodes(dmm_instance *inst, int want_jac)
 {
     const dmm_model *m = inst->model;
-    uint32_t i;
-    for (i = 0; i < inst->n_free; i++) {
-        uint32_t d = inst->free_dof[i];
-        int16_t q = m->unk[d];
-        float mass = m->mass[d >> 1];
-        float acc = inst->c_a * inst->dus[d] + inst->ka_v * inst->v[d] +
-                    inst->ka_a * inst->a[d];
-        inst->rhs[q] -= mass * acc - m->force[d];
+    const uint16_t *free_dof = inst->free_dof;
+    const int16_t *unk = m->unk;
+    const float *mass = m->mass, *force = m->force;
+    const float *dus = inst->dus, *v = inst->v, *a = inst->a;
+    float *rhs = inst->rhs, *jac = inst->jac;
+    const float c_a = inst->c_a, ka_v = inst->ka_v, ka_a = inst->ka_a;
+    const uint32_t row = inst->jac_row, off = inst->jac_off;
+    uint32_t i, n = inst->n_free;
+    for (i = 0; i < n; i++) {
+        uint32_t d = free_dof[i];
+        uint32_t q = (uint32_t)unk[d];
+        float md = mass[d >> 1];
+        float acc = c_a * dus[d] + ka_v * v[d] + ka_a * a[d];
+        rhs[q] -= md * acc - force[d];
         if (want_jac) {
-            dmm_asm_row(inst, q)[q] += inst->c_a * mass;
+            jac[q * row + off + q] += c_a * md;
         }
     }
 }
