@@ -58,7 +58,19 @@ FW_QEMU := timeout 120 qemu-system-arm -M mps2-an386 -nographic \
         cross-unit-list
 firmware: $(FW_ELF) $(FW_LIBCORE)
 
-$(FW_DIR)/obj/%.o: %.c $(FW_HEADERS)
+# The objects depend on the flags too: FW_FLAGS_STAMP is rewritten only when
+# they change (FW_OPT=-O2, say), so a build never links objects compiled
+# with different flags.
+FW_FLAGS_STAMP := $(FW_DIR)/flags.txt
+FW_FLAGS_NOW := $(FW_CC) $(FW_CPPFLAGS) $(FW_CFLAGS)
+$(FW_FLAGS_STAMP): fw-flags-check
+	@:
+.PHONY: fw-flags-check
+fw-flags-check:
+	@mkdir -p $(FW_DIR)
+	@echo '$(FW_FLAGS_NOW)' | cmp -s - $(FW_FLAGS_STAMP) || echo '$(FW_FLAGS_NOW)' >$(FW_FLAGS_STAMP)
+
+$(FW_DIR)/obj/%.o: %.c $(FW_HEADERS) $(FW_FLAGS_STAMP)
 	@mkdir -p $(dir $@)
 	$(Q)$(FW_CC) $(FW_CPPFLAGS) $(FW_CFLAGS) -c $< -o $@
 
