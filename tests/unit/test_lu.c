@@ -214,6 +214,57 @@ static void test_random_dense(void **state)
     }
 }
 
+/* The textbook elimination, one row at a time, in float: a_ik *= 1/a_kk,
+ * then a_ij -= a_ik a_kj, row by row.  The core eliminates up to eight
+ * rows in one pass over the pivot row; it must do the same operations on
+ * every entry in the same order, so its factors equal these exactly. */
+static void plain_factor(float *a, int n, uint16_t *piv)
+{
+    int k, i, j;
+    for (k = 0; k < n; k++) {
+        int p = k;
+        float inv;
+        for (i = k + 1; i < n; i++) {
+            if (fabsf(a[i * n + k]) > fabsf(a[p * n + k])) p = i;
+        }
+        piv[k] = (uint16_t)p;
+        for (j = k; j < n; j++) {
+            float t = a[k * n + j];
+            a[k * n + j] = a[p * n + j];
+            a[p * n + j] = t;
+        }
+        inv = 1.0f / a[k * n + k];
+        for (i = k + 1; i < n; i++) {
+            float l = a[i * n + k] * inv;
+            a[i * n + k] = l;
+            for (j = k + 1; j < n; j++) a[i * n + j] -= l * a[k * n + j];
+        }
+    }
+}
+
+/* Every row count below a pivot from 0 to NMAX - 1, so every group size
+ * and the groups of eight before the rest: == on every factor and pivot. */
+static void test_grouped_elimination_is_exact(void **state)
+{
+    static float a[NMAX * NMAX], ref[NMAX * NMAX];
+    static double d[NMAX * NMAX];
+    uint16_t piv[NMAX], rpiv[NMAX];
+    uint32_t seed = 31u;
+    int n, k;
+    (void)state;
+    for (n = 1; n <= NMAX; n++) {
+        random_vector(&seed, d, n * n);
+        for (k = 0; k < n * n; k++) a[k] = ref[k] = (float)d[k];
+        assert_int_equal(lu_factor(a, (uint32_t)n, piv), 0);
+        plain_factor(ref, n, rpiv);
+        for (k = 0; k < n; k++) assert_int_equal(piv[k], rpiv[k]);
+        for (k = 0; k < n * n; k++) {
+            assert_true(isfinite(a[k]));
+            assert_true(a[k] == ref[k]);
+        }
+    }
+}
+
 /* [[K, G], [G', 0]]: K = M M' + I (6x6, SPD), G 6x2 of full rank; the
  * zero block is the shape of the constrained Jacobian. */
 static void test_saddle_point(void **state)
@@ -358,6 +409,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_random_permuted),
         cmocka_unit_test(test_random_dense),
+        cmocka_unit_test(test_grouped_elimination_is_exact),
         cmocka_unit_test(test_saddle_point),
         cmocka_unit_test(test_needs_row_exchange),
         cmocka_unit_test(test_singular_reports_column),
