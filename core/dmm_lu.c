@@ -156,8 +156,9 @@ DMM_ALWAYS_INLINE void dmm_lu_group(float *first, uint32_t stride, const float *
 
 /* Eliminates below the pivot: rows of the group size while more remain,
  * then the rest.  first: (k + 1, k); pivot_row: (k, k + 1). */
-DMM_ALWAYS_INLINE void dmm_lu_eliminate(float *first, uint32_t stride, const float *pivot_row,
-                             uint32_t m, float inv, uint32_t count)
+DMM_ALWAYS_INLINE void dmm_lu_eliminate(float *first, uint32_t stride,
+                                        const float *pivot_row, uint32_t m, float inv,
+                                        uint32_t count)
 {
     for (; count > DMM_LU_GROUP; count -= DMM_LU_GROUP) {
         dmm_lu_group(first, stride, pivot_row, m, inv, DMM_LU_GROUP);
