@@ -152,9 +152,8 @@ static void dmm_asm_nodes(dmm_instance *inst, int want_jac)
     const int16_t *unk = m->unk;
     const float *mass = m->mass, *force = m->force;
     const float *dus = inst->dus, *v = inst->v, *a = inst->a;
-    float *rhs = inst->rhs, *jac = inst->jac;
+    float *rhs = inst->rhs;
     const float c_a = inst->c_a, ka_v = inst->ka_v, ka_a = inst->ka_a;
-    const uint32_t row = inst->jac_row, off = inst->jac_off;
     uint32_t i, n = inst->n_free;
     for (i = 0; i < n; i++) {
         uint32_t d = free_dof[i];
@@ -163,20 +162,8 @@ static void dmm_asm_nodes(dmm_instance *inst, int want_jac)
         float acc = c_a * dus[d] + ka_v * v[d] + ka_a * a[d];
         rhs[q] -= md * acc - force[d];
         if (want_jac) {
-            jac[q * row + off + q] += c_a * md;
+            dmm_asm_row(inst, (int16_t)q)[q] += c_a * md;
         }
-    }
-}
-
-static void dmm_asm_panel_coords(const dmm_instance *inst, const dmm_panel *p,
-                                 float x[8])
-{
-    const dmm_model *m = inst->model;
-    int c;
-    for (c = 0; c < 4; c++) {
-        uint32_t q = 2u * p->node[c];
-        x[2 * c] = m->x0[q] + inst->us[q];
-        x[2 * c + 1] = m->x0[q + 1] + inst->us[q + 1];
     }
 }
 
@@ -232,7 +219,7 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
         dmm_panel_sink sink;
         dmm_panel_geom g;
         int bad;
-        dmm_asm_panel_coords(inst, p, x);
+        dmm_asm_panel_coords(m, p, inst->us, x);
         if (want_jac) {
             dmm_asm_panel_sink(inst, p, &sink);
         }

@@ -44,25 +44,44 @@ dmm_outcome dmm_asm_rigidity(dmm_instance *inst);
  * of their two nodes; panels those of their four nodes and multiplier). */
 void dmm_asm_profile(const dmm_model *m, uint16_t *prof);
 
-/* The Jacobian's storage as the LU sees it. */
+/* The model's Jacobian storage as the LU sees it, with the reach table
+ * reach (or none).  dmm_lu_dense and dmm_lu_band define the layout;
+ * everything else (the instance's jac_row and jac_off, the index below)
+ * takes it from here. */
+static inline dmm_lu_shape dmm_asm_model_shape(const dmm_model *m,
+                                               const uint16_t *reach)
+{
+    if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
+        return dmm_lu_band(m->n_unknowns, m->band_lower, m->band_upper, reach);
+    }
+    return dmm_lu_dense(m->n_unknowns, reach);
+}
+
+/* The instance's Jacobian storage, with its reach table. */
 static inline dmm_lu_shape dmm_asm_shape(const dmm_instance *inst)
 {
-    const dmm_model *m = inst->model;
-    if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
-        return dmm_lu_band(m->n_unknowns, m->band_lower, m->band_upper, inst->reach);
-    }
-    return dmm_lu_dense(m->n_unknowns, inst->reach);
+    return dmm_asm_model_shape(inst->model, inst->reach);
 }
 
 /* Index of Jacobian entry (row r, column c) in inst->jac. */
 static inline uint32_t dmm_asm_jac_index(const dmm_model *m, uint32_t r,
                                          uint32_t c)
 {
-    if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
-        return DMM_LU_BAND_INDEX(r, c, (uint32_t)m->band_lower,
-                                 (uint32_t)m->band_upper);
+    dmm_lu_shape sh = dmm_asm_model_shape(m, 0);
+    return r * sh.stride + sh.offset + c;
+}
+
+/* The node coordinates x0 + u of panel p (x1, y1, ..., x4, y4), for the
+ * displacements u (2 per node). */
+static inline void dmm_asm_panel_coords(const dmm_model *m, const dmm_panel *p,
+                                        const float *u, float x[8])
+{
+    int c;
+    for (c = 0; c < 4; c++) {
+        uint32_t q = 2u * p->node[c];
+        x[2 * c] = m->x0[q] + u[q];
+        x[2 * c + 1] = m->x0[q + 1] + u[q + 1];
     }
-    return r * m->n_unknowns + c;
 }
 
 /* The outcome of a bar or panel evaluation's return code (0, 1, 2). */

@@ -7,6 +7,7 @@
  */
 #include "dmm_lu.h"
 
+#include <float.h>
 #include <string.h>
 
 #include "dmm_math.h"
@@ -198,7 +199,7 @@ uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
                 p = i;
             }
         }
-        if (!(big > thr) || !(big <= 3.40282347e+38f)) {
+        if (!(big > thr) || !(big <= FLT_MAX)) {
             return k + 1u; /* tiny, NaN, or overflowed during elimination */
         }
         piv[k] = (uint16_t)p;

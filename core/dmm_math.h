@@ -10,8 +10,9 @@
 #include <math.h>
 
 /* For the few small helpers whose arguments must be constants at every
- * call for the code to be tight (the panel's node blocks): GCC otherwise
- * keeps them out of line once they grow past its inlining limit. */
+ * call for the code to be tight (the panel's node blocks, the LU's row
+ * groups): GCC otherwise keeps them out of line once they grow past its
+ * inlining limit. */
 #if defined(__GNUC__)
 #define DMM_ALWAYS_INLINE static inline __attribute__((always_inline))
 #else

@@ -92,13 +92,11 @@ static void dmm_step_constants(dmm_instance *s)
     s->tol_g = c->tol_constraint > 0.0f ? c->tol_constraint : DMM_DEFAULT_TOL_G;
     s->max_step = c->max_step > 0.0f ? c->max_step
                                      : DMM_DEFAULT_STEP * dmm_mean_bar_length(s->model);
-    /* dense: r n + c; band: r (2 kl + ku + 1) + c + kl - r */
-    if (s->model->jac_kind == (uint8_t)DMM_JAC_BAND) {
-        s->jac_row = 2u * s->model->band_lower + s->model->band_upper;
-        s->jac_off = s->model->band_lower;
-    } else {
-        s->jac_row = s->model->n_unknowns;
-        s->jac_off = 0u;
+    {
+        /* the LU's layout, cached for the assembly's row addresses */
+        dmm_lu_shape sh = dmm_asm_model_shape(s->model, 0);
+        s->jac_row = sh.stride;
+        s->jac_off = sh.offset;
     }
 }
 
@@ -218,11 +216,7 @@ static dmm_outcome dmm_outputs_panels(dmm_instance *s, float *fx)
         dmm_panel_geom g;
         float x[8];
         int bad;
-        for (c = 0; c < 4; c++) {
-            uint32_t q = 2u * p->node[c];
-            x[2 * c] = m->x0[q] + s->un[q];
-            x[2 * c + 1] = m->x0[q + 1] + s->un[q + 1];
-        }
+        dmm_asm_panel_coords(m, p, s->un, x);
         bad = dmm_panel_eval_into(x, &g, 0.0f, 0);
         if (bad != 0) {
             return dmm_asm_fault(bad);
@@ -644,11 +638,18 @@ static dmm_status dmm_step_end(dmm_instance *s, float activation, dmm_outcome o,
     return DMM_OK;
 }
 
+/* The arguments every step takes: an initialised instance, and an
+ * activation in [0, 1]. */
+static int dmm_step_args_valid(const dmm_instance *s, float activation)
+{
+    return s != 0 && s->model != 0 && dmm_activation_valid(activation);
+}
+
 dmm_status dmm_step(dmm_instance *s, float activation)
 {
     dmm_asm_norms n = {0.0f, 0.0f};
     dmm_outcome o;
-    if (s == 0 || s->model == 0 || !dmm_activation_valid(activation)) {
+    if (!dmm_step_args_valid(s, activation)) {
         return DMM_ERR_ARGUMENT;
     }
     o = dmm_newton(s, dmm_step_start(s, activation), &n);
@@ -662,7 +663,7 @@ dmm_status dmm_step_with(dmm_instance *s, float activation, dmm_newton_fn fn, vo
 {
     dmm_asm_norms n = {0.0f, 0.0f};
     dmm_outcome o;
-    if (s == 0 || s->model == 0 || fn == 0 || !dmm_activation_valid(activation)) {
+    if (fn == 0 || !dmm_step_args_valid(s, activation)) {
         return DMM_ERR_ARGUMENT;
     }
     o = fn(s, dmm_step_start(s, activation), &n, ctx);
