@@ -15,7 +15,7 @@
 /* max |a_i| as a bit pattern: with the sign bit cleared, the order of
  * IEEE floats is the order of their bits as integers, and any NaN sorts
  * above Inf (0x7F800000). */
-static uint32_t dmm_lu_max_bits(const float *a, uint32_t len)
+DMM_ALWAYS_INLINE uint32_t dmm_lu_max_bits(const float *a, uint32_t len)
 {
     uint32_t big = 0u, i;
     for (i = 0; i < len; i++) {
@@ -118,7 +118,7 @@ static float dmm_lu_matrix_scale(const float *a, const dmm_lu_shape *s)
 }
 
 /* Swaps columns k .. last of rows k and p. */
-static void dmm_lu_swap(float *rk, float *rp, uint32_t k, uint32_t last)
+DMM_ALWAYS_INLINE void dmm_lu_swap(float *rk, float *rp, uint32_t k, uint32_t last)
 {
     uint32_t j;
     for (j = k; j <= last; j++) {
@@ -178,11 +178,69 @@ DMM_ALWAYS_INLINE void dmm_lu_eliminate(float *first, uint32_t stride,
     }
 }
 
+/* The pivot test: big = |pivot| must exceed thr and be finite. */
+static inline int dmm_lu_pivot_fails(float big, float thr)
+{
+    return !(big > thr) || !(big <= FLT_MAX); /* tiny, NaN, or overflowed */
+}
+
+/* A dense matrix of n rows, n a constant at each expansion, every entry
+ * worked on (no reach table): the loops unroll completely, and the
+ * bookkeeping that dominates at a few unknowns (limits, group set-up,
+ * loop counters) goes.  The textbook elimination in the textbook order:
+ * the factors are those of the general path below, which skips only
+ * products with known zeros. */
+DMM_ALWAYS_INLINE uint32_t dmm_lu_factor_fixed(float *a, uint16_t *piv, const uint32_t n)
+{
+    float thr = DMM_LU_PIVOT_TOL * dmm_lu_bits_float(dmm_lu_max_bits(a, n * n));
+    uint32_t k, i;
+    if (!dmm_isfinite(thr)) {
+        return 1;
+    }
+#pragma GCC unroll 8
+    for (k = 0; k < n; k++) {
+        float *rk = a + k * n;
+        uint32_t p = k;
+        float big = dmm_absf(rk[k]);
+        for (i = k + 1u; i < n; i++) {
+            float x = dmm_absf(a[i * n + k]);
+            if (x > big) {
+                big = x;
+                p = i;
+            }
+        }
+        if (dmm_lu_pivot_fails(big, thr)) {
+            return k + 1u;
+        }
+        piv[k] = (uint16_t)p;
+        dmm_lu_swap(rk, a + p * n, k, n - 1u);
+        dmm_lu_group(rk + n + k, n, rk + k + 1u, n - 1u - k, 1.0f / rk[k], n - 1u - k);
+    }
+    return 0;
+}
+
+static uint32_t dmm_lu_factor_small(float *a, uint32_t n, uint16_t *piv)
+{
+    switch (n) {
+    case 1: return dmm_lu_factor_fixed(a, piv, 1u);
+    case 2: return dmm_lu_factor_fixed(a, piv, 2u);
+    case 3: return dmm_lu_factor_fixed(a, piv, 3u);
+    case 4: return dmm_lu_factor_fixed(a, piv, 4u);
+    case 5: return dmm_lu_factor_fixed(a, piv, 5u);
+    case 6: return dmm_lu_factor_fixed(a, piv, 6u);
+    default: return 0;
+    }
+}
+
 uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
 {
-    float thr = DMM_LU_PIVOT_TOL * dmm_lu_matrix_scale(a, s);
+    float thr;
     uint32_t k, i;
 
+    if (s->offset == 0u && s->n <= DMM_LU_SMALL) {
+        return dmm_lu_factor_small(a, s->n, piv);
+    }
+    thr = DMM_LU_PIVOT_TOL * dmm_lu_matrix_scale(a, s);
     if (!dmm_isfinite(thr)) {
         return 1;
     }
@@ -199,8 +257,8 @@ uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
                 p = i;
             }
         }
-        if (!(big > thr) || !(big <= FLT_MAX)) {
-            return k + 1u; /* tiny, NaN, or overflowed during elimination */
+        if (dmm_lu_pivot_fails(big, thr)) {
+            return k + 1u;
         }
         piv[k] = (uint16_t)p;
         /* even when p == k: the same work whichever row wins, so that a
@@ -213,9 +271,52 @@ uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
     return 0;
 }
 
+/* The solve for dmm_lu_factor_fixed's factors. */
+DMM_ALWAYS_INLINE void dmm_lu_solve_fixed(const float *lu, const uint16_t *piv, float *b,
+                                          const uint32_t n)
+{
+    uint32_t k, i, j;
+#pragma GCC unroll 8
+    for (k = 0; k < n; k++) {
+        uint32_t p = piv[k];
+        float bk = b[p];
+        b[p] = b[k];
+        b[k] = bk;
+        for (i = k + 1u; i < n; i++) {
+            b[i] -= lu[i * n + k] * bk;
+        }
+    }
+#pragma GCC unroll 8
+    for (k = n; k-- > 0;) {
+        const float *rk = lu + k * n;
+        float sum = b[k];
+        for (j = k + 1u; j < n; j++) {
+            sum -= rk[j] * b[j];
+        }
+        b[k] = sum / rk[k];
+    }
+}
+
+static void dmm_lu_solve_small(const float *lu, uint32_t n, const uint16_t *piv, float *b)
+{
+    switch (n) {
+    case 1: dmm_lu_solve_fixed(lu, piv, b, 1u); break;
+    case 2: dmm_lu_solve_fixed(lu, piv, b, 2u); break;
+    case 3: dmm_lu_solve_fixed(lu, piv, b, 3u); break;
+    case 4: dmm_lu_solve_fixed(lu, piv, b, 4u); break;
+    case 5: dmm_lu_solve_fixed(lu, piv, b, 5u); break;
+    case 6: dmm_lu_solve_fixed(lu, piv, b, 6u); break;
+    default: break;
+    }
+}
+
 void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv, float *b)
 {
     uint32_t k, i, j, rows, last;
+    if (s->offset == 0u && s->n <= DMM_LU_SMALL) {
+        dmm_lu_solve_small(lu, s->n, piv, b);
+        return;
+    }
     /* forward: each step's row exchange and multipliers in turn */
     for (k = 0; k < s->n; k++) {
         uint32_t p = piv[k];

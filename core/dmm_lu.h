@@ -18,6 +18,19 @@
 /* Relative pivot threshold: about 8 float ulps of the matrix scale. */
 #define DMM_LU_PIVOT_TOL 1.0e-6f
 
+/* Dense matrices of at most this many rows (0 to 6) are factored and
+ * solved by code unrolled for their size (dmm_lu.c): the same factors,
+ * without the bookkeeping of the general loops, which is most of the cost
+ * at a few unknowns (appendix B's 5: 40 % fewer instructions in the LU
+ * and 60 % in the solve).  It costs about 7 KiB of code on the Cortex-M4F;
+ * -DDMM_LU_SMALL=0 leaves it out. */
+#ifndef DMM_LU_SMALL
+#define DMM_LU_SMALL 6u
+#endif
+#if DMM_LU_SMALL > 6
+#error "DMM_LU_SMALL: at most 6"
+#endif
+
 /* Where the matrix is and how much of it to work on.  Entry (i, j) is at
  * a[i * stride + offset + j]: dense storage has stride n and offset 0;
  * band storage (below) stride 2 kl + ku and offset kl.  kl and ku bound

@@ -216,8 +216,9 @@ static void test_random_dense(void **state)
 
 /* The textbook elimination, one row at a time, in float: a_ik *= 1/a_kk,
  * then a_ij -= a_ik a_kj, row by row.  The core eliminates up to eight
- * rows in one pass over the pivot row; it must do the same operations on
- * every entry in the same order, so its factors equal these exactly. */
+ * rows in one pass over the pivot row, and up to DMM_LU_SMALL rows with
+ * code unrolled for the size; both must do the same operations on every
+ * entry in the same order, so their factors equal these exactly. */
 static void plain_factor(float *a, int n, uint16_t *piv)
 {
     int k, i, j;
@@ -242,12 +243,32 @@ static void plain_factor(float *a, int n, uint16_t *piv)
     }
 }
 
+/* The textbook solve with plain_factor's factors: the exchanges and L
+ * forward, then U backward, each sum in column order. */
+static void plain_solve(const float *lu, int n, const uint16_t *piv, float *b)
+{
+    int k, j;
+    for (k = 0; k < n; k++) {
+        float t = b[piv[k]];
+        b[piv[k]] = b[k];
+        b[k] = t;
+        for (j = k + 1; j < n; j++) b[j] -= lu[j * n + k] * b[k];
+    }
+    for (k = n - 1; k >= 0; k--) {
+        float sum = b[k];
+        for (j = k + 1; j < n; j++) sum -= lu[k * n + j] * b[j];
+        b[k] = sum / lu[k * n + k];
+    }
+}
+
 /* Every row count below a pivot from 0 to NMAX - 1, so every group size
- * and the groups of eight before the rest: == on every factor and pivot. */
+ * and the groups of eight before the rest, and every unrolled size:
+ * == on every factor and pivot. */
 static void test_grouped_elimination_is_exact(void **state)
 {
     static float a[NMAX * NMAX], ref[NMAX * NMAX];
     static double d[NMAX * NMAX];
+    float b[NMAX], rb[NMAX];
     uint16_t piv[NMAX], rpiv[NMAX];
     uint32_t seed = 31u;
     int n, k;
@@ -261,6 +282,14 @@ static void test_grouped_elimination_is_exact(void **state)
         for (k = 0; k < n * n; k++) {
             assert_true(isfinite(a[k]));
             assert_true(a[k] == ref[k]);
+        }
+        random_vector(&seed, d, n);
+        for (k = 0; k < n; k++) b[k] = rb[k] = (float)d[k];
+        lu_solve(a, (uint32_t)n, piv, b);
+        plain_solve(ref, n, rpiv, rb);
+        for (k = 0; k < n; k++) {
+            assert_true(isfinite(b[k]));
+            assert_true(b[k] == rb[k]);
         }
     }
 }
