@@ -47,32 +47,6 @@ static uint32_t dmm_lu_min(uint32_t a, uint32_t b)
     return a < b ? a : b;
 }
 
-dmm_lu_shape dmm_lu_dense(uint32_t n, const uint16_t *reach)
-{
-    dmm_lu_shape s;
-    s.n = n;
-    s.stride = n;
-    s.offset = 0u;
-    s.len = n * n;
-    s.kl = n > 0u ? n - 1u : 0u;
-    s.ku = s.kl;
-    s.reach = reach;
-    return s;
-}
-
-dmm_lu_shape dmm_lu_band(uint32_t n, uint32_t kl, uint32_t ku, const uint16_t *reach)
-{
-    dmm_lu_shape s;
-    s.n = n;
-    s.stride = DMM_LU_BAND_WIDTH(kl, ku) - 1u;
-    s.offset = kl;
-    s.len = n * DMM_LU_BAND_WIDTH(kl, ku);
-    s.kl = kl;
-    s.ku = kl + ku; /* U's bandwidth once partial pivoting has filled it */
-    s.reach = reach;
-    return s;
-}
-
 /* The last row and the last column step k touches. */
 static void dmm_lu_limits(const dmm_lu_shape *s, uint32_t k, uint32_t *row,
                           uint32_t *col)

@@ -55,9 +55,34 @@ typedef struct {
     ((i) * DMM_LU_BAND_WIDTH(kl, ku) + (j) + (kl) - (i))
 
 /* The shape of an n x n dense matrix, and of a band matrix stored as
- * above with bandwidths kl, ku. */
-dmm_lu_shape dmm_lu_dense(uint32_t n, const uint16_t *reach);
-dmm_lu_shape dmm_lu_band(uint32_t n, uint32_t kl, uint32_t ku, const uint16_t *reach);
+ * above with bandwidths kl, ku.  Inline: the assembly and the Newton
+ * step ask for the shape several times an iteration. */
+static inline dmm_lu_shape dmm_lu_dense(uint32_t n, const uint16_t *reach)
+{
+    dmm_lu_shape s;
+    s.n = n;
+    s.stride = n;
+    s.offset = 0u;
+    s.len = n * n;
+    s.kl = n > 0u ? n - 1u : 0u;
+    s.ku = s.kl;
+    s.reach = reach;
+    return s;
+}
+
+static inline dmm_lu_shape dmm_lu_band(uint32_t n, uint32_t kl, uint32_t ku,
+                                       const uint16_t *reach)
+{
+    dmm_lu_shape s;
+    s.n = n;
+    s.stride = DMM_LU_BAND_WIDTH(kl, ku) - 1u;
+    s.offset = kl;
+    s.len = n * DMM_LU_BAND_WIDTH(kl, ku);
+    s.kl = kl;
+    s.ku = kl + ku; /* U's bandwidth once partial pivoting has filled it */
+    s.reach = reach;
+    return s;
+}
 
 /* Zeroes the storage (all s->len floats): the Jacobian before assembly. */
 void dmm_lu_zero(float *a, const dmm_lu_shape *s);

@@ -344,19 +344,23 @@ static dmm_outcome dmm_factor(dmm_instance *s, const dmm_lu_shape *sh)
     return DMM_CONVERGED;
 }
 
-/* Solves J dz = -[R; c] with the Jacobian just assembled, into s->dz. */
+/* Solves J dz = -[R; c] with the Jacobian just assembled, into s->dz:
+ * in place in rhs, whose buffer then becomes dz (and dz's the next rhs,
+ * which every assembly clears first), so nothing is copied. */
 static dmm_outcome dmm_newton_solve(dmm_instance *s)
 {
     const dmm_model *m = s->model;
     dmm_lu_shape sh = dmm_asm_shape(s);
+    float *x = s->rhs;
     uint32_t k;
     if (dmm_factor(s, &sh) != DMM_CONVERGED) {
         return DMM_SINGULAR;
     }
-    dmm_lu_solve(s->jac, &sh, s->piv, s->rhs);
+    dmm_lu_solve(s->jac, &sh, s->piv, x);
+    s->rhs = s->dz;
+    s->dz = x;
     for (k = 0; k < m->n_unknowns; k++) {
-        s->dz[k] = s->rhs[k];
-        if (!dmm_isfinite(s->dz[k])) {
+        if (!dmm_isfinite(x[k])) {
             return DMM_NONFINITE;
         }
     }
