@@ -15,7 +15,7 @@
 /* max |a_i| as a bit pattern: with the sign bit cleared, the order of
  * IEEE floats is the order of their bits as integers, and any NaN sorts
  * above Inf (0x7F800000). */
-DMM_ALWAYS_INLINE uint32_t dmm_lu_max_bits(const float *a, uint32_t len)
+static uint32_t dmm_lu_max_bits(const float *a, uint32_t len)
 {
     uint32_t big = 0u, i;
     for (i = 0; i < len; i++) {
@@ -92,7 +92,7 @@ static float dmm_lu_matrix_scale(const float *a, const dmm_lu_shape *s)
 }
 
 /* Swaps columns k .. last of rows k and p. */
-DMM_ALWAYS_INLINE void dmm_lu_swap(float *rk, float *rp, uint32_t k, uint32_t last)
+static inline void dmm_lu_swap(float *rk, float *rp, uint32_t k, uint32_t last)
 {
     uint32_t j;
     for (j = k; j <= last; j++) {
@@ -152,11 +152,11 @@ DMM_ALWAYS_INLINE void dmm_lu_eliminate(float *first, uint32_t stride,
     }
 }
 
-/* The pivot test: big = |pivot| must exceed thr and be finite. */
-static inline int dmm_lu_pivot_fails(float big, float thr)
-{
-    return !(big > thr) || !(big <= FLT_MAX); /* tiny, NaN, or overflowed */
-}
+/* The pivot test: big = |pivot| must exceed thr and be finite (fails for
+ * a tiny pivot, a NaN, or one that overflowed during the elimination).
+ * A macro: as an inline function GCC laid out the band loop around it
+ * less well (0.9 % more instructions in the 8-panel LU). */
+#define DMM_LU_PIVOT_FAILS(big, thr) (!((big) > (thr)) || !((big) <= FLT_MAX))
 
 /* A dense matrix of n rows, n a constant at each expansion, every entry
  * worked on (no reach table): the loops unroll completely, and the
@@ -183,7 +183,7 @@ DMM_ALWAYS_INLINE uint32_t dmm_lu_factor_fixed(float *a, uint16_t *piv, const ui
                 p = i;
             }
         }
-        if (dmm_lu_pivot_fails(big, thr)) {
+        if (DMM_LU_PIVOT_FAILS(big, thr)) {
             return k + 1u;
         }
         piv[k] = (uint16_t)p;
@@ -193,7 +193,7 @@ DMM_ALWAYS_INLINE uint32_t dmm_lu_factor_fixed(float *a, uint16_t *piv, const ui
     return 0;
 }
 
-static uint32_t dmm_lu_factor_small(float *a, uint32_t n, uint16_t *piv)
+DMM_NOINLINE uint32_t dmm_lu_factor_small(float *a, uint32_t n, uint16_t *piv)
 {
     switch (n) {
     case 1: return dmm_lu_factor_fixed(a, piv, 1u);
@@ -231,7 +231,7 @@ uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
                 p = i;
             }
         }
-        if (dmm_lu_pivot_fails(big, thr)) {
+        if (DMM_LU_PIVOT_FAILS(big, thr)) {
             return k + 1u;
         }
         piv[k] = (uint16_t)p;
@@ -271,7 +271,7 @@ DMM_ALWAYS_INLINE void dmm_lu_solve_fixed(const float *lu, const uint16_t *piv, 
     }
 }
 
-static void dmm_lu_solve_small(const float *lu, uint32_t n, const uint16_t *piv, float *b)
+DMM_NOINLINE void dmm_lu_solve_small(const float *lu, uint32_t n, const uint16_t *piv, float *b)
 {
     switch (n) {
     case 1: dmm_lu_solve_fixed(lu, piv, b, 1u); break;

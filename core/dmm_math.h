@@ -19,6 +19,14 @@
 #define DMM_ALWAYS_INLINE static inline
 #endif
 
+/* And for a specialised path that must stay out of the general one's
+ * function (where it would crowd the general loops' registers). */
+#if defined(__GNUC__)
+#define DMM_NOINLINE static __attribute__((noinline))
+#else
+#define DMM_NOINLINE static
+#endif
+
 /* Nonzero when x is neither NaN nor +-Inf (no libm call). */
 static inline int dmm_isfinite(float x)
 {
