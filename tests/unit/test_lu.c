@@ -345,12 +345,27 @@ static void test_needs_row_exchange(void **state)
     check_solve(&c);
 }
 
+/* The failing column of a (n <= 4), from both the unrolled small path
+ * and the general loop: the second factors a padded with an identity
+ * block, [[a, 0], [0, I]], of more than DMM_LU_SMALL rows, which fails at
+ * the same column (the identity's pivots, 1, pass whenever a's scale is
+ * at least 1, as in every case here).  The two must agree. */
+#define PAD 7
 static uint32_t factor_of(const float *a, uint32_t n)
 {
-    float lu[16];
-    uint16_t piv[4];
+    float lu[16], big[(4 + PAD) * (4 + PAD)];
+    uint16_t piv[4 + PAD];
+    uint32_t m = n + PAD, i, j, small, general;
     memcpy(lu, a, sizeof(float) * n * n);
-    return lu_factor(lu, n, piv);
+    small = lu_factor(lu, n, piv);
+    for (i = 0; i < m; i++) {
+        for (j = 0; j < m; j++) {
+            big[i * m + j] = i < n && j < n ? a[i * n + j] : (i == j ? 1.0f : 0.0f);
+        }
+    }
+    general = lu_factor(big, m, piv);
+    assert_int_equal(small, general);
+    return small;
 }
 
 static void test_singular_reports_column(void **state)
