@@ -27,7 +27,10 @@ static void dmm_asm_trial_velocity(dmm_instance *inst)
     }
 }
 
-static void dmm_asm_clear(dmm_instance *inst, int want_jac)
+/* Out of line: inlined, its locals and saved registers add 32 bytes to
+ * dmm_asm_eval's frame, which is on the tick's deepest stack path
+ * (docs/firmware-size.md), to save 8 instructions a call. */
+DMM_NOINLINE void dmm_asm_clear(dmm_instance *inst, int want_jac)
 {
     const dmm_model *m = inst->model;
     uint32_t k;
