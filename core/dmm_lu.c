@@ -152,6 +152,25 @@ DMM_ALWAYS_INLINE void dmm_lu_eliminate(float *first, uint32_t stride,
     }
 }
 
+/* Partial pivoting's choice in column k, entry (i, j) at
+ * a[i * stride + offset + j]: the first row of rows k .. last with the
+ * largest magnitude there, which goes to *big. */
+DMM_ALWAYS_INLINE uint32_t dmm_lu_pivot(const float *a, uint32_t stride, uint32_t offset,
+                                        uint32_t k, uint32_t last, float *big)
+{
+    uint32_t i, p = k;
+    float b = dmm_absf(a[k * stride + offset + k]);
+    for (i = k + 1u; i <= last; i++) {
+        float x = dmm_absf(a[i * stride + offset + k]);
+        if (x > b) {
+            b = x;
+            p = i;
+        }
+    }
+    *big = b;
+    return p;
+}
+
 /* The pivot test: big = |pivot| must exceed thr and be finite (fails for
  * a tiny pivot, a NaN, or one that overflowed during the elimination).
  * A macro: as an inline function GCC laid out the band loop around it
@@ -167,22 +186,15 @@ DMM_ALWAYS_INLINE void dmm_lu_eliminate(float *first, uint32_t stride,
 DMM_ALWAYS_INLINE uint32_t dmm_lu_factor_fixed(float *a, uint16_t *piv, const uint32_t n)
 {
     float thr = DMM_LU_PIVOT_TOL * dmm_lu_bits_float(dmm_lu_max_bits(a, n * n));
-    uint32_t k, i;
+    uint32_t k;
     if (!dmm_isfinite(thr)) {
         return 1;
     }
 #pragma GCC unroll 8
     for (k = 0; k < n; k++) {
         float *rk = a + k * n;
-        uint32_t p = k;
-        float big = dmm_absf(rk[k]);
-        for (i = k + 1u; i < n; i++) {
-            float x = dmm_absf(a[i * n + k]);
-            if (x > big) {
-                big = x;
-                p = i;
-            }
-        }
+        float big;
+        uint32_t p = dmm_lu_pivot(a, n, 0u, k, n - 1u, &big);
         if (DMM_LU_PIVOT_FAILS(big, thr)) {
             return k + 1u;
         }
@@ -209,7 +221,7 @@ DMM_NOINLINE uint32_t dmm_lu_factor_small(float *a, uint32_t n, uint16_t *piv)
 uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
 {
     float thr;
-    uint32_t k, i;
+    uint32_t k;
 
     if (s->offset == 0u && s->n <= DMM_LU_SMALL) {
         return dmm_lu_factor_small(a, s->n, piv);
@@ -219,18 +231,11 @@ uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
         return 1;
     }
     for (k = 0; k < s->n; k++) {
-        uint32_t rows, last, p = k;
+        uint32_t rows, last, p;
         float *rk = a + k * s->stride + s->offset; /* rk[j] is (k, j) */
-        float big = dmm_absf(rk[k]);
-        float inv;
+        float big, inv;
         dmm_lu_limits(s, k, &rows, &last);
-        for (i = k + 1u; i <= rows; i++) {
-            float x = dmm_absf(a[i * s->stride + s->offset + k]);
-            if (x > big) {
-                big = x;
-                p = i;
-            }
-        }
+        p = dmm_lu_pivot(a, s->stride, s->offset, k, rows, &big);
         if (DMM_LU_PIVOT_FAILS(big, thr)) {
             return k + 1u;
         }
