@@ -43,6 +43,7 @@
 typedef struct {
     uint32_t n, stride, offset, len; /* len: floats of storage */
     uint32_t kl, ku;
+    uint32_t small; /* dense, at most DMM_LU_SMALL rows: the unrolled path */
     const uint16_t *reach;
 } dmm_lu_shape;
 
@@ -66,6 +67,7 @@ static inline dmm_lu_shape dmm_lu_dense(uint32_t n, const uint16_t *reach)
     s.len = n * n;
     s.kl = n > 0u ? n - 1u : 0u;
     s.ku = s.kl;
+    s.small = n <= DMM_LU_SMALL;
     s.reach = reach;
     return s;
 }
@@ -80,6 +82,7 @@ static inline dmm_lu_shape dmm_lu_band(uint32_t n, uint32_t kl, uint32_t ku,
     s.len = n * DMM_LU_BAND_WIDTH(kl, ku);
     s.kl = kl;
     s.ku = kl + ku; /* U's bandwidth once partial pivoting has filled it */
+    s.small = 0u;
     s.reach = reach;
     return s;
 }

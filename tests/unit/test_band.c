@@ -99,6 +99,30 @@ static void test_band_needs_pivoting(void **state)
     band_check_solve(40, 3, 1e-3);
 }
 
+/* A band without lower diagonals (kl = 0) has offset 0 like dense
+ * storage, but not its stride: small as it is, it must not take the
+ * dense LU's unrolled path (which once tested the offset alone and read
+ * it as an n x n matrix).  Upper bidiagonal, 4 x 4: x from b exactly. */
+static void test_band_no_lower_diagonal(void **state)
+{
+    /* row i: (i, i) = 2, (i, i + 1) = 1; width 2 kl + ku + 1 = 2 */
+    float a[4 * 2];
+    float b[4] = {3.0f, 3.0f, 3.0f, 2.0f}; /* A [1 1 1 1]' */
+    uint16_t piv[4];
+    uint32_t i;
+    (void)state;
+    memset(a, 0, sizeof a);
+    for (i = 0; i < 4u; i++) {
+        a[DMM_LU_BAND_INDEX(i, i, 0u, 1u)] = 2.0f;
+        if (i + 1u < 4u) a[DMM_LU_BAND_INDEX(i, i + 1u, 0u, 1u)] = 1.0f;
+    }
+    assert_int_equal(band_factor(a, 4, 0, 1, piv), 0);
+    band_solve(a, 4, 0, 1, piv, b);
+    for (i = 0; i < 4u; i++) {
+        assert_true(b[i] == 1.0f);
+    }
+}
+
 static void test_band_singular(void **state)
 {
     static uint16_t piv[BAND_NMAX];
@@ -367,6 +391,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_band_diagonally_dominant),
         cmocka_unit_test(test_band_needs_pivoting),
+        cmocka_unit_test(test_band_no_lower_diagonal),
         cmocka_unit_test(test_band_singular),
         cmocka_unit_test(test_band_muscle_matches_dense),
         cmocka_unit_test(test_reach_skips_only_zeros),
