@@ -146,7 +146,7 @@ static void dmm_carve_free(dmm_instance *s, uint16_t *list)
 static void dmm_carve(dmm_instance *s, float *mem, uint16_t *piv)
 {
     const dmm_model *m = s->model;
-    uint32_t nd = 2u * m->n_nodes, k;
+    uint32_t nd = 2u * m->n_nodes;
     float *cur = mem;
     s->u = dmm_take(&cur, nd);
     s->v = dmm_take(&cur, nd);
@@ -166,9 +166,6 @@ static void dmm_carve(dmm_instance *s, float *mem, uint16_t *piv)
     dmm_carve_outputs(&s->next, &cur, m);
     s->piv = piv;
     dmm_carve_free(s, piv + m->n_unknowns);
-    for (k = 0; k < m->jac_len; k++) {
-        s->jac[k] = 0.0f; /* what assembly never clears stays zero */
-    }
     s->reach = piv + 2u * m->n_unknowns;
     dmm_asm_profile(m, s->reach);
     dmm_lu_reach(s->reach, m->n_unknowns,
