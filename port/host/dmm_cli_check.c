@@ -39,6 +39,37 @@ static void dmm_check_counts(const dmm_input *in)
            (unsigned)m->n_unknowns, (unsigned)m->n_unknowns, (unsigned)m->band_lower);
 }
 
+/* The loads of FORCE.DAT: how many act and their sum, and any on a fixed
+ * DOF, which its support carries (the residual has rows for free DOFs
+ * only), so that a load put on a support by mistake does not pass
+ * unnoticed. */
+static void dmm_check_loads(const dmm_model *m)
+{
+    unsigned k, applied = 0u, held = 0u;
+    double sum[2] = {0.0, 0.0};
+    for (k = 0; k < 2u * m->n_nodes; k++) {
+        if (m->force[k] != 0.0f) {
+            if (m->unk[k] >= 0) {
+                applied++;
+                sum[k & 1u] += (double)m->force[k];
+            } else {
+                held++;
+            }
+        }
+    }
+    printf("loads       %u on free DOFs (sum x %g N, y %g N)", applied, sum[0], sum[1]);
+    if (held > 0u) {
+        printf("; %u on fixed DOFs, carried by their supports, not applied:", held);
+        for (k = 0; k < 2u * m->n_nodes; k++) {
+            if (m->force[k] != 0.0f && m->unk[k] < 0) {
+                printf(" node %u %c %g N", k / 2u + 1u, (k & 1u) ? 'y' : 'x',
+                       (double)m->force[k]);
+            }
+        }
+    }
+    printf("\n");
+}
+
 static void dmm_check_geometry(const dmm_input *in, const dmm_instance *s)
 {
     const dmm_model *m = &in->model;
@@ -134,6 +165,7 @@ int dmm_cli_check(int argc, char **argv)
         return rc;
     }
     dmm_check_counts(in);
+    dmm_check_loads(&in->model);
     dmm_check_geometry(in, &s);
     dmm_check_run(in, &s);
     dmm_check_capacity(&in->model);

@@ -104,4 +104,20 @@ rc=$?
 ok $? "a failing run exits 1, says which step failed, writes no file"
 [ $rc -eq 1 ] || { echo "# rc=$rc"; sed 's/^/# /' "$TMP/err"; }
 
+# A load on a fixed DOF is accepted (the thesis's FORCE.DAT lists every
+# DOF, supports included) but carried by the support: the result is that
+# of the model without it, and `dmm check` names it.
+m=$(copy heldload)
+printf '1 1 5\n2 2 0\n' >"$m/FORCE.DAT"
+"$DMM" run "$m" -o "$TMP/heldload.csv" 2>"$TMP/err" &&
+    cmp -s "$TMP/ref.csv" "$TMP/heldload.csv"
+ok $? "a load on a fixed DOF leaves the result as without it"
+"$DMM" check "$m" >"$TMP/check" 2>"$TMP/err" &&
+    grep -q '^loads       0 on free DOFs (sum x 0 N, y 0 N); 1 on fixed DOFs, carried by their supports, not applied: node 1 x 5 N$' "$TMP/check"
+ok $? "dmm check lists the load on a fixed DOF"
+printf '2 1 3\n3 1 -1\n2 2 0.5\n' >"$m/FORCE.DAT"
+"$DMM" check "$m" >"$TMP/check" 2>"$TMP/err" &&
+    grep -q '^loads       3 on free DOFs (sum x 2 N, y 0.5 N)$' "$TMP/check"
+ok $? "dmm check counts and sums the loads on free DOFs"
+
 finish
