@@ -26,6 +26,7 @@
 #include <unistd.h>
 
 #include "dmm_cli.h"
+#include "dmm_result.h"
 
 #define PLOT_MAX_SERIES 12
 #define PLOT_W 720.0
@@ -159,41 +160,6 @@ static int plot_options(int argc, char **argv, plot_opts *o)
 
 /* ------------------------------------------------------------ CSV input */
 
-/* Index of column `name` in a header line (commas), or -1. */
-static int plot_find_column(char *header, const char *name)
-{
-    char *tok, *save = NULL;
-    int idx = 0;
-    header[strcspn(header, "\r\n")] = '\0';
-    for (tok = strtok_r(header, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
-        if (strcmp(tok, name) == 0) {
-            return idx;
-        }
-        idx++;
-    }
-    return -1;
-}
-
-/* Field `col` of a data line as a number. */
-static int plot_field(const char *line, int col, double *out)
-{
-    const char *p = line;
-    char *end;
-    int k;
-    for (k = 0; k < col; k++) {
-        p = strchr(p, ',');
-        if (p == NULL) {
-            return -1;
-        }
-        p++;
-    }
-    *out = strtod(p, &end);
-    return end != p && (*end == ',' || *end == '\0' || *end == '\n' || *end == '\r') &&
-                   isfinite(*out)
-               ? 0
-               : -1;
-}
-
 static int plot_push(plot_series *s, size_t *cap, double t, double v)
 {
     if (s->n == *cap) {
@@ -219,45 +185,31 @@ static int plot_push(plot_series *s, size_t *cap, double t, double v)
 /* Reads columns t and `name` of a result CSV into s. */
 static int plot_read_series(plot_series *s, const char *name)
 {
-    FILE *f = fopen(s->file, "r");
-    char *line = NULL;
-    size_t lcap = 0, cap = 0;
-    long row = 1;
-    int ct = -1, cv = -1, rc = 0;
-    if (f == NULL) {
-        fprintf(stderr, "dmm plot: %s: cannot open: %s\n", s->file, strerror(errno));
+    dmm_result r;
+    size_t cap = 0;
+    int ct, cv, got = 0;
+    if (dmm_result_open(&r, s->file, "plot") != 0) {
         return -1;
     }
-    if (getline(&line, &lcap, f) > 0) {
-        char *copy = strdup(line);
-        ct = copy != NULL ? plot_find_column(copy, "t") : -1;
-        free(copy);
-        cv = plot_find_column(line, name);
-    }
+    ct = dmm_result_column(&r, "t");
+    cv = dmm_result_column(&r, name);
     if (ct < 0 || cv < 0) {
         fprintf(stderr, "dmm plot: %s: no column '%s' in the header\n", s->file,
                 ct < 0 ? "t" : name);
-        rc = -1;
+        got = -1;
     }
-    while (rc == 0 && getline(&line, &lcap, f) > 0) {
-        double t, v;
-        row++;
-        if (plot_field(line, ct, &t) != 0 || plot_field(line, cv, &v) != 0) {
-            fprintf(stderr, "dmm plot: %s:%ld: no number in column '%s' or 't'\n", s->file,
-                    row, name);
-            rc = -1;
-        } else if (plot_push(s, &cap, t, v) != 0) {
+    while (got == 0 && (got = dmm_result_next(&r)) == 1) {
+        got = plot_push(s, &cap, r.val[ct], r.val[cv]);
+        if (got != 0) {
             fprintf(stderr, "dmm plot: %s: out of memory\n", s->file);
-            rc = -1;
         }
     }
-    if (rc == 0 && s->n == 0) {
+    if (got == 0 && s->n == 0) {
         fprintf(stderr, "dmm plot: %s: no data rows\n", s->file);
-        rc = -1;
+        got = -1;
     }
-    free(line);
-    fclose(f);
-    return rc;
+    dmm_result_close(&r);
+    return got;
 }
 
 /* ----------------------------------------------------------- SVG output */
@@ -621,69 +573,66 @@ typedef struct {
 } plot_state;
 
 /* Column indices of u<k>x, u<k>y for every node of the model. */
-static int plot_state_columns(const char *file, char *header, uint32_t n_nodes, int *col)
+static int plot_state_columns(const dmm_result *r, uint32_t n_nodes, int *col)
 {
     uint32_t k;
     for (k = 0; k < 2u * n_nodes; k++) {
-        char name[32], *copy = strdup(header);
+        char name[32];
         snprintf(name, sizeof name, "u%u%c", (unsigned)(k / 2u + 1u), k % 2u ? 'y' : 'x');
-        col[k] = copy != NULL ? plot_find_column(copy, name) : -1;
-        free(copy);
+        col[k] = dmm_result_column(r, name);
         if (col[k] < 0) {
             fprintf(stderr, "dmm plot: %s: no column '%s': is it a result of this model?\n",
-                    file, name);
+                    r->path, name);
             return -1;
         }
     }
     return 0;
 }
 
-/* The row nearest `time` (the last row when time is NaN). */
+/* The node displacements of the current row into st. */
+static void plot_take_state(const dmm_result *r, uint32_t n_nodes, const int *col,
+                            plot_state *st)
+{
+    uint32_t k;
+    st->t = r->val[0];
+    for (k = 0; k < 2u * n_nodes; k++) {
+        st->u[k] = r->val[col[k]];
+    }
+}
+
+/* The row nearest `time` (the last row when time is NaN; the last of
+ * equally near ones); every row is checked. */
 static int plot_read_state(const char *file, uint32_t n_nodes, double time, plot_state *st)
 {
     static int col[DMM_MAX_DOFS];
-    FILE *f = fopen(file, "r");
-    char *line = NULL, *best = NULL;
-    size_t cap = 0;
-    double t, best_dt = INFINITY, t_first = NAN, t_last = NAN;
-    int rc = -1;
-    uint32_t k;
-    if (f == NULL) {
-        fprintf(stderr, "dmm plot: %s: cannot open: %s\n", file, strerror(errno));
+    dmm_result r;
+    double best_dt = INFINITY, t_first = NAN, t_last = NAN;
+    int got, rows = 0;
+    if (dmm_result_open(&r, file, "plot") != 0) {
         return -1;
     }
-    if (getline(&line, &cap, f) > 0 && plot_state_columns(file, line, n_nodes, col) == 0) {
-        while (getline(&line, &cap, f) > 0 && plot_field(line, 0, &t) == 0) {
-            t_first = isnan(t_first) ? t : t_first;
-            t_last = t;
-            if (isnan(time) || fabs(t - time) <= best_dt) {
-                best_dt = isnan(time) ? 0 : fabs(t - time);
-                free(best);
-                best = strdup(line);
-                st->t = t;
-            }
+    got = plot_state_columns(&r, n_nodes, col);
+    while (got == 0 && (got = dmm_result_next(&r)) == 1) {
+        double t = r.val[0];
+        t_first = rows++ == 0 ? t : t_first;
+        t_last = t;
+        if (isnan(time) || fabs(t - time) <= best_dt) {
+            best_dt = isnan(time) ? (double)INFINITY : fabs(t - time);
+            plot_take_state(&r, n_nodes, col, st);
         }
-        rc = 0;
+        got = 0;
     }
-    if (rc == 0 && best == NULL) {
+    if (got == 0 && rows == 0) {
         fprintf(stderr, "dmm plot: %s: no data rows\n", file);
-        rc = -1;
-    } else if (rc == 0 && !isnan(time) && (time < t_first - 1e-9 || time > t_last + 1e-9)) {
+        got = -1;
+    } else if (got == 0 && !isnan(time) &&
+               (time < t_first - 1e-9 || time > t_last + 1e-9)) {
         fprintf(stderr, "dmm plot: %s: --time %g is outside the result's %g..%g s\n", file,
                 time, t_first, t_last);
-        rc = -1;
+        got = -1;
     }
-    for (k = 0; rc == 0 && k < 2u * n_nodes; k++) {
-        if (plot_field(best, col[k], &st->u[k]) != 0) {
-            fprintf(stderr, "dmm plot: %s: row at t = %g: a displacement is not a number\n",
-                    file, st->t);
-            rc = -1;
-        }
-    }
-    free(best);
-    free(line);
-    fclose(f);
-    return rc;
+    dmm_result_close(&r);
+    return got;
 }
 
 /* Equal scales: the pixel box and data range, from the bounding box. */

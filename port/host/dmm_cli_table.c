@@ -8,9 +8,9 @@
 #include <string.h>
 
 #include "dmm_cli.h"
+#include "dmm_result.h"
 
 #define DMM_TABLE_COLS 6
-#define DMM_TABLE_MAX_ROWS 2000000
 
 typedef struct {
     const char *file;
@@ -55,11 +55,10 @@ static int dmm_table_options(int argc, char **argv, dmm_table *t)
     return DMM_EXIT_OK;
 }
 
-/* Finds the wanted columns in the header line. */
-static int dmm_table_columns(dmm_table *t, char *header)
+/* Finds the wanted columns in the header. */
+static int dmm_table_columns(dmm_table *t, const dmm_result *r)
 {
-    char *tok, *save = NULL;
-    int idx = 0, c;
+    int c;
     snprintf(t->name[0], sizeof t->name[0], "t");
     snprintf(t->name[1], sizeof t->name[1], "activation");
     snprintf(t->name[2], sizeof t->name[2], "muscle_force");
@@ -67,18 +66,7 @@ static int dmm_table_columns(dmm_table *t, char *header)
     snprintf(t->name[4], sizeof t->name[4], "alpha%d", t->panel);
     snprintf(t->name[5], sizeof t->name[5], "volume%d", t->panel);
     for (c = 0; c < DMM_TABLE_COLS; c++) {
-        t->col[c] = -1;
-    }
-    header[strcspn(header, "\r\n")] = '\0';
-    for (tok = strtok_r(header, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
-        for (c = 0; c < DMM_TABLE_COLS; c++) {
-            if (strcmp(tok, t->name[c]) == 0) {
-                t->col[c] = idx;
-            }
-        }
-        idx++;
-    }
-    for (c = 0; c < DMM_TABLE_COLS; c++) {
+        t->col[c] = dmm_result_column(r, t->name[c]);
         if (t->col[c] < 0) {
             fprintf(stderr, "dmm table: %s: no column '%s'\n", t->file, t->name[c]);
             return DMM_EXIT_INPUT;
@@ -87,78 +75,61 @@ static int dmm_table_columns(dmm_table *t, char *header)
     return DMM_EXIT_OK;
 }
 
-static void dmm_table_print_row(const dmm_table *t, char *line)
+static void dmm_table_print_row(const dmm_table *t, const dmm_result *r)
 {
-    double v[DMM_TABLE_COLS] = {0, 0, 0, 0, 0, 0};
-    char *tok, *save = NULL;
-    int idx = 0, c;
-    for (tok = strtok_r(line, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
-        for (c = 0; c < DMM_TABLE_COLS; c++) {
-            if (t->col[c] == idx) {
-                v[c] = strtod(tok, NULL);
-            }
-        }
-        idx++;
-    }
-    printf("%8.3f %10.3f %14.3f %12.4f %11.3f %12.6f\n", v[0], v[1], v[2], v[3], v[4],
-           v[5]);
+    const double *v = r->val;
+    const int *c = t->col;
+    printf("%8.3f %10.3f %14.3f %12.4f %11.3f %12.6f\n", v[c[0]], v[c[1]], v[c[2]],
+           v[c[3]], v[c[4]], v[c[5]]);
 }
 
-static long dmm_table_count(FILE *f)
+/* Data rows, every one checked: nothing is printed from a bad file. */
+static long dmm_table_count(dmm_result *r)
 {
     long n = 0;
-    int ch, last = '\n';
-    while ((ch = getc(f)) != EOF) {
-        if (ch == '\n') {
-            n++;
-        }
-        last = ch;
-    }
-    if (last != '\n') {
+    int got;
+    while ((got = dmm_result_next(r)) == 1) {
         n++;
     }
-    rewind(f);
-    return n - 1; /* data rows */
+    if (got < 0) {
+        return -1;
+    }
+    if (n == 0) {
+        fprintf(stderr, "dmm table: %s: no data rows\n", r->path);
+        return -1;
+    }
+    return dmm_result_rewind(r) == 0 ? n : -1;
 }
 
 int dmm_cli_table(int argc, char **argv)
 {
     dmm_table t;
-    static char line[1 << 20];
-    FILE *f;
-    long rows, r = 0, next = 0, shown = 0;
+    dmm_result r;
+    long rows, k = 0, next = 0, shown = 0;
     if (dmm_table_options(argc, argv, &t) != DMM_EXIT_OK) {
         return DMM_EXIT_INPUT;
     }
-    f = fopen(t.file, "r");
-    if (f == NULL) {
-        fprintf(stderr, "dmm table: %s: cannot open\n", t.file);
-        return DMM_EXIT_INPUT;
-    }
-    rows = dmm_table_count(f);
-    if (rows < 1 || fgets(line, sizeof line, f) == NULL) {
-        fclose(f);
-        fprintf(stderr, "dmm table: %s: no data rows\n", t.file);
+    if (dmm_result_open(&r, t.file, "table") != 0) {
         return DMM_EXIT_INPUT;
     }
     if (t.node == 0) {
         t.node = 3;
     }
-    if (dmm_table_columns(&t, line) != DMM_EXIT_OK) {
-        fclose(f);
+    if (dmm_table_columns(&t, &r) != DMM_EXIT_OK || (rows = dmm_table_count(&r)) < 0) {
+        dmm_result_close(&r);
         return DMM_EXIT_INPUT;
     }
     printf("%8s %10s %14s %12s %11s %12s\n", "t (s)", "activation", "force (N)",
            t.name[3], t.name[4], t.name[5]);
     printf("%8s %10s %14s %12s %11s %12s\n", "", "", "muscle", "(mm)", "(deg)", "V/V0");
-    while (fgets(line, sizeof line, f) != NULL) {
-        if (r == next || r == rows - 1) {
-            dmm_table_print_row(&t, line);
+    while (dmm_result_next(&r) == 1) {
+        if (k == next || k == rows - 1) {
+            dmm_table_print_row(&t, &r);
             shown++;
             next = (shown * (rows - 1)) / (t.rows - 1);
         }
-        r++;
+        k++;
     }
-    fclose(f);
+    dmm_result_close(&r);
     return DMM_EXIT_OK;
 }

@@ -213,4 +213,49 @@ refuse loose-node 'SUPPORT\.DAT: the structure is a mechanism: node 5 x \(u5x\) 
 m=$(model static-mechanism); printf '1 1 0\n1 2 0\n' >"$m/SUPPORT.DAT"; printf 'integrator = static\n' >>"$m/PARAMS.DAT"
 refuse static-mechanism 'SUPPORT\.DAT: the structure is a mechanism: node [0-9] [xy] \(u[0-9][xy]\) is unrestrained'
 
+# --------------------------------------- result files read back
+# `dmm table` and `dmm plot` read a result CSV: a row that does not match
+# the header is refused (status 2, file:line and the problem, nothing on
+# stdout, no figure), not read as zeros or as a shorter series.
+"$DMM" run "$BASE" -o "$TMP/good.csv" 2>/dev/null
+head -c 300 "$TMP/good.csv" >"$TMP/cut.csv"
+awk -F, 'NR == 5 { $4 = "12x" } { print }' OFS=, "$TMP/good.csv" >"$TMP/word.csv"
+awk -F, 'NR == 6 { $4 = "" } { print }' OFS=, "$TMP/good.csv" >"$TMP/hole.csv"
+awk 'NR == 7 { print "" } { print }' "$TMP/good.csv" >"$TMP/gap.csv"
+awk -F, 'NR == 4 { $5 = "inf" } { print }' OFS=, "$TMP/good.csv" >"$TMP/inf.csv"
+head -1 "$TMP/good.csv" >"$TMP/header.csv"
+: >"$TMP/empty.csv"
+# reject_result FILE PATTERN
+reject_result() {
+    for cmd in table series config; do
+        n=$((n + 1))
+        rm -f "$TMP/fig.svg"
+        case $cmd in
+        table) "$DMM" table "$TMP/$1" >"$TMP/stdout" 2>"$TMP/stderr" ;;
+        series) "$DMM" plot series "$TMP/$1" --column u3x -o "$TMP/fig.svg" >"$TMP/stdout" 2>"$TMP/stderr" ;;
+        config) "$DMM" plot config "$BASE" "$TMP/$1" -o "$TMP/fig.svg" >"$TMP/stdout" 2>"$TMP/stderr" ;;
+        esac
+        rc=$?
+        why=""
+        [ "$rc" -eq 2 ] || why="exit status $rc, expected 2"
+        grep -Eq -- "$2" "$TMP/stderr" || why="$why; stderr does not match /$2/"
+        [ -s "$TMP/stdout" ] && why="$why; stdout not empty"
+        [ -e "$TMP/fig.svg" ] && why="$why; figure written"
+        if [ -z "$why" ]; then
+            echo "ok $n - $cmd refuses $1"
+        else
+            echo "not ok $n - $cmd refuses $1: $why"
+            sed 's/^/# stderr: /' "$TMP/stderr"
+            fails=$((fails + 1))
+        fi
+    done
+}
+reject_result cut.csv 'cut\.csv:3: 10 fields, but the header has 21'
+reject_result word.csv "word\.csv:5: column 'muscle_force': '12x' is not a finite number"
+reject_result hole.csv "hole\.csv:6: column 'muscle_force': '' is not a finite number"
+reject_result gap.csv 'gap\.csv:7: blank line among the rows'
+reject_result inf.csv "inf\.csv:4: column 'u1x': 'inf' is not a finite number"
+reject_result header.csv 'header\.csv: no data rows'
+reject_result empty.csv 'empty\.csv: empty \(no header row\)'
+
 finish
