@@ -120,4 +120,32 @@ printf '2 1 3\n3 1 -1\n2 2 0.5\n' >"$m/FORCE.DAT"
     grep -q '^loads       3 on free DOFs (sum x 2 N, y 0.5 N)$' "$TMP/check"
 ok $? "dmm check counts and sums the loads on free DOFs"
 
+# dmm table: evenly spaced rows, first and last included, the numbers of
+# the CSV rounded; a truss without panels gets no panel columns; with no
+# more rows than asked for, every row is shown.
+"$DMM" table "$TMP/ref.csv" >"$TMP/table" 2>"$TMP/err"
+rc=$?
+want=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    { t = $1; g = $2; f = $c["muscle_force"]; u = $c["u3x"]; a = $c["alpha1"] }
+    END { printf "%8.3f %10.3f %14.3f %12.4f %11.3f", t, g, f, u, a }' "$TMP/ref.csv")
+[ $rc -eq 0 ] && [ "$(wc -l <"$TMP/table")" -eq 13 ] &&
+    sed -n 3p "$TMP/table" | grep -q '^   0.000      0.000 ' &&
+    tail -1 "$TMP/table" | grep -q "^$want "
+ok $? "dmm table: 11 of the 41 rows, the first and the last, the CSV's numbers rounded"
+m="$TMP/truss"
+mkdir -p "$m"
+printf '1 0 0\n2 10 0\n' >"$m/NODES.DAT"
+printf '1 2 1 3 1\n' >"$m/CONNECT.DAT"
+printf '1 1 0\n1 2 0\n2 2 0\n' >"$m/SUPPORT.DAT"
+printf '2 1 5\n' >"$m/FORCE.DAT"
+printf 'integrator = static\ndt = 0.1\nduration = 0.3\n' >"$m/PARAMS.DAT"
+"$DMM" run "$m" -o "$TMP/truss.csv" 2>"$TMP/err" &&
+    "$DMM" table "$TMP/truss.csv" >"$TMP/table" 2>>"$TMP/err" &&
+    [ "$(wc -l <"$TMP/table")" -eq 6 ] && head -1 "$TMP/table" | grep -q 'u2x$' &&
+    tail -1 "$TMP/table" | grep -q '^   0.300      0.075          5.000       0.0417$'
+ok $? "dmm table on a truss without panels: its last node, no panel columns, all 4 rows (e = F L / E A = 0.0417 mm)"
+"$DMM" table "$TMP/truss.csv" --panel 1 >"$TMP/out" 2>"$TMP/err"
+[ $? -eq 2 ] && [ ! -s "$TMP/out" ] && grep -q "truss.csv: no column 'alpha1'" "$TMP/err"
+ok $? "dmm table --panel 1 on a result without panels is refused"
+
 finish
