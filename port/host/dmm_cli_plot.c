@@ -122,7 +122,34 @@ static int plot_option(plot_opts *o, const char *opt, const char *val)
     return 0;
 }
 
-static int plot_options(int argc, char **argv, plot_opts *o)
+/* Whether opt is one of the n names. */
+static int plot_is_one_of(const char *opt, const char *const *names, size_t n)
+{
+    size_t k;
+    for (k = 0; k < n; k++) {
+        if (strcmp(opt, names[k]) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* An option of the other kind of figure, which would be ignored: -1. */
+static int plot_option_fits(const char *opt, int series)
+{
+    static const char *const series_only[] = {"--xmin",   "--xmax", "--ymin", "--ymax",
+                                              "--column", "--dir",  "--node", "--max-points"};
+    static const char *const config_only[] = {"--time", "--magnify"};
+    if (series ? plot_is_one_of(opt, config_only, sizeof config_only / sizeof config_only[0])
+               : plot_is_one_of(opt, series_only, sizeof series_only / sizeof series_only[0])) {
+        fprintf(stderr, "dmm plot %s: %s is an option of dmm plot %s\n",
+                series ? "series" : "config", opt, series ? "config" : "series");
+        return -1;
+    }
+    return 0;
+}
+
+static int plot_options(int argc, char **argv, plot_opts *o, int series)
 {
     int i;
     memset(o, 0, sizeof *o);
@@ -136,7 +163,8 @@ static int plot_options(int argc, char **argv, plot_opts *o)
                 fprintf(stderr, "dmm plot: %s needs a value\n", argv[i]);
                 return -1;
             }
-            if (plot_option(o, argv[i], argv[i + 1]) != 0) {
+            if (plot_option_fits(argv[i], series) != 0 ||
+                plot_option(o, argv[i], argv[i + 1]) != 0) {
                 return -1;
             }
             i++;
@@ -467,10 +495,39 @@ static void plot_legend(FILE *f, const plot_axes *a, const plot_series *s, int n
     }
 }
 
+/* A range fixed (in part) by the options must still be a range. */
+static int plot_range_ok(const char *axis, double lo, double hi, int fixed)
+{
+    if (fixed && !(lo < hi)) {
+        fprintf(stderr, "dmm plot: the %s range %g..%g is empty: check --%smin and --%smax "
+                        "against the data\n", axis, lo, hi, axis, axis);
+        return -1;
+    }
+    return 0;
+}
+
+/* A window between two samples: the y range of the segments crossing it. */
+static void plot_window_between(const plot_series *s, int n, double xlo, double xhi,
+                                plot_axes *a)
+{
+    int k;
+    size_t i;
+    for (k = 0; k < n; k++) {
+        for (i = 0; i + 1u < s[k].n; i++) {
+            if (s[k].t[i] < xlo && s[k].t[i + 1u] > xhi) {
+                a->y0 = fmin(a->y0, fmin(s[k].v[i], s[k].v[i + 1u]));
+                a->y1 = fmax(a->y1, fmax(s[k].v[i], s[k].v[i + 1u]));
+            }
+        }
+    }
+}
+
 /* Data range of all series, unless the options fix it; with the x range
- * fixed, the y range is that of the points inside it. */
-static void plot_series_axes(const plot_opts *o, const plot_series *s, int n, plot_axes *a,
-                             double *xstep, double *ystep)
+ * fixed, the y range is that of the points inside it (of the segment
+ * across it when it falls between two), and there must be some.  Returns
+ * 0, or -1 with a message. */
+static int plot_series_axes(const plot_opts *o, const plot_series *s, int n, plot_axes *a,
+                            double *xstep, double *ystep)
 {
     double xlo = isnan(o->xmin) ? -HUGE_VAL : o->xmin, xhi = isnan(o->xmax) ? HUGE_VAL : o->xmax;
     int k;
@@ -487,19 +544,31 @@ static void plot_series_axes(const plot_opts *o, const plot_series *s, int n, pl
             }
         }
     }
-    if (!(a->y1 >= a->y0)) {
-        a->y0 = a->y1 = 0.0; /* no point inside the x range */
-    }
     a->x0 = isnan(o->xmin) ? a->x0 : o->xmin;
     a->x1 = isnan(o->xmax) ? a->x1 : o->xmax;
+    if (plot_range_ok("x", a->x0, a->x1, !isnan(o->xmin) || !isnan(o->xmax)) != 0) {
+        return -1;
+    }
+    if (!(a->y1 >= a->y0)) {
+        plot_window_between(s, n, xlo, xhi, a);
+    }
+    if (!(a->y1 >= a->y0)) {
+        fprintf(stderr, "dmm plot: no data between --xmin and --xmax (%g..%g s)\n", a->x0,
+                a->x1);
+        return -1;
+    }
     a->y0 = isnan(o->ymin) ? a->y0 : o->ymin;
     a->y1 = isnan(o->ymax) ? a->y1 : o->ymax;
+    if (plot_range_ok("y", a->y0, a->y1, !isnan(o->ymin) || !isnan(o->ymax)) != 0) {
+        return -1;
+    }
     *xstep = plot_round_range(&a->x0, &a->x1, 8);
     *ystep = plot_round_range(&a->y0, &a->y1, 6);
     a->px0 = PLOT_LEFT;
     a->px1 = PLOT_W - PLOT_RIGHT;
     a->py0 = PLOT_TOP;
     a->py1 = PLOT_H - PLOT_BOTTOM;
+    return 0;
 }
 
 static int plot_series_draw(const plot_opts *o, const plot_series *s, int n)
@@ -511,8 +580,7 @@ static int plot_series_draw(const plot_opts *o, const plot_series *s, int n)
     int k;
     plot_default_ylabel(o->column, ylabel, sizeof ylabel);
     snprintf(title, sizeof title, "%s against time", o->column);
-    plot_series_axes(o, s, n, &a, &xstep, &ystep);
-    if (plot_open(&out, o->out) != 0) {
+    if (plot_series_axes(o, s, n, &a, &xstep, &ystep) != 0 || plot_open(&out, o->out) != 0) {
         return DMM_EXIT_INPUT;
     }
     plot_begin(out.f, PLOT_W, PLOT_H, o->title ? o->title : title);
@@ -824,7 +892,7 @@ int dmm_cli_plot(int argc, char **argv)
         fprintf(stderr, "usage: dmm plot series|config ... (see dmm --help)\n");
         return DMM_EXIT_INPUT;
     }
-    if (plot_options(argc - 1, argv + 1, &o) != 0) {
+    if (plot_options(argc - 1, argv + 1, &o, argv[0][0] == 's') != 0) {
         return DMM_EXIT_INPUT;
     }
     return argv[0][0] == 's' ? plot_series_cmd(&o) : plot_config_cmd(&o);

@@ -258,4 +258,42 @@ reject_result inf.csv "inf\.csv:4: column 'u1x': 'inf' is not a finite number"
 reject_result header.csv 'header\.csv: no data rows'
 reject_result empty.csv 'empty\.csv: empty \(no header row\)'
 
+# plot series: an axis range that is empty, or holds no data, is refused
+# (it drew NaN coordinates); a window between two samples is drawn.
+# range_refused NAME PATTERN OPTIONS...
+range_refused() {
+    name=$1
+    pattern=$2
+    shift 2
+    rm -f "$TMP/fig.svg"
+    "$DMM" plot series "$TMP/good.csv" --column muscle_force "$@" -o "$TMP/fig.svg" \
+        >"$TMP/stdout" 2>"$TMP/stderr"
+    rc=$?
+    [ $rc -eq 2 ] && [ ! -e "$TMP/fig.svg" ] && [ ! -s "$TMP/stdout" ] &&
+        grep -Eq -- "$pattern" "$TMP/stderr"
+    ok $? "plot series refuses $name ($*)"
+}
+range_refused "an x range beyond the data" 'the x range 5\.\.1 is empty' --xmin 5
+range_refused "an inverted x range" 'the x range 1\.\.0 is empty' --xmin 1 --xmax 0
+range_refused "an x window without data" 'no data between --xmin and --xmax \(5\.\.6 s\)' --xmin 5 --xmax 6
+range_refused "an empty y range" 'the y range 0\.\.0 is empty' --ymin 0 --ymax 0
+range_refused "a y range above the data" 'the y range 1000\.\.[0-9.]+ is empty' --ymin 1000
+rm -f "$TMP/fig.svg"
+"$DMM" plot series "$TMP/good.csv" --column muscle_force --xmin 0.51 --xmax 0.52 \
+    -o "$TMP/fig.svg" 2>"$TMP/stderr" && [ -s "$TMP/fig.svg" ] &&
+    ! grep -qi 'nan\|inf' "$TMP/fig.svg"
+ok $? "plot series draws a window between two samples (0.51..0.52 s at dt 0.025), all coordinates finite"
+
+# An option of the other kind of figure is refused, not ignored.
+rm -f "$TMP/fig.svg"
+"$DMM" plot series "$TMP/good.csv" --column u3x --magnify 3 -o "$TMP/fig.svg" 2>"$TMP/stderr"
+[ $? -eq 2 ] && [ ! -e "$TMP/fig.svg" ] &&
+    grep -q 'dmm plot series: --magnify is an option of dmm plot config' "$TMP/stderr"
+ok $? "plot series refuses --magnify (an option of plot config)"
+rm -f "$TMP/fig.svg"
+"$DMM" plot config "$BASE" "$TMP/good.csv" --xmin 0.5 -o "$TMP/fig.svg" 2>"$TMP/stderr"
+[ $? -eq 2 ] && [ ! -e "$TMP/fig.svg" ] &&
+    grep -q 'dmm plot config: --xmin is an option of dmm plot series' "$TMP/stderr"
+ok $? "plot config refuses --xmin (an option of plot series)"
+
 finish
