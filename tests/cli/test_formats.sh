@@ -148,4 +148,13 @@ ok $? "dmm table on a truss without panels: its last node, no panel columns, all
 [ $? -eq 2 ] && [ ! -s "$TMP/out" ] && grep -q "truss.csv: no column 'alpha1'" "$TMP/err"
 ok $? "dmm table --panel 1 on a result without panels is refused"
 
+# README's sample of `make demo` is what the table of the appendix-B run
+# prints now (its rows, line for line).
+"$DMM" table "$TMP/ref.csv" --node 3 --panel 1 >"$TMP/table" 2>"$TMP/err"
+sed -n '/^   t (s) activation/,/^Full results/p' "$(dirname "$0")/../../README.md" |
+    grep '^ *[0-9]' >"$TMP/readme-rows"
+[ -s "$TMP/readme-rows" ] && ! grep -vxF -f "$TMP/table" "$TMP/readme-rows" >"$TMP/stale"
+ok $? "README's demo sample rows are what dmm table prints now"
+sed 's/^/# stale: /' "$TMP/stale"
+
 finish
