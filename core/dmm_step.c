@@ -634,8 +634,11 @@ static dmm_status dmm_step_end(dmm_instance *s, float activation, dmm_outcome o,
         return DMM_ERR_STEP_FAILED;
     }
     dmm_commit(s, activation);
-    s->t += s->cfg.dt;
     s->info.steps++;
+    /* from the count, not by adding dt each step: summed in float, t
+       drifts (at 1 kHz by whole seconds over hours, and beyond 2^24 dt it
+       stops moving at all); a product is within half an ulp of k dt */
+    s->t = (float)s->info.steps * s->cfg.dt;
     return DMM_OK;
 }
 

@@ -221,7 +221,7 @@ typedef struct {
     uint32_t jac_off;
     uint8_t use_fv;       /* force-velocity law applied */
     /* committed state */
-    float t;              /* time since init (s) */
+    float t;              /* time of the committed state: steps x dt (s) */
     float activation;     /* a(t) */
     float *u, *v, *a;     /* [2 n_nodes] displacement, velocity, accel. */
     float *lambda;        /* [n_panels] multipliers, thesis units N/mm^2 */

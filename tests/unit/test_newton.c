@@ -335,6 +335,28 @@ static void test_info_after_step(void **state)
     check_info_at_solve_point(DMM_STATIC, 4);
 }
 
+/* The instance's time is k dt after k committed steps, to the float
+ * product: summed step by step in float it was 100.0 + 9.6e-4 s after
+ * 10^5 steps of 1 ms (and, at 1 kHz, stops moving after 2^24 steps). */
+static void test_time_is_steps_times_dt(void **state)
+{
+    dmm_config cfg = dmm_config_default(0.001f);
+    uint32_t k;
+    (void)state;
+    cfg.integrator = DMM_STATIC;
+    cfg.iterations = 1u; /* at rest it stays at rest: one update suffices */
+    dmm_test_appendix_b(&fx.store, &fx.model);
+    dmm_test_init(&fx.inst, &fx.model, &cfg, &fx.mem);
+    for (k = 0; k < 100000u; k++) {
+        assert_int_equal(dmm_step(&fx.inst, 0.0f), DMM_OK);
+    }
+    assert_int_equal(fx.inst.info.steps, 100000);
+    assert_true(fx.inst.t == (float)100000 * 0.001f);
+    assert_close(fx.inst.t, 100.0, 0.0, 2.0 * EPS);
+    assert_int_equal(dmm_reset(&fx.inst, 0.0f), DMM_OK);
+    assert_true(fx.inst.t == 0.0f);
+}
+
 /* Too few iterations far from the solution: not committed, reported. */
 static void test_not_converged_is_not_committed(void **state)
 {
@@ -347,6 +369,7 @@ static void test_not_converged_is_not_committed(void **state)
     assert_int_equal(dmm_step(in, NEXT_ACT), DMM_ERR_STEP_FAILED);
     assert_int_equal(in->info.outcome, DMM_NOT_CONVERGED);
     assert_true(in->u[2] == u2);
+    assert_true(in->t == (float)HISTORY * 0.025f); /* time did not move */
     assert_int_equal(in->info.steps, HISTORY);
     assert_int_equal(in->info.failed_steps, 1);
 }
@@ -364,6 +387,7 @@ int main(void)
         cmocka_unit_test(test_converge_mode),
         cmocka_unit_test(test_info_after_step),
         cmocka_unit_test(test_not_converged_is_not_committed),
+        cmocka_unit_test(test_time_is_steps_times_dt),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
