@@ -3,6 +3,8 @@
  */
 #include "dmm_run.h"
 
+#include <string.h>
+
 uint32_t dmm_run_steps(const dmm_schedule *s)
 {
     float q = (s->duration - s->start_time) / s->dt;
@@ -18,6 +20,30 @@ uint32_t dmm_run_steps(const dmm_schedule *s)
 float dmm_run_time(const dmm_schedule *s, uint32_t k)
 {
     return s->start_time + (float)k * s->dt;
+}
+
+/* The spacing of floats at |x| (x finite): 2^(e - 23) for x in [2^e, 2^(e+1)). */
+static float dmm_run_ulp(float x)
+{
+    uint32_t b, e;
+    float u;
+    memcpy(&b, &x, sizeof b);
+    e = (b >> 23) & 0xFFu;
+    b = e > 23u ? (e - 23u) << 23 : 0x00800000u; /* tiny x: the smallest normal */
+    memcpy(&u, &b, sizeof u);
+    return u;
+}
+
+int dmm_run_grid_valid(const dmm_schedule *s, uint32_t steps)
+{
+    float a = dmm_run_ulp(s->start_time);
+    float b = dmm_run_ulp(dmm_run_time(s, steps));
+    float ulp = a > b ? a : b;
+    /* t_k rounds once (k dt; k is exact) and, unless start_time is 0, once
+       more in the sum, each by at most half an ulp: consecutive times
+       differ when dt exceeds what those roundings can take away */
+    float lost = s->start_time == 0.0f ? ulp : 2.0f * ulp;
+    return steps >= 1u && steps <= 16777216u && s->dt > lost;
 }
 
 static float dmm_run_table(const dmm_schedule *s, float t)

@@ -25,6 +25,14 @@ uint32_t dmm_run_steps(const dmm_schedule *s);
 /* t_k = start_time + k dt. */
 float dmm_run_time(const dmm_schedule *s, uint32_t k);
 
+/* Whether the float times t_0 .. t_steps are sure to be strictly
+ * increasing: k exact as a float (steps <= 2^24) and dt more than the
+ * rounding of start + k dt can take away anywhere on the grid (one ulp of
+ * the largest |t| from start_time 0, two else; at 1 kHz from 0, runs up
+ * to 16384 s).  Beyond that, single precision cannot tell consecutive
+ * steps apart. */
+int dmm_run_grid_valid(const dmm_schedule *s, uint32_t steps);
+
 /* a(t_k): the ramp activation * min(1, k dt / ramp_time), or the table
  * interpolated linearly and held before its first and after its last time. */
 float dmm_run_activation(const dmm_schedule *s, uint32_t k);

@@ -189,6 +189,9 @@ refuse set-unknown "--set 'foo=1': unknown key 'foo'" --set foo=1
 m=$(model set-range)
 refuse set-range "--set 'activation=2': activation = 2: must be within" --set activation=2
 
+m=$(model grid-too-fine); printf 'dt = 0.001\nduration = 20000\n' >"$m/PARAMS.DAT"
+refuse grid-too-fine "PARAMS\.DAT:1: dt = 0\.001: too fine for the run's length: the core keeps time in single precision"
+
 # ------------------------------------------------------ activation file
 m=$(model act-missing); printf 'activation_file = act.txt\n' >>"$m/PARAMS.DAT"
 refuse act-missing "PARAMS\.DAT:3: activation_file 'act\.txt' is missing"
