@@ -213,6 +213,9 @@ refuse too-many-nodes 'N2\.DAT:161: more than DMM_MAX_NODES = 160 nodes'
 # ------------------------------------------------------------ mechanism
 m=$(model loose-node); printf '1 0 0\n2 10.686 3.288\n3 19.728 -3.288\n4 30.414 0\n5 40 0\n' >"$m/N2.DAT"
 refuse loose-node 'SUPPORT\.DAT: the structure is a mechanism: node 5 x \(u5x\) is unrestrained'
+m=$(model stiff-pendulum); printf 'dt = 0.001\nduration = 0.01\ne_sheath = 1e7\n' >"$m/PARAMS.DAT"
+printf '5 40.414 3\n' >>"$m/N2.DAT"; printf '4 5 1 3 1\n' >>"$m/CONNECT.DAT"
+refuse stiff-pendulum 'SUPPORT\.DAT: the structure is a mechanism: node 5 y \(u5y\) is unrestrained'
 m=$(model static-mechanism); printf '1 1 0\n1 2 0\n' >"$m/SUPPORT.DAT"; printf 'integrator = static\n' >>"$m/PARAMS.DAT"
 refuse static-mechanism 'SUPPORT\.DAT: the structure is a mechanism: node [0-9] [xy] \(u[0-9][xy]\) is unrestrained'
 

@@ -157,4 +157,16 @@ sed -n '/^   t (s) activation/,/^Full results/p' "$(dirname "$0")/../../README.m
 ok $? "README's demo sample rows are what dmm table prints now"
 sed 's/^/# stale: /' "$TMP/stale"
 
+# A regular structure of very different stiffnesses is not a mechanism:
+# a tendon of 10^6 N/mm^2 beside a nearly flat 5-degree truss (whose
+# sideways pivots are 10^-6 of the tendon's EA/l) passes dmm check and
+# runs; the probe judges the structure scaled, not its units.
+"$1/dmm-mkmuscle" --panels 4 --sheath-length 40 --pennation 5 --fibre-length 30 --depth 10 \
+    --tendon-length 20 --tendon-thickness 1 --tendon-width 10 --bc junction \
+    --set e_tendon=1e6 --set dt=0.001 --set duration=0.05 -o "$TMP/flat" >/dev/null 2>"$TMP/err" &&
+    "$DMM" check "$TMP/flat" 2>>"$TMP/err" | grep -q '^first step  Jacobian regular: not a mechanism$' &&
+    "$DMM" run "$TMP/flat" -o "$TMP/flat.csv" 2>>"$TMP/err" && [ "$(wc -l <"$TMP/flat.csv")" -eq 52 ]
+ok $? "a stiff tendon beside a flat truss is not a mechanism: checked and run (Wilson, 50 steps)"
+sed 's/^/# /' "$TMP/err"
+
 finish
