@@ -34,16 +34,23 @@ static float dmm_run_ulp(float x)
     return u;
 }
 
+static float dmm_run_maxf(float a, float b)
+{
+    return a > b ? a : b;
+}
+
 int dmm_run_grid_valid(const dmm_schedule *s, uint32_t steps)
 {
-    float a = dmm_run_ulp(s->start_time);
-    float b = dmm_run_ulp(dmm_run_time(s, steps));
-    float ulp = a > b ? a : b;
-    /* t_k rounds once (k dt; k is exact) and, unless start_time is 0, once
-       more in the sum, each by at most half an ulp: consecutive times
-       differ when dt exceeds what those roundings can take away */
-    float lost = s->start_time == 0.0f ? ulp : 2.0f * ulp;
-    return steps >= 1u && steps <= 16777216u && s->dt > lost;
+    /* t_k = start + k dt (k exact as a float) rounds the product by at
+       most half an ulp of the largest k dt and, unless start_time is 0,
+       the sum by half an ulp of the largest |t|: two consecutive times
+       differ when dt exceeds twice what one can lose */
+    float prod = dmm_run_ulp((float)steps * s->dt);
+    float sum = s->start_time == 0.0f
+                    ? 0.0f
+                    : dmm_run_maxf(dmm_run_ulp(s->start_time),
+                                   dmm_run_ulp(dmm_run_time(s, steps)));
+    return steps >= 1u && steps <= 16777216u && s->dt > prod + sum;
 }
 
 static float dmm_run_table(const dmm_schedule *s, float t)

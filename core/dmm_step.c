@@ -682,26 +682,32 @@ dmm_status dmm_step_with(dmm_instance *s, float activation, dmm_newton_fn fn, vo
  * n n' blocks, the constraints' gradient as a row and a column), and so
  * is this scaling; it cannot make a singular matrix regular.  m goes in
  * rhs, which the probe does not otherwise use. */
+/* Row i of the stored matrix (rw[j] is entry (i, j)) and the columns
+ * lo .. hi its storage holds. */
+static float *dmm_probe_row(const dmm_instance *s, const dmm_lu_shape *sh, uint32_t i,
+                            uint32_t *lo, uint32_t *hi)
+{
+    *lo = i > sh->kl ? i - sh->kl : 0u;
+    *hi = sh->n - 1u - i > sh->ku ? i + sh->ku : sh->n - 1u;
+    return s->jac + i * sh->stride + sh->offset;
+}
+
 static void dmm_probe_equilibrate(dmm_instance *s, const dmm_lu_shape *sh)
 {
     float *m = s->rhs;
-    uint32_t i, j;
+    uint32_t i, j, lo, hi;
     for (i = 0; i < sh->n; i++) {
-        const float *row = s->jac + i * sh->stride + sh->offset;
-        uint32_t lo = i > sh->kl ? i - sh->kl : 0u;
-        uint32_t hi = sh->n - 1u - i > sh->ku ? i + sh->ku : sh->n - 1u;
+        const float *rw = dmm_probe_row(s, sh, i, &lo, &hi);
         float big = 0.0f;
         for (j = lo; j <= hi; j++) {
-            big = dmm_maxf(big, dmm_absf(row[j]));
+            big = dmm_maxf(big, dmm_absf(rw[j]));
         }
         m[i] = big > 0.0f ? 1.0f / sqrtf(big) : 1.0f;
     }
     for (i = 0; i < sh->n; i++) {
-        float *row = s->jac + i * sh->stride + sh->offset;
-        uint32_t lo = i > sh->kl ? i - sh->kl : 0u;
-        uint32_t hi = sh->n - 1u - i > sh->ku ? i + sh->ku : sh->n - 1u;
+        float *rw = dmm_probe_row(s, sh, i, &lo, &hi);
         for (j = lo; j <= hi; j++) {
-            row[j] *= m[i] * m[j];
+            rw[j] *= m[i] * m[j];
         }
     }
 }

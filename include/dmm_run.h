@@ -27,10 +27,10 @@ float dmm_run_time(const dmm_schedule *s, uint32_t k);
 
 /* Whether the float times t_0 .. t_steps are sure to be strictly
  * increasing: k exact as a float (steps <= 2^24) and dt more than the
- * rounding of start + k dt can take away anywhere on the grid (one ulp of
- * the largest |t| from start_time 0, two else; at 1 kHz from 0, runs up
- * to 16384 s).  Beyond that, single precision cannot tell consecutive
- * steps apart. */
+ * rounding of start + k dt can take away anywhere on the grid (an ulp of
+ * the largest k dt, and one of the largest |t| unless start_time is 0;
+ * at 1 kHz from 0, runs up to 16384 s).  Beyond that, single precision
+ * cannot tell consecutive steps apart. */
 int dmm_run_grid_valid(const dmm_schedule *s, uint32_t steps);
 
 /* a(t_k): the ramp activation * min(1, k dt / ramp_time), or the table

@@ -106,7 +106,10 @@ static void test_refused_grids(void **state)
     dmm_schedule s = grid(0.0f, 16385.0f, 1e-3f);
     dmm_schedule late = grid(100000.0f, 100001.0f, 1e-3f);
     dmm_schedule fine = grid(0.0f, 1.0f, 5e-8f);
+    dmm_schedule across = grid(-3.0f, 3.0f, 4e-7f); /* k dt reaches 6 */
     (void)state;
+    assert_false(dmm_run_grid_valid(&across, dmm_run_steps(&across)));
+    assert_false(strictly_increasing(&across, dmm_run_steps(&across)));
     assert_false(dmm_run_grid_valid(&s, dmm_run_steps(&s)));
     assert_false(strictly_increasing(&s, dmm_run_steps(&s))); /* truly so */
     assert_false(dmm_run_grid_valid(&late, dmm_run_steps(&late)));
