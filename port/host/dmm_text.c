@@ -142,6 +142,9 @@ int dmm_text_open(dmm_text *t, const char *path, dmm_err *e)
     t->data = buf;
     t->size = n;
     t->cursor = buf;
+    if (n >= 3u && memcmp(buf, "\xEF\xBB\xBF", 3) == 0) {
+        t->cursor = buf + 3; /* a UTF-8 byte order mark, as Windows editors write */
+    }
     return 0;
 }
 

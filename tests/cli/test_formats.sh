@@ -39,6 +39,12 @@ for f in "$m"/*; do
 done
 same crlf "CRLF line ends and a trailing DOS EOF byte give the same result"
 
+m=$(copy bom)
+for f in "$m"/*; do
+    printf '\357\273\277' >"$f.x" && cat "$f" >>"$f.x" && mv "$f.x" "$f"
+done
+same bom "a UTF-8 byte order mark at the start of every file gives the same result"
+
 m=$(copy lower)
 for f in "$m"/*; do
     mv "$f" "$(dirname "$f")/$(basename "$f" | tr 'A-Z' 'a-z')"
