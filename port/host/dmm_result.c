@@ -73,9 +73,12 @@ int dmm_result_open(dmm_result *r, const char *path, const char *cmd)
     }
     r->lineno = 1;
     dmm_result_chomp(r->line);
-    r->header = strdup(r->line);
-    r->n_cols = dmm_result_count(r->line);
-    r->val = malloc(sizeof *r->val * (size_t)r->n_cols);
+    /* a UTF-8 byte order mark, as a spreadsheet saving "CSV UTF-8" writes */
+    r->header = strdup(strncmp(r->line, "\xEF\xBB\xBF", 3) == 0 ? r->line + 3 : r->line);
+    if (r->header != NULL) {
+        r->n_cols = dmm_result_count(r->header); /* at least 1 */
+        r->val = malloc(sizeof *r->val * (size_t)r->n_cols);
+    }
     if (r->header == NULL || r->val == NULL) {
         fprintf(stderr, "dmm %s: %s: out of memory\n", cmd, path);
         dmm_result_close(r);

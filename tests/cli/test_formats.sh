@@ -150,6 +150,10 @@ printf 'integrator = static\ndt = 0.1\nduration = 0.3\n' >"$m/PARAMS.DAT"
     [ "$(wc -l <"$TMP/table")" -eq 6 ] && head -1 "$TMP/table" | grep -q 'u2x$' &&
     tail -1 "$TMP/table" | grep -q '^   0.300      0.075          5.000       0.0417$'
 ok $? "dmm table on a truss without panels: its last node, no panel columns, all 4 rows (e = F L / E A = 0.0417 mm)"
+{ printf '\357\273\277'; cat "$TMP/ref.csv"; } >"$TMP/bom.csv"
+"$DMM" table "$TMP/ref.csv" >"$TMP/t1" 2>"$TMP/err" && "$DMM" table "$TMP/bom.csv" >"$TMP/t2" 2>>"$TMP/err" &&
+    cmp -s "$TMP/t1" "$TMP/t2"
+ok $? "dmm table reads a result saved with a UTF-8 byte order mark (as a spreadsheet writes it)"
 "$DMM" table "$TMP/truss.csv" --panel 1 >"$TMP/out" 2>"$TMP/err"
 [ $? -eq 2 ] && [ ! -s "$TMP/out" ] && grep -q "truss.csv: no column 'alpha1'" "$TMP/err"
 ok $? "dmm table --panel 1 on a result without panels is refused"
