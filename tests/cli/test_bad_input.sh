@@ -302,4 +302,9 @@ rm -f "$TMP/fig.svg"
     grep -q 'dmm plot config: --xmin is an option of dmm plot series' "$TMP/stderr"
 ok $? "plot config refuses --xmin (an option of plot series)"
 
+# docs/robustness.md counts the kinds of model refused here.
+kinds=$(grep -c '^refuse ' "$0")
+grep -q "| $kinds kinds × run and check |" "$(dirname "$0")/../../docs/robustness.md"
+ok $? "docs/robustness.md says $kinds kinds of malformed model"
+
 finish
