@@ -276,10 +276,47 @@ dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
     return DMM_CONVERGED;
 }
 
+/* The columns lo .. hi that row i of the Jacobian's storage holds. */
+static void dmm_asm_row_span(const dmm_lu_shape *sh, uint32_t i, uint32_t *lo,
+                             uint32_t *hi)
+{
+    *lo = i > sh->kl ? i - sh->kl : 0u;
+    *hi = sh->n - 1u - i > sh->ku ? i + sh->ku : sh->n - 1u;
+}
+
+/* The assembled matrix scaled symmetrically, a_ij / sqrt(m_i m_j) with m_i
+ * the largest |a_ij| of row i (1 for a row of zeros), so that the pivot
+ * test judges the structure and not its units: a stiff tendon beside a
+ * flat, nearly parallel truss (pivots of the soft sideways DOFs 10^-6 of
+ * the tendon's EA/l) is not a mechanism.  The rigidity matrix is symmetric
+ * (bars' n n' blocks, the constraints' gradient as a row and a column),
+ * and so is this scaling; it cannot make a singular matrix regular.  m
+ * goes in rhs, which nothing reads after the rigidity matrix. */
+static void dmm_asm_equilibrate(dmm_instance *inst)
+{
+    dmm_lu_shape sh = dmm_asm_shape(inst);
+    float *m = inst->rhs;
+    uint32_t i, j, lo, hi;
+    for (i = 0; i < sh.n; i++) {
+        float big;
+        dmm_asm_row_span(&sh, i, &lo, &hi);
+        big = dmm_lu_scale(dmm_asm_row(inst, (int16_t)i) + lo, hi - lo + 1u);
+        m[i] = big > 0.0f ? 1.0f / sqrtf(big) : 1.0f; /* NaN stays NaN */
+    }
+    for (i = 0; i < sh.n; i++) {
+        float *row = dmm_asm_row(inst, (int16_t)i);
+        dmm_asm_row_span(&sh, i, &lo, &hi);
+        for (j = lo; j <= hi; j++) {
+            row[j] *= m[i] * m[j];
+        }
+    }
+}
+
 dmm_outcome dmm_asm_rigidity(dmm_instance *inst)
 {
     const dmm_model *m = inst->model;
     dmm_asm_norms n = {0.0f, 0.0f};
+    dmm_outcome o;
     uint32_t k;
     dmm_asm_clear(inst, 1);
     for (k = 0; k < m->n_bars; k++) {
@@ -299,7 +336,11 @@ dmm_outcome dmm_asm_rigidity(dmm_instance *inst)
     for (k = 0; k < m->n_panels; k++) {
         inst->lams[k] = 0.0f; /* no lambda Hessian */
     }
-    return dmm_asm_panels(inst, 1, &n.constraint);
+    o = dmm_asm_panels(inst, 1, &n.constraint);
+    if (o == DMM_CONVERGED) {
+        dmm_asm_equilibrate(inst);
+    }
+    return o;
 }
 
 /* Widens the rows of the unknowns idx[0..count-1] (negative: fixed) to

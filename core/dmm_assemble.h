@@ -36,7 +36,8 @@ dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
  * singular exactly when the truss with its volume constraints is a
  * mechanism (SPEC.md: "a singular first Jacobian"), whatever the
  * integrator, whose mass terms would otherwise hide a free rigid motion.
- * Into inst->jac; returns DMM_CONVERGED or DMM_COLLAPSED. */
+ * Into inst->jac, scaled symmetrically so that every row's largest entry
+ * is about 1 (docs/model.md); returns DMM_CONVERGED or DMM_COLLAPSED. */
 dmm_outcome dmm_asm_rigidity(dmm_instance *inst);
 
 /* The Jacobian's sparsity pattern: prof[3r] and prof[3r + 1] are the first

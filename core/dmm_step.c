@@ -674,44 +674,6 @@ dmm_status dmm_step_with(dmm_instance *s, float activation, dmm_newton_fn fn, vo
     return dmm_step_end(s, activation, o, &n);
 }
 
-/* The rigidity matrix scaled symmetrically, a_ij / sqrt(m_i m_j) with m_i
- * the largest |a_ij| of row i (1 for a row of zeros), so that the pivot
- * test judges the structure and not its units: a stiff tendon beside a
- * flat, nearly parallel truss (pivots of the soft sideways DOFs 10^-6 of
- * the tendon's EA/l) is not a mechanism.  The matrix is symmetric (bars'
- * n n' blocks, the constraints' gradient as a row and a column), and so
- * is this scaling; it cannot make a singular matrix regular.  m goes in
- * rhs, which the probe does not otherwise use. */
-/* Row i of the stored matrix (rw[j] is entry (i, j)) and the columns
- * lo .. hi its storage holds. */
-static float *dmm_probe_row(const dmm_instance *s, const dmm_lu_shape *sh, uint32_t i,
-                            uint32_t *lo, uint32_t *hi)
-{
-    *lo = i > sh->kl ? i - sh->kl : 0u;
-    *hi = sh->n - 1u - i > sh->ku ? i + sh->ku : sh->n - 1u;
-    return s->jac + i * sh->stride + sh->offset;
-}
-
-static void dmm_probe_equilibrate(dmm_instance *s, const dmm_lu_shape *sh)
-{
-    float *m = s->rhs;
-    uint32_t i, j, lo, hi;
-    for (i = 0; i < sh->n; i++) {
-        const float *rw = dmm_probe_row(s, sh, i, &lo, &hi);
-        float big = 0.0f;
-        for (j = lo; j <= hi; j++) {
-            big = dmm_maxf(big, dmm_absf(rw[j]));
-        }
-        m[i] = big > 0.0f ? 1.0f / sqrtf(big) : 1.0f;
-    }
-    for (i = 0; i < sh->n; i++) {
-        float *rw = dmm_probe_row(s, sh, i, &lo, &hi);
-        for (j = lo; j <= hi; j++) {
-            rw[j] *= m[i] * m[j];
-        }
-    }
-}
-
 dmm_status dmm_probe_mechanism(dmm_instance *s)
 {
     dmm_outcome o;
@@ -726,7 +688,6 @@ dmm_status dmm_probe_mechanism(dmm_instance *s)
     o = dmm_asm_rigidity(s);
     if (o == DMM_CONVERGED) {
         dmm_lu_shape sh = dmm_asm_shape(s);
-        dmm_probe_equilibrate(s, &sh);
         o = dmm_factor(s, &sh);
     }
     s->info.outcome = (uint8_t)o;

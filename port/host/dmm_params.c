@@ -317,8 +317,6 @@ static int dmm_params_schedule(const dmm_pctx *c)
     p->steps = dmm_run_steps(s);
     if (dmm_prange(c, DMM_KEY_DURATION, p->steps >= 1u,
                    "(duration - start_time) / dt rounds to zero steps") ||
-        dmm_prange(c, DMM_KEY_DT, p->steps <= 100000000u,
-                   "more than 10^8 steps from start_time to duration") ||
         dmm_prange(c, DMM_KEY_DT, dmm_run_grid_valid(s, p->steps),
                    "too fine for the run's length: the core keeps time in single "
                    "precision, and consecutive times near the end would not differ "

@@ -118,7 +118,6 @@ static int dmm_result_parse(dmm_result *r)
     for (c = 0; c < n; c++) {
         char *end;
         size_t flen = strcspn(p, ",");
-        errno = 0;
         r->val[c] = strtod(p, &end);
         if (end == p || end != p + flen || !isfinite(r->val[c])) {
             dmm_result_name(r, c, name, sizeof name);

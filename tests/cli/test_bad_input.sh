@@ -21,6 +21,27 @@ model() {
     echo "$TMP/$1"
 }
 
+# judge RC LABEL PATTERN FILE: a refusal (the command just run, which
+# exited RC with its streams in $TMP/stdout and $TMP/stderr) must exit 2,
+# say PATTERN (an extended regex) on stderr, print nothing on stdout, and
+# leave FILE, the output it was asked for, unwritten, temporary included.
+judge() {
+    n=$((n + 1))
+    why=""
+    [ "$1" -eq 2 ] || why="exit status $1, expected 2"
+    grep -Eq -- "$3" "$TMP/stderr" || why="$why; stderr does not match /$3/"
+    [ -s "$TMP/stdout" ] && why="$why; stdout not empty"
+    [ -e "$4" ] && why="$why; output file written"
+    ls "$4".tmp* >/dev/null 2>&1 && why="$why; temporary file left"
+    if [ -z "$why" ]; then
+        echo "ok $n - $2"
+    else
+        echo "not ok $n - $2: $why"
+        sed 's/^/# stderr: /' "$TMP/stderr"
+        fails=$((fails + 1))
+    fi
+}
+
 # refuse NAME PATTERN [extra dmm args...]: the model in $TMP/NAME must be
 # refused with a message matching the extended regex PATTERN.
 refuse() {
@@ -28,7 +49,6 @@ refuse() {
     pattern=$2
     shift 2
     for cmd in run check; do
-        n=$((n + 1))
         out="$TMP/$name.out.csv"
         rm -f "$out"
         if [ "$cmd" = run ]; then
@@ -36,20 +56,7 @@ refuse() {
         else
             "$DMM" check "$TMP/$name" "$@" >"$TMP/stdout" 2>"$TMP/stderr"
         fi
-        rc=$?
-        why=""
-        [ "$rc" -eq 2 ] || why="exit status $rc, expected 2"
-        grep -Eq -- "$pattern" "$TMP/stderr" || why="$why; stderr does not match /$pattern/"
-        [ -s "$TMP/stdout" ] && why="$why; stdout not empty"
-        [ -e "$out" ] && why="$why; output file written"
-        ls "$TMP"/"$name".out.csv.tmp* >/dev/null 2>&1 && why="$why; temporary file left"
-        if [ -z "$why" ]; then
-            echo "ok $n - $cmd refuses $name"
-        else
-            echo "not ok $n - $cmd refuses $name: $why"
-            sed 's/^/# stderr: /' "$TMP/stderr"
-            fails=$((fails + 1))
-        fi
+        judge $? "$cmd refuses $name" "$pattern" "$out"
     done
 }
 
@@ -234,26 +241,13 @@ head -1 "$TMP/good.csv" >"$TMP/header.csv"
 # reject_result FILE PATTERN
 reject_result() {
     for cmd in table series config; do
-        n=$((n + 1))
         rm -f "$TMP/fig.svg"
         case $cmd in
         table) "$DMM" table "$TMP/$1" >"$TMP/stdout" 2>"$TMP/stderr" ;;
         series) "$DMM" plot series "$TMP/$1" --column u3x -o "$TMP/fig.svg" >"$TMP/stdout" 2>"$TMP/stderr" ;;
         config) "$DMM" plot config "$BASE" "$TMP/$1" -o "$TMP/fig.svg" >"$TMP/stdout" 2>"$TMP/stderr" ;;
         esac
-        rc=$?
-        why=""
-        [ "$rc" -eq 2 ] || why="exit status $rc, expected 2"
-        grep -Eq -- "$2" "$TMP/stderr" || why="$why; stderr does not match /$2/"
-        [ -s "$TMP/stdout" ] && why="$why; stdout not empty"
-        [ -e "$TMP/fig.svg" ] && why="$why; figure written"
-        if [ -z "$why" ]; then
-            echo "ok $n - $cmd refuses $1"
-        else
-            echo "not ok $n - $cmd refuses $1: $why"
-            sed 's/^/# stderr: /' "$TMP/stderr"
-            fails=$((fails + 1))
-        fi
+        judge $? "$cmd refuses $1" "$2" "$TMP/fig.svg"
     done
 }
 reject_result cut.csv 'cut\.csv:3: 10 fields, but the header has 21'
@@ -274,10 +268,7 @@ range_refused() {
     rm -f "$TMP/fig.svg"
     "$DMM" plot series "$TMP/good.csv" --column muscle_force "$@" -o "$TMP/fig.svg" \
         >"$TMP/stdout" 2>"$TMP/stderr"
-    rc=$?
-    [ $rc -eq 2 ] && [ ! -e "$TMP/fig.svg" ] && [ ! -s "$TMP/stdout" ] &&
-        grep -Eq -- "$pattern" "$TMP/stderr"
-    ok $? "plot series refuses $name ($*)"
+    judge $? "plot series refuses $name ($*)" "$pattern" "$TMP/fig.svg"
 }
 range_refused "an x range beyond the data" 'the x range 5\.\.1 is empty' --xmin 5
 range_refused "an inverted x range" 'the x range 1\.\.0 is empty' --xmin 1 --xmax 0
@@ -292,15 +283,15 @@ ok $? "plot series draws a window between two samples (0.51..0.52 s at dt 0.025)
 
 # An option of the other kind of figure is refused, not ignored.
 rm -f "$TMP/fig.svg"
-"$DMM" plot series "$TMP/good.csv" --column u3x --magnify 3 -o "$TMP/fig.svg" 2>"$TMP/stderr"
-[ $? -eq 2 ] && [ ! -e "$TMP/fig.svg" ] &&
-    grep -q 'dmm plot series: --magnify is an option of dmm plot config' "$TMP/stderr"
-ok $? "plot series refuses --magnify (an option of plot config)"
+"$DMM" plot series "$TMP/good.csv" --column u3x --magnify 3 -o "$TMP/fig.svg" \
+    >"$TMP/stdout" 2>"$TMP/stderr"
+judge $? "plot series refuses --magnify (an option of plot config)" \
+    'dmm plot series: --magnify is an option of dmm plot config' "$TMP/fig.svg"
 rm -f "$TMP/fig.svg"
-"$DMM" plot config "$BASE" "$TMP/good.csv" --xmin 0.5 -o "$TMP/fig.svg" 2>"$TMP/stderr"
-[ $? -eq 2 ] && [ ! -e "$TMP/fig.svg" ] &&
-    grep -q 'dmm plot config: --xmin is an option of dmm plot series' "$TMP/stderr"
-ok $? "plot config refuses --xmin (an option of plot series)"
+"$DMM" plot config "$BASE" "$TMP/good.csv" --xmin 0.5 -o "$TMP/fig.svg" \
+    >"$TMP/stdout" 2>"$TMP/stderr"
+judge $? "plot config refuses --xmin (an option of plot series)" \
+    'dmm plot config: --xmin is an option of dmm plot series' "$TMP/fig.svg"
 
 # docs/robustness.md counts the kinds of model refused here.
 kinds=$(grep -c '^refuse ' "$0")
