@@ -10,8 +10,9 @@ BUILD ?= build
 # `make V=1` shows the commands.
 V ?=
 Q := $(if $(V),,@)
-CC ?= gcc
-ifeq ($(CC),cc)
+# gcc unless the caller names a compiler (make's own default, cc, counts as
+# not naming one); `make CC=clang` works.
+ifeq ($(origin CC),default)
 CC := gcc
 endif
 
@@ -27,46 +28,86 @@ SANITIZE := -fsanitize=address,undefined,float-divide-by-zero,float-cast-overflo
             -fno-sanitize-recover=all -fno-omit-frame-pointer
 SANFLAGS := $(if $(SAN),$(SANITIZE))
 
-CPPFLAGS := -Iinclude -Icore -Iport/common -Iport/baremetal \
-            -Iport/baremetal/models -Iport/host
 CFLAGS := $(OPT) $(WARN) $(WERROR) $(SANFLAGS)
 # Host tools and tests may use POSIX (directories, rename, isatty).
 # snprintf truncates long paths safely; the host code does not need the warning.
 HOST_CFLAGS := $(CFLAGS) -D_POSIX_C_SOURCE=200809L -Wno-format-truncation
 LDLIBS := -lm
 
+# The layers, each a library with its own include path, so that the
+# compiler refuses a file that includes a header of a layer above it
+# (docs/layout.md):
+#   core/          the runtime (libdmm.a): include/ and core/ only
+#   core/builder/  a model from a description (libdmmbuild.a)
+#   port/baremetal/dmm_tick.c, port/common/  the tick API and the result
+#                  rows (libdmmtick.a): public headers only
+#   port/host/     the CLI's reader and commands (libdmmhost.a)
+#   port/baremetal/models/  generated tables (libdmmmodels.a, for tests)
+CORE_INC := -Iinclude -Icore
+BUILDER_INC := -Iinclude -Icore -Icore/builder
+TICK_INC := -Iinclude
+MODELS_INC := -Iinclude -Iport/baremetal/models
+HOST_INC := -Iinclude -Iport/host
+TOOL_INC := -Iinclude -Iport/host -Iport/baremetal/models
+TEST_INC := -Iinclude -Icore -Icore/builder -Iport/host -Iport/baremetal/models \
+            -Iport/baremetal/cm4 -Itests/unit
+# Everything, for the programs that look inside (tests, benchmarks, fuzzer).
+CPPFLAGS := $(TEST_INC)
+
 CORE_SRC := $(wildcard core/*.c)
-HOST_SRC := $(filter-out port/host/dmm_main.c,$(wildcard port/host/*.c)) \
-            $(wildcard port/common/*.c) $(wildcard port/baremetal/*.c) \
-            $(wildcard port/baremetal/models/*.c)
-CORE_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC))
-HOST_OBJ := $(patsubst %.c,$(BUILD)/obj/%.o,$(HOST_SRC))
+BUILDER_SRC := $(wildcard core/builder/*.c)
+TICK_SRC := port/baremetal/dmm_tick.c $(wildcard port/common/*.c)
+MODELS_SRC := $(wildcard port/baremetal/models/*.c)
+HOST_SRC := $(filter-out port/host/dmm_main.c,$(wildcard port/host/*.c))
+obj = $(patsubst %.c,$(BUILD)/obj/%.o,$(1))
 LIBCORE := $(BUILD)/libdmm.a
+LIBBUILDER := $(BUILD)/libdmmbuild.a
+LIBTICK := $(BUILD)/libdmmtick.a
+LIBMODELS := $(BUILD)/libdmmmodels.a
 LIBHOST := $(BUILD)/libdmmhost.a
+# What a host program links, most dependent first.
+HOST_LIBS := $(LIBHOST) $(LIBBUILDER) $(LIBTICK) $(LIBCORE)
 
 .SECONDARY:
 .PHONY: all cli demo check test-suites test-bins deps clean tools gen fuzz
 all: $(BUILD)/dmm tools
 
-$(BUILD)/obj/core/%.o: core/%.c $(wildcard include/*.h core/*.h)
-	@mkdir -p $(dir $@)
-	@$(if $(V),,echo "  CC      $<")
-	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+ALL_HEADERS := $(wildcard include/*.h core/*.h core/builder/*.h port/*/*.h \
+                 port/baremetal/models/*.h tests/unit/*.h)
 
-$(BUILD)/obj/%.o: %.c $(wildcard include/*.h core/*.h port/*/*.h)
+# compile_rule DIR, INCLUDES, FLAGS: objects of DIR/*.c.  Make takes the
+# rule with the longest matching stem first, so core/builder/ and
+# port/baremetal/models/ keep their own include paths.
+define compile_rule
+$$(BUILD)/obj/$(1)/%.o: $(1)/%.c $$(ALL_HEADERS)
+	@mkdir -p $$(dir $$@)
+	@$$(if $$(V),,echo "  CC      $$<")
+	$$(Q)$$(CC) $(2) $$($(3)) -c $$< -o $$@
+endef
+$(eval $(call compile_rule,core/builder,$(BUILDER_INC),CFLAGS))
+$(eval $(call compile_rule,core,$(CORE_INC),CFLAGS))
+$(eval $(call compile_rule,port/baremetal/models,$(MODELS_INC),CFLAGS))
+$(eval $(call compile_rule,port/baremetal,$(TICK_INC),CFLAGS))
+$(eval $(call compile_rule,port/common,$(TICK_INC),HOST_CFLAGS))
+$(eval $(call compile_rule,port/host,$(HOST_INC),HOST_CFLAGS))
+$(eval $(call compile_rule,tools,$(TOOL_INC),HOST_CFLAGS))
+
+# Everything else (tests, fuzzers, benchmarks) sees every layer.
+$(BUILD)/obj/%.o: %.c $(ALL_HEADERS)
 	@mkdir -p $(dir $@)
 	@$(if $(V),,echo "  CC      $<")
 	$(Q)$(CC) $(CPPFLAGS) $(HOST_CFLAGS) -c $< -o $@
 
-$(LIBCORE): $(CORE_OBJ)
+$(LIBCORE): $(call obj,$(CORE_SRC))
+$(LIBBUILDER): $(call obj,$(BUILDER_SRC))
+$(LIBTICK): $(call obj,$(TICK_SRC))
+$(LIBMODELS): $(call obj,$(MODELS_SRC))
+$(LIBHOST): $(call obj,$(HOST_SRC))
+$(LIBCORE) $(LIBBUILDER) $(LIBTICK) $(LIBMODELS) $(LIBHOST):
 	@mkdir -p $(dir $@)
 	$(Q)rm -f $@ && ar rcs $@ $^
 
-$(LIBHOST): $(HOST_OBJ)
-	@mkdir -p $(dir $@)
-	$(Q)rm -f $@ && ar rcs $@ $^
-
-$(BUILD)/dmm: $(BUILD)/obj/port/host/dmm_main.o $(LIBHOST) $(LIBCORE)
+$(BUILD)/dmm: $(BUILD)/obj/port/host/dmm_main.o $(HOST_LIBS)
 	@$(if $(V),,echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
@@ -76,7 +117,7 @@ cli: $(BUILD)/dmm
 TOOL_SRC := $(wildcard tools/*.c)
 TOOL_BIN := $(patsubst tools/%.c,$(BUILD)/%,$(TOOL_SRC))
 tools: $(TOOL_BIN)
-$(BUILD)/%: $(BUILD)/obj/tools/%.o $(LIBHOST) $(LIBCORE)
+$(BUILD)/%: $(BUILD)/obj/tools/%.o $(HOST_LIBS)
 	@$(if $(V),,echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
@@ -110,7 +151,8 @@ XFAIL_SRC := $(wildcard tests/unit/xfail_*.c)
 XFAIL_BIN := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(XFAIL_SRC))
 TEST_UTIL := $(BUILD)/obj/tests/unit/dmm_test.o
 
-$(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(TEST_UTIL) $(LIBHOST) $(LIBCORE)
+$(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(TEST_UTIL) $(LIBHOST) $(LIBBUILDER) \
+                  $(LIBMODELS) $(LIBTICK) $(LIBCORE)
 	@mkdir -p $(dir $@)
 	@$(if $(V),,echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS) $^ -lcmocka $(LDLIBS) -o $@
@@ -123,14 +165,15 @@ CHECK_SUITES := $(wildcard tests/checks/test_*.sh)
 ONCE_SUITES := $(if $(SAN),,$(CHECK_SUITES))
 ONCE_BINS := $(if $(SAN),,$(BUILD)/checks/soak $(BUILD)/fuzz/fuzz_reader)
 
-$(BUILD)/checks/soak: tests/checks/soak.c $(LIBHOST) $(LIBCORE)
+$(BUILD)/checks/soak: tests/checks/soak.c $(LIBHOST) $(LIBBUILDER) $(LIBMODELS) \
+                      $(LIBTICK) $(LIBCORE)
 	@mkdir -p $(dir $@)
 	@$(if $(V),,echo "  LD      $@")
 	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) $^ $(LDLIBS) -o $@
 
-FUZZ_SRC := tests/fuzz/fuzz_reader.c $(CORE_SRC) port/host/dmm_text.c \
+FUZZ_SRC := tests/fuzz/fuzz_reader.c $(CORE_SRC) $(BUILDER_SRC) port/host/dmm_text.c \
             port/host/dmm_reader.c port/host/dmm_params.c
-$(BUILD)/fuzz/fuzz_reader: $(FUZZ_SRC) $(wildcard include/*.h core/*.h port/host/*.h)
+$(BUILD)/fuzz/fuzz_reader: $(FUZZ_SRC) $(ALL_HEADERS)
 	@mkdir -p $(dir $@)
 	@$(if $(V),,echo "  CLANG   $@")
 	$(Q)clang -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \

@@ -4,26 +4,28 @@
 #include "dmm_assemble.h"
 
 #include "dmm_bar.h"
+#include "dmm_integ.h"
 #include "dmm_math.h"
 #include "dmm_panel.h"
 
-/* us = u + dus for the geometry, and v_s from the increment itself.  The
- * arrays and coefficients are read into locals first: a store through
- * one float pointer could otherwise alias every other one, and the
- * compiler would reload them all each time round (this runs in every
- * Newton iteration). */
+/* us = u + dus for the geometry, and v_s from the increment itself (the
+ * integrator's coefficient and history term).  The arrays are read into
+ * locals first: a store through one float pointer could otherwise alias
+ * every other one, and the compiler would reload them all each time round
+ * (this runs in every Newton iteration). */
 static void dmm_asm_trial_velocity(dmm_instance *inst)
 {
     const uint16_t *free_dof = inst->free_dof;
-    const float *u = inst->u, *dus = inst->dus, *v = inst->v, *a = inst->a;
+    const float *u = inst->u, *dus = inst->dus, *hv = inst->hv;
     float *us = inst->us, *vs = inst->vs;
-    const float c_v = inst->c_v, kv_v = inst->kv_v, kv_a = inst->kv_a;
+    const dmm_integ_coef c = inst->ic;
     uint32_t i, n = inst->n_free;
-    for (i = 0; i < n; i++) { /* fixed DOFs: us = vs = 0 always */
+    for (i = 0; i < n; i++) { /* fixed DOFs: us = vs = 0 always; driven
+                                 ones: set by the integrator for the step */
         uint32_t d = free_dof[i];
-        float du = dus[d], vd = v[d], ad = a[d];
+        float du = dus[d];
         us[d] = u[d] + du;
-        vs[d] = c_v * du + kv_v * vd + kv_a * ad;
+        vs[d] = dmm_integ_velocity(&c, du, hv[d]);
     }
 }
 
@@ -139,11 +141,11 @@ static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
         if (b->unk[3] >= 0) inst->rhs[b->unk[3]] -= fy;
         if (want_jac) {
             float kb[4];
-            dmm_bar_tangent(&s, inst->c_v, kb);
+            dmm_bar_tangent(&s, inst->ic.c_v, kb);
             dmm_asm_bar_jac_fast(inst, b, kb);
         }
     }
-    return DMM_CONVERGED;
+    return DMM_ASM_OK;
 }
 
 /* Inertia M a_s and the external load F on every free DOF (locals as in
@@ -154,18 +156,18 @@ static void dmm_asm_nodes(dmm_instance *inst, int want_jac)
     const uint16_t *free_dof = inst->free_dof;
     const int16_t *unk = m->unk;
     const float *mass = m->mass, *force = m->force;
-    const float *dus = inst->dus, *v = inst->v, *a = inst->a;
+    const float *dus = inst->dus, *ha = inst->ha;
     float *rhs = inst->rhs;
-    const float c_a = inst->c_a, ka_v = inst->ka_v, ka_a = inst->ka_a;
+    const dmm_integ_coef c = inst->ic;
     uint32_t i, n = inst->n_free;
     for (i = 0; i < n; i++) {
         uint32_t d = free_dof[i];
         uint32_t q = (uint32_t)unk[d];
         float md = mass[d >> 1];
-        float acc = c_a * dus[d] + ka_v * v[d] + ka_a * a[d];
+        float acc = dmm_integ_accel(&c, dus[d], ha[d]);
         rhs[q] -= md * acc - force[d];
         if (want_jac) {
-            dmm_asm_row(inst, (int16_t)q)[q] += c_a * md;
+            dmm_asm_row(inst, (int16_t)q)[q] += c.c_a * md;
         }
     }
 }
@@ -222,7 +224,7 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
         dmm_panel_sink sink;
         dmm_panel_geom g;
         int bad;
-        dmm_asm_panel_coords(m, p, inst->us, x);
+        dmm_panel_gather(p->node, m->x0, inst->us, x);
         if (want_jac) {
             dmm_asm_panel_sink(inst, p, &sink);
         }
@@ -237,7 +239,7 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
         dmm_asm_panel_add(inst, p, lam, &g, want_jac ? &sink : 0);
         *constraint = dmm_maxf(*constraint, dmm_absf(g.vol / p->vol0 - 1.0f));
     }
-    return DMM_CONVERGED;
+    return DMM_ASM_OK;
 }
 
 static float dmm_asm_residual_norm(const dmm_instance *inst)
@@ -261,19 +263,19 @@ dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
     dmm_asm_trial_velocity(inst);
     dmm_asm_clear(inst, want_jac);
     o = dmm_asm_bars(inst, act, want_jac);
-    if (o != DMM_CONVERGED) {
+    if (o != DMM_ASM_OK) {
         return o;
     }
     dmm_asm_nodes(inst, want_jac);
     o = dmm_asm_panels(inst, want_jac, &norms->constraint);
-    if (o != DMM_CONVERGED) {
+    if (o != DMM_ASM_OK) {
         return o;
     }
     norms->residual = dmm_asm_residual_norm(inst);
     if (!dmm_isfinite(norms->residual) || !dmm_isfinite(norms->constraint)) {
         return DMM_NONFINITE;
     }
-    return DMM_CONVERGED;
+    return DMM_ASM_OK;
 }
 
 /* The columns lo .. hi that row i of the Jacobian's storage holds. */
@@ -337,7 +339,7 @@ dmm_outcome dmm_asm_rigidity(dmm_instance *inst)
         inst->lams[k] = 0.0f; /* no lambda Hessian */
     }
     o = dmm_asm_panels(inst, 1, &n.constraint);
-    if (o == DMM_CONVERGED) {
+    if (o == DMM_ASM_OK) {
         dmm_asm_equilibrate(inst);
     }
     return o;
@@ -347,13 +349,8 @@ dmm_outcome dmm_asm_rigidity(dmm_instance *inst)
  * cover every one of them. */
 static void dmm_asm_couple(uint16_t *prof, const int16_t *idx, int count)
 {
-    int lo = 0x7FFF, hi = -1, c;
-    for (c = 0; c < count; c++) {
-        if (idx[c] >= 0) {
-            lo = idx[c] < lo ? idx[c] : lo;
-            hi = idx[c] > hi ? idx[c] : hi;
-        }
-    }
+    int lo, hi, c;
+    dmm_asm_span(idx, count, &lo, &hi);
     for (c = 0; c < count; c++) {
         if (idx[c] >= 0) {
             uint16_t *r = prof + DMM_LU_REACH_STRIDE * (uint32_t)idx[c];

@@ -17,6 +17,10 @@
 #include "dmm.h"
 #include "dmm_lu.h"
 
+/* What an evaluation returns when everything evaluated (the outcome enum's
+ * 0, which for a whole step means converged). */
+#define DMM_ASM_OK DMM_CONVERGED
+
 typedef struct {
     float residual;   /* max |R| over the free DOFs (N) */
     float constraint; /* max |V/V0 - 1| over the panels */
@@ -24,7 +28,7 @@ typedef struct {
 
 /* At the iterate inst->dus, inst->lams: fills inst->us, inst->vs,
  * inst->rhs = -[R; c] and, if want_jac, inst->jac.
- * act: activation at the solve point.  Returns DMM_CONVERGED (0) when
+ * act: activation at the solve point.  Returns DMM_ASM_OK when
  * everything evaluated, DMM_COLLAPSED or DMM_NONFINITE otherwise. */
 dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
                          dmm_asm_norms *norms);
@@ -37,7 +41,7 @@ dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
  * mechanism (SPEC.md: "a singular first Jacobian"), whatever the
  * integrator, whose mass terms would otherwise hide a free rigid motion.
  * Into inst->jac, scaled symmetrically so that every row's largest entry
- * is about 1 (docs/model.md); returns DMM_CONVERGED or DMM_COLLAPSED. */
+ * is about 1 (docs/model.md); returns DMM_ASM_OK or DMM_COLLAPSED. */
 dmm_outcome dmm_asm_rigidity(dmm_instance *inst);
 
 /* The Jacobian's sparsity pattern: prof[3r] and prof[3r + 1] are the first
@@ -47,13 +51,13 @@ void dmm_asm_profile(const dmm_model *m, uint16_t *prof);
 
 /* The model's Jacobian storage as the LU sees it, with the reach table
  * reach (or none).  dmm_lu_dense and dmm_lu_band define the layout;
- * everything else (the instance's jac_row and jac_off, the index below)
- * takes it from here. */
+ * everything else (the instance's jac_row and jac_off) takes it from
+ * here. */
 static inline dmm_lu_shape dmm_asm_model_shape(const dmm_model *m,
                                                const uint16_t *reach)
 {
     if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
-        return dmm_lu_band(m->n_unknowns, m->band_lower, m->band_upper, reach);
+        return dmm_lu_band(m->n_unknowns, m->band, m->band, reach);
     }
     return dmm_lu_dense(m->n_unknowns, reach);
 }
@@ -64,31 +68,25 @@ static inline dmm_lu_shape dmm_asm_shape(const dmm_instance *inst)
     return dmm_asm_model_shape(inst->model, inst->reach);
 }
 
-/* Index of Jacobian entry (row r, column c) in inst->jac. */
-static inline uint32_t dmm_asm_jac_index(const dmm_model *m, uint32_t r,
-                                         uint32_t c)
-{
-    dmm_lu_shape sh = dmm_asm_model_shape(m, 0);
-    return r * sh.stride + sh.offset + c;
-}
-
-/* The node coordinates x0 + u of panel p (x1, y1, ..., x4, y4), for the
- * displacements u (2 per node). */
-static inline void dmm_asm_panel_coords(const dmm_model *m, const dmm_panel *p,
-                                        const float *u, float x[8])
+/* The lowest and highest of the unknown indices idx[0..count-1] that are
+ * not negative (*hi < *lo when there are none). */
+static inline void dmm_asm_span(const int16_t *idx, int count, int *lo, int *hi)
 {
     int c;
-    for (c = 0; c < 4; c++) {
-        uint32_t q = 2u * p->node[c];
-        x[2 * c] = m->x0[q] + u[q];
-        x[2 * c + 1] = m->x0[q + 1] + u[q + 1];
+    *lo = 0x7FFF;
+    *hi = -1;
+    for (c = 0; c < count; c++) {
+        if (idx[c] >= 0) {
+            *lo = idx[c] < *lo ? idx[c] : *lo;
+            *hi = idx[c] > *hi ? idx[c] : *hi;
+        }
     }
 }
 
 /* The outcome of a bar or panel evaluation's return code (0, 1, 2). */
 static inline dmm_outcome dmm_asm_fault(int bad)
 {
-    return bad == 0 ? DMM_CONVERGED : (bad == 1 ? DMM_COLLAPSED : DMM_NONFINITE);
+    return bad == 0 ? DMM_ASM_OK : (bad == 1 ? DMM_COLLAPSED : DMM_NONFINITE);
 }
 
 /* A panel's sine (times its orientation) must stay in (0, 1): beyond it the

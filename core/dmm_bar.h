@@ -19,9 +19,6 @@ typedef struct {
     float k_rate; /* dN/d(rate) (N s/mm) */
 } dmm_bar_state;
 
-/* An all-zero state, for callers that read one after a failed eval. */
-#define DMM_BAR_STATE_ZERO {{0.0f, 0.0f}, 0.0f, 0.0f, {0.0f, 0.0f}, 0.0f, 0.0f, 0.0f}
-
 /* Evaluates bar b for full-length DOF arrays u, v (2 per node) at
  * activation act; use_fv = 0 takes f_V = 1.  Returns 0, 1 if the bar has
  * collapsed (length <= 1e-6 of its reference), 2 if it is not finite. */

@@ -40,6 +40,12 @@ static inline float dmm_absf(float x)
     return fabsf(x);
 }
 
+/* x > 0 and finite (false for NaN). */
+static inline int dmm_positive(float x)
+{
+    return x > 0.0f && dmm_isfinite(x);
+}
+
 static inline float dmm_maxf(float a, float b)
 {
     return a > b ? a : b;

@@ -12,22 +12,17 @@ static int dmm_model_unk_ok(const dmm_model *m, int16_t q)
     return q == DMM_FIXED || (q >= 0 && (uint32_t)q < m->n_unknowns);
 }
 
-static int dmm_model_pos(float x)
-{
-    return x > 0.0f && dmm_isfinite(x);
-}
-
 static int dmm_model_bar_ok(const dmm_model *m, const dmm_bar *b)
 {
     int c;
     if (b->node[0] >= m->n_nodes || b->node[1] >= m->n_nodes ||
         b->node[0] == b->node[1] || b->type < 1u || b->type > 3u ||
-        !dmm_model_pos(b->len0) || !(b->stiff >= 0.0f) || !dmm_isfinite(b->stiff) ||
+        !dmm_positive(b->len0) || !(b->stiff >= 0.0f) || !dmm_isfinite(b->stiff) ||
         !dmm_isfinite(b->d0[0]) || !dmm_isfinite(b->d0[1])) {
         return 0;
     }
     if (b->type == (uint8_t)DMM_BAR_FIBRE &&
-        (!dmm_model_pos(b->inv_lopt) || !dmm_model_pos(b->inv_vmax))) {
+        (!dmm_positive(b->inv_lopt) || !dmm_positive(b->inv_vmax))) {
         return 0;
     }
     for (c = 0; c < 4; c++) {
@@ -43,7 +38,7 @@ static int dmm_model_panel_ok(const dmm_model *m, const dmm_panel *p)
 {
     int c;
     if (p->lam < 0 || (uint32_t)p->lam >= m->n_unknowns ||
-        !dmm_model_pos(p->vol0) || !(p->orient == 1.0f || p->orient == -1.0f)) {
+        !dmm_positive(p->vol0) || !(p->orient == 1.0f || p->orient == -1.0f)) {
         return 0;
     }
     for (c = 0; c < 4; c++) {
@@ -77,6 +72,28 @@ static int dmm_model_nodes_ok(const dmm_model *m)
     return 1;
 }
 
+/* The driven DOFs: each a DOF of the model that is not an unknown, and
+ * none twice. */
+static int dmm_model_driven_ok(const dmm_model *m)
+{
+    uint32_t k, j;
+    if (m->n_driven != 0u && m->driven == 0) {
+        return 0;
+    }
+    for (k = 0; k < m->n_driven; k++) {
+        uint32_t d = m->driven[k];
+        if (d >= 2u * m->n_nodes || m->unk[d] != DMM_FIXED) {
+            return 0;
+        }
+        for (j = 0; j < k; j++) {
+            if (m->driven[j] == d) {
+                return 0;
+            }
+        }
+    }
+    return 1;
+}
+
 static int dmm_model_header_ok(const dmm_model *m)
 {
     uint32_t n = m->n_unknowns;
@@ -89,13 +106,13 @@ static int dmm_model_header_ok(const dmm_model *m)
         m->origin >= m->n_nodes || m->insertion >= m->n_nodes ||
         m->origin == m->insertion || m->force_length > (uint8_t)DMM_FL_PIECEWISE ||
         !dmm_isfinite(m->muscle_len0) || !(m->muscle_len0 != 0.0f) ||
-        !dmm_model_pos(m->force_scale) || !dmm_model_pos(m->lambda0)) {
+        !dmm_positive(m->force_scale) || !dmm_positive(m->lambda0)) {
         return 0;
     }
     if (m->jac_kind == (uint8_t)DMM_JAC_DENSE) {
         want = n * n;
     } else if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
-        want = (2u * m->band_lower + m->band_upper + 1u) * n;
+        want = (3u * m->band + 1u) * n;
     } else {
         return 0;
     }
@@ -105,7 +122,8 @@ static int dmm_model_header_ok(const dmm_model *m)
 dmm_status dmm_model_check(const dmm_model *m)
 {
     uint32_t k;
-    if (m == 0 || !dmm_model_header_ok(m) || !dmm_model_nodes_ok(m)) {
+    if (m == 0 || !dmm_model_header_ok(m) || !dmm_model_nodes_ok(m) ||
+        !dmm_model_driven_ok(m)) {
         return DMM_ERR_MODEL;
     }
     for (k = 0; k < m->n_bars; k++) {

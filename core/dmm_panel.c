@@ -322,23 +322,3 @@ int dmm_panel_eval_into(const float p[8], dmm_panel_geom *g, float hscale,
     }
     return 0;
 }
-
-int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
-                   float hscale)
-{
-    dmm_panel_sink k;
-    int r;
-    if (hess == 0) {
-        return dmm_panel_eval_into(p, g, hscale, 0);
-    }
-    k.all_free = 1u;
-    for (r = 0; r < 8; r++) {
-        int c;
-        k.row[r] = hess + 8 * r;
-        k.col[r] = (int16_t)r;
-        for (c = 0; c < 8; c++) {
-            hess[8 * r + c] = 0.0f;
-        }
-    }
-    return dmm_panel_eval_into(p, g, hscale, &k);
-}

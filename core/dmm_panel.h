@@ -24,11 +24,19 @@ typedef struct {
     float grad[8];  /* dV/d(x1, y1, x2, y2, x3, y3, x4, y4) (mm^2) */
 } dmm_panel_geom;
 
-/* Evaluates the panel at node coordinates p = (x1, y1, ..., x4, y4).  If
- * hess is not NULL it receives hscale * d2V/dp2, 8x8 row-major (mm).
- * Returns 0, 1 if an edge has zero length, 2 if a value is not finite. */
-int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
-                   float hscale);
+/* The coordinates (x1, y1, ..., x4, y4) of the nodes node[0..3] from the
+ * node coordinates xy (2 per node) plus, unless u is NULL, the
+ * displacements u (2 per node). */
+static inline void dmm_panel_gather(const uint16_t node[4], const float *xy,
+                                    const float *u, float x[8])
+{
+    int c;
+    for (c = 0; c < 4; c++) {
+        uint32_t q = 2u * node[c];
+        x[2 * c] = u != 0 ? xy[q] + u[q] : xy[q];
+        x[2 * c + 1] = u != 0 ? xy[q + 1] + u[q + 1] : xy[q + 1];
+    }
+}
 
 /* Where the Hessian goes when it is added straight into a larger matrix:
  * entry (r, c) of hscale * d2V/dp2 (r, c = 0..7 for x1, y1, ..., y4) is
@@ -41,8 +49,9 @@ typedef struct {
     uint8_t all_free;
 } dmm_panel_sink;
 
-/* The same as dmm_panel_eval, with the Hessian added into sink (none if
- * sink is NULL).  The assembly uses this: no 8x8 copy in between. */
+/* Evaluates the panel at node coordinates p = (x1, y1, ..., x4, y4), and
+ * adds hscale * d2V/dp2 into sink (none if sink is NULL).  Returns 0, 1 if
+ * an edge has zero length, 2 if a value is not finite. */
 int dmm_panel_eval_into(const float p[8], dmm_panel_geom *g, float hscale,
                         const dmm_panel_sink *sink);
 

@@ -5,6 +5,8 @@
 
 #include <string.h>
 
+#include "dmm_math.h"
+
 uint32_t dmm_run_steps(const dmm_schedule *s)
 {
     float q = (s->duration - s->start_time) / s->dt;
@@ -34,11 +36,6 @@ static float dmm_run_ulp(float x)
     return u;
 }
 
-static float dmm_run_maxf(float a, float b)
-{
-    return a > b ? a : b;
-}
-
 int dmm_run_grid_valid(const dmm_schedule *s, uint32_t steps)
 {
     /* t_k = start + k dt (k exact as a float) rounds the product by at
@@ -48,7 +45,7 @@ int dmm_run_grid_valid(const dmm_schedule *s, uint32_t steps)
     float prod = dmm_run_ulp((float)steps * s->dt);
     float sum = s->start_time == 0.0f
                     ? 0.0f
-                    : dmm_run_maxf(dmm_run_ulp(s->start_time),
+                    : dmm_maxf(dmm_run_ulp(s->start_time),
                                    dmm_run_ulp(dmm_run_time(s, steps)));
     return steps >= 1u && steps <= 16777216u && s->dt > prod + sum;
 }

@@ -9,11 +9,17 @@
  *   dmm_model     topology and derived constants; read-only, may live in
  *                 flash (generated tables) or be built on the host from files
  *                 with dmm_build() (dmm_build.h).
- *   dmm_instance  the state of one simulated muscle: it points into one
- *                 caller-owned float array (state, solver workspace, outputs)
- *                 and one caller-owned index array (LU pivots), both sized
- *                 with DMM_MEM_LEN() / DMM_PIV_LEN().
- * Several instances, of the same or of different models, run side by side.
+ *   dmm_settings  how it is stepped (time step, integrator, Newton count).
+ *   dmm_inputs    what changes from step to step (activation, driven
+ *                 displacements, loads); the caller's, read during a step.
+ *   dmm_instance  one simulated muscle: settings and the constants derived
+ *                 from them, and pointers into caller-owned storage
+ *                 (dmm_storage): the state that persists between steps, the
+ *                 scratch a step uses and may share with other instances,
+ *                 and the index tables.  Their sizes come from
+ *                 dmm_state_len(), dmm_work_len() and dmm_index_len().
+ * Several instances, of the same or of different models, run side by side;
+ * instances stepped one after another may share one work array.
  *
  * Units: mm, N, s, tonne (1 N = 1 t mm/s^2); stresses N/mm^2.
  * Precision: single (float) throughout; no double anywhere in the core.
@@ -38,17 +44,20 @@ typedef enum {
     DMM_ERR_ARGUMENT,   /* NULL pointer, bad configuration value, or an
                            activation that is not finite or outside [0, 1] */
     DMM_ERR_MODEL,      /* the model fails dmm_model_check() */
-    DMM_ERR_MEMORY,     /* caller storage smaller than DMM_MEM_LEN/PIV_LEN */
+    DMM_ERR_MEMORY,     /* caller storage shorter than dmm_*_len() */
     DMM_ERR_STEP_FAILED, /* the step ran but did not succeed: see
                            dmm_instance.info.outcome; state not committed */
-    DMM_ERR_LATCHED     /* tick API: a latched fault, until a reset */
+    DMM_ERR_LATCHED     /* tick API (dmm_tick.h): a latched fault, until a
+                           reset; one status enum for every layer */
 } dmm_status;
 
 /* What the last step concluded (dmm_instance.info.outcome). */
 typedef enum {
     DMM_CONVERGED = 0,   /* residual and constraint within tolerance */
     DMM_INACCURATE,      /* within 10x tolerance: committed, but flagged */
-    DMM_NOT_CONVERGED,   /* beyond 10x tolerance: not committed */
+    DMM_NOT_CONVERGED,   /* beyond 10x tolerance: committed after a fixed
+                            count (real-time iteration), not after
+                            converging Newton */
     DMM_SINGULAR,        /* a Jacobian pivot failed the scaled test */
     DMM_NONFINITE,       /* a NaN or Inf appeared in an iterate */
     DMM_COLLAPSED        /* a bar length, panel edge or panel sine reached
@@ -72,9 +81,9 @@ typedef enum {
 
 /* Layout version of dmm_model and its element structs: generated model
  * tables check it and refuse to compile against another. */
-#define DMM_MODEL_FORMAT 1
+#define DMM_MODEL_FORMAT 2
 
-/* Unknown index of a DOF or multiplier that is not an unknown (fixed DOF). */
+/* Unknown index of a DOF that is not an unknown (supported or driven). */
 #define DMM_FIXED (-1)
 
 typedef struct {
@@ -111,14 +120,18 @@ typedef struct {
     uint16_t insertion;  /* insertion node (0-based) */
     uint8_t force_length;  /* dmm_force_length */
     uint8_t jac_kind;      /* dmm_jac_kind */
-    uint16_t band_lower;   /* Jacobian lower bandwidth (band storage) */
-    uint16_t band_upper;   /* Jacobian upper bandwidth (band storage) */
+    uint16_t band;         /* Jacobian half-bandwidth (band storage): the
+                              structure is symmetric, so lower = upper */
+    uint16_t n_driven;     /* DOFs driven in time (SPEC.md s. 6a) */
     uint32_t jac_len;      /* floats of Jacobian storage */
     float muscle_len0;     /* reference insertion-origin x distance (mm) */
     float lambda0;         /* reference fibre length / optimum length */
     float force_scale;     /* N: scale of the residual tolerance */
     const float *x0;       /* [2 n_nodes] reference coordinates (mm) */
-    const int16_t *unk;    /* [2 n_nodes] unknown index of each DOF */
+    const int16_t *unk;    /* [2 n_nodes] unknown index of each DOF, or
+                              DMM_FIXED (a supported or a driven DOF) */
+    const uint16_t *driven;/* [n_driven] the driven DOFs (2 node + dir), in
+                              the order of their inputs; NULL when none */
     const float *mass;     /* [n_nodes] lumped nodal mass (t) */
     const float *force;    /* [2 n_nodes] external nodal force (N) */
     const dmm_bar *bar;    /* [n_bars] */
@@ -130,7 +143,7 @@ typedef struct {
 dmm_status dmm_model_check(const dmm_model *model);
 
 /* ------------------------------------------------------------------ */
-/* Run configuration                                                   */
+/* Settings and inputs                                                 */
 /* ------------------------------------------------------------------ */
 
 typedef enum {
@@ -140,6 +153,11 @@ typedef enum {
     DMM_STATIC = 3   /* no inertia, v = 0, f_V = 1 */
 } dmm_integrator;
 
+/* How an instance is stepped: one struct for the host and the device (the
+ * tick API embeds it).  The commit rule follows from iterations alone
+ * (dmm_step): a fixed count commits every step whose iterate evaluates
+ * (SPEC.md s. 7, real-time iteration), converging Newton only a converged
+ * one. */
 typedef struct {
     float dt;                /* time step (s), > 0 */
     float theta;             /* Wilson theta, >= 1 (1.4) */
@@ -156,32 +174,47 @@ typedef struct {
     float max_step;          /* mm: largest displacement change of one
                                 Newton update; 0 -> 0.1 x the mean bar
                                 length (see docs/model.md) */
-    uint8_t accept_unconverged; /* fixed count only: 1 commits a step that
-                                   ends beyond 10x tolerance (outcome
-                                   DMM_NOT_CONVERGED, as a host simulation
-                                   wants); 0 holds it as a failure (0) */
-} dmm_config;
+} dmm_settings;
 
-/* Newton iterations per step that a device runs when nothing else is said
- * (the generator's default; see docs/benchmarks.md for how it was chosen). */
-#define DMM_DEVICE_ITERATIONS 3u
+/* The SPEC.md defaults for time step dt (converging Newton). */
+dmm_settings dmm_settings_default(float dt);
 
-/* A configuration with the SPEC.md defaults for time step dt. */
-dmm_config dmm_config_default(float dt);
+/* What one step is given, at its end time t + dt.  A NULL array means
+ * "as at the last step" (held). */
+typedef struct {
+    float excitation;  /* activation a(t + dt) in [0, 1] */
+    const float *drive;/* [n_driven] displacement of each driven DOF (mm) */
+    const float *load; /* reserved for loads in time; NULL */
+} dmm_inputs;
+
+/* Caller-owned storage of one instance (sizes from the functions below). */
+typedef struct {
+    float *state;      /* dmm_state_len() floats: kept between steps */
+    uint32_t state_len;
+    float *work;       /* dmm_work_len() floats: scratch of one step */
+    uint32_t work_len;
+    uint16_t *index;   /* dmm_index_len() entries: pivots, DOF lists */
+    uint32_t index_len;
+} dmm_storage;
+
+/* A dmm_storage initialiser for three arrays (not pointers) declared with
+ * their lengths: static float st[NAME_STATE_LEN], wk[NAME_WORK_LEN];
+ * static uint16_t ix[NAME_INDEX_LEN]; dmm_storage m = DMM_STORAGE(st, wk, ix); */
+#define DMM_STORAGE(state, work, index)                                        \
+    {(state), (uint32_t)(sizeof(state) / sizeof((state)[0])), (work),          \
+     (uint32_t)(sizeof(work) / sizeof((work)[0])), (index),                    \
+     (uint32_t)(sizeof(index) / sizeof((index)[0]))}
+
+/* Floats of state, floats of scratch, and index entries that an instance
+ * of the model needs (0 for a NULL model).  The generator writes them into
+ * a model's header as NAME_STATE_LEN, NAME_WORK_LEN and NAME_INDEX_LEN. */
+uint32_t dmm_state_len(const dmm_model *model);
+uint32_t dmm_work_len(const dmm_model *model);
+uint32_t dmm_index_len(const dmm_model *model);
 
 /* ------------------------------------------------------------------ */
 /* Instance                                                            */
 /* ------------------------------------------------------------------ */
-
-/* Floats of caller storage for a model with the given dimensions, where
- * jac_len is dmm_model.jac_len (n_unknowns^2 for a dense Jacobian). */
-#define DMM_MEM_LEN(n_nodes, n_bars, n_panels, n_unknowns, jac_len)          \
-    (18u * (uint32_t)(n_nodes) + 6u * (uint32_t)(n_bars) +                   \
-     6u * (uint32_t)(n_panels) + 2u * (uint32_t)(n_unknowns) +                \
-     (uint32_t)(jac_len))
-/* Index entries of caller storage: the LU pivots, the list of free DOFs
- * and the LU's reach (three per unknown). */
-#define DMM_PIV_LEN(n_unknowns) (5u * (uint32_t)(n_unknowns))
 
 /* Values at the committed state, recomputed after every successful step.
  * They are double-buffered: read them through dmm_instance.out after each
@@ -208,65 +241,89 @@ typedef struct {
     uint32_t failed_steps;   /* steps that failed since init/reset */
 } dmm_step_info;
 
+/* The integrator's coefficients (SPEC.md s. 6; core/dmm_integ.c): at the
+ * solve point t + h, with du = u_s - u(t),
+ *   v_s = c_v du + hv,  a_s = c_a du + ha,
+ * where the history terms hv, ha of each free DOF are set once a step from
+ * the committed state; an input x at the solve point is x(t) + w (x(t + dt)
+ * - x(t)). */
+typedef struct {
+    float h;              /* solve point offset (s): theta dt or dt */
+    float w;              /* input weight at the solve point: h / dt */
+    float c_v, kv_v, kv_a;/* hv = kv_v v + kv_a a */
+    float c_a, ka_v, ka_a;/* ha = ka_v v + ka_a a */
+} dmm_integ_coef;
+
 typedef struct {
     const dmm_model *model;
-    dmm_config cfg;
-    /* step constants derived from cfg (dmm_init) */
-    float h;              /* solve point offset: theta dt or dt (s) */
-    float c_v, kv_v, kv_a;/* v_s = c_v (u_s - u) + kv_v v + kv_a a */
-    float c_a, ka_v, ka_a;/* a_s = c_a (u_s - u) + ka_v v + ka_a a */
+    dmm_settings cfg;
+    /* derived from cfg and the model at init */
+    dmm_integ_coef ic;
     float tol_r, tol_g;   /* tolerances in use (N, -) */
     float max_step;       /* step limit in use (mm) */
     uint32_t jac_row;     /* Jacobian entry (r, c) is jac[r jac_row + c + jac_off] */
     uint32_t jac_off;
     uint8_t use_fv;       /* force-velocity law applied */
-    /* committed state */
+    /* state (dmm_storage.state): the committed state at time t ... */
     float t;              /* time of the committed state: steps x dt (s) */
     float activation;     /* a(t) */
     float *u, *v, *a;     /* [2 n_nodes] displacement, velocity, accel. */
     float *lambda;        /* [n_panels] multipliers, thesis units N/mm^2 */
-    /* candidate state, swapped in when a step succeeds */
+    float *drive;         /* [n_driven] driven displacements at t (mm) */
+    /* ... and the candidate of the step under way, swapped in when it
+       succeeds (lams is also the Newton iterate of the multipliers) */
     float *un, *vn, *an;  /* [2 n_nodes] */
-    /* solve-point iterate: the increment dus from the committed state is
-       the Newton unknown (velocities and accelerations are affine in it,
-       so they resolve to ulps of the increment, not of u); us = u + dus
-       and vs are derived from it at every evaluation */
+    float *lams;          /* [n_panels] */
+    dmm_outputs out;      /* published outputs */
+    dmm_outputs next;     /* candidate outputs */
+    /* ... and the solve-point iterate.  The increment dus from the
+       committed state is the Newton unknown (velocities and accelerations
+       are affine in it, so they resolve to ulps of the increment, not of
+       u); us = u + dus and vs follow from it.  Kept with the state for
+       the fixed DOFs' zeros, which no step writes */
     float *dus;           /* [2 n_nodes] */
     float *us, *vs;       /* [2 n_nodes] */
-    float *lams;          /* [n_panels] */
-    /* solver workspace */
+    /* scratch (dmm_storage.work), written in a step before it is read */
+    float *hv, *ha;       /* [2 n_nodes] history terms of the step */
     float *jac;           /* [model->jac_len] */
     float *rhs;           /* [n_unknowns] */
     float *dz;            /* [n_unknowns] Newton correction */
-    uint16_t *piv;        /* [n_unknowns] LU pivots */
+    /* index tables (dmm_storage.index) */
+    uint16_t *piv;        /* [n_unknowns] LU pivots (scratch) */
     uint16_t *free_dof;   /* [n_free] the free DOFs, in unknown order */
     uint32_t n_free;
     uint16_t *reach;      /* [3 n_unknowns] where each LU step can find
                              nonzeros, from the Jacobian's sparsity
                              pattern (core/dmm_lu.h; set up by dmm_init) */
-    dmm_outputs out;      /* published outputs */
-    dmm_outputs next;     /* candidate outputs */
     dmm_step_info info;
 } dmm_instance;
 
-/* Wires an instance to its model and storage and puts it at rest
- * (u = v = a = 0, lambda = 0, t = 0, activation = 0).
- * mem: DMM_MEM_LEN(...) floats; piv: DMM_PIV_LEN(n_unknowns) entries.
- * Returns DMM_OK, DMM_ERR_ARGUMENT (NULL, or a configuration value out of
+/* Wires an instance to its model, settings and storage and puts it at
+ * rest (u = v = a = 0, lambda = 0, t = 0, activation = 0).
+ * Returns DMM_OK, DMM_ERR_ARGUMENT (NULL, or a settings value out of
  * range: dt <= 0, theta < 1, beta <= 0, gamma < 0), DMM_ERR_MODEL or
- * DMM_ERR_MEMORY. */
+ * DMM_ERR_MEMORY (an array shorter than its dmm_*_len()). */
 dmm_status dmm_init(dmm_instance *inst, const dmm_model *model,
-                    const dmm_config *cfg, float *mem, uint32_t mem_len,
-                    uint16_t *piv, uint32_t piv_len);
+                    const dmm_settings *cfg, const dmm_storage *mem);
 
 /* Back to rest at t = 0 with the given activation a(0) in [0, 1]. */
 dmm_status dmm_reset(dmm_instance *inst, float activation);
 
-/* Advances from t to t + dt; activation is a(t + dt), in [0, 1].
- * DMM_OK: committed (info.outcome CONVERGED or INACCURATE), outputs updated.
- * DMM_ERR_STEP_FAILED: state, time and outputs are those before the call.
- * DMM_ERR_ARGUMENT: activation not finite or outside [0, 1]; nothing done. */
+/* Advances from t to t + dt with the inputs at t + dt (SPEC.md s. 6a).
+ * DMM_OK: committed (info.outcome says how well it converged), outputs
+ * updated.  DMM_ERR_STEP_FAILED: state, time and outputs are those before
+ * the call.  DMM_ERR_ARGUMENT: an input not finite or out of range
+ * (activation outside [0, 1]); nothing done. */
+dmm_status dmm_step_inputs(dmm_instance *inst, const dmm_inputs *in);
+
+/* dmm_step_inputs with the activation only (every other input held). */
 dmm_status dmm_step(dmm_instance *inst, float activation);
+
+/* The outputs of the muscle at rest in its reference geometry (no force,
+ * reference lengths and angles) into o, whose arrays the caller provides
+ * (sized as dmm_outputs'): what a controller shows when it has stopped
+ * the muscle. */
+void dmm_outputs_rest(const dmm_model *model, dmm_outputs *o);
 
 /* Is the structure a mechanism?  Assembles and factors its rigidity
  * matrix at the committed state (each bar a spring of its axial stiffness,

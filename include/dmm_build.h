@@ -5,13 +5,13 @@
  * Used on the host by the file reader, the table generator and the tests;
  * it is freestanding like the rest of the core (no allocation, no I/O), so
  * a target may also build a model at start-up.  The result points into a
- * caller-owned dmm_model_store sized by dmm_config.h.
+ * caller-owned dmm_model_store sized by dmm_capacity.h.
  */
 #ifndef DMM_BUILD_H
 #define DMM_BUILD_H
 
 #include "dmm.h"
-#include "dmm_config.h"
+#include "dmm_capacity.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -56,7 +56,7 @@ typedef struct {
                          dense one, else dense; 1: dense; 2: band */
 } dmm_desc;
 
-/* Storage a built model points into (host-sized, see dmm_config.h). */
+/* Storage a built model points into (host-sized, see dmm_capacity.h). */
 typedef struct {
     float x0[DMM_MAX_DOFS];
     int16_t unk[DMM_MAX_DOFS];

@@ -8,6 +8,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     float start_time; /* s */
     float duration;   /* end time (s) */
@@ -36,5 +40,9 @@ int dmm_run_grid_valid(const dmm_schedule *s, uint32_t steps);
 /* a(t_k): the ramp activation * min(1, k dt / ramp_time), or the table
  * interpolated linearly and held before its first and after its last time. */
 float dmm_run_activation(const dmm_schedule *s, uint32_t k);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* DMM_RUN_H */

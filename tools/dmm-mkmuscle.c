@@ -49,7 +49,7 @@
 #include <unistd.h>
 
 #include "dmm_cli.h"
-#include "dmm_config.h"
+#include "dmm_capacity.h"
 
 #define MK_PI 3.14159265358979323846
 #define MK_MAX_PANELS ((DMM_MAX_NODES - 3) / 2 < DMM_MAX_PANELS ? (DMM_MAX_NODES - 3) / 2 : DMM_MAX_PANELS)

@@ -65,6 +65,20 @@ static void gen_ints(gen_out *o, const char *what, const int16_t *x, unsigned n)
     fprintf(o->f, "};\n\n");
 }
 
+static void gen_driven(gen_out *o, const dmm_model *m)
+{
+    unsigned k;
+    if (m->n_driven == 0u) {
+        return;
+    }
+    fprintf(o->f, "static const uint16_t %s_driven[%u] = {", o->name, (unsigned)m->n_driven);
+    for (k = 0; k < m->n_driven; k++) {
+        fprintf(o->f, "%s%u%s", k % 8u == 0u ? "\n    " : " ", (unsigned)m->driven[k],
+                k + 1u < m->n_driven ? "," : "");
+    }
+    fprintf(o->f, "};\n\n");
+}
+
 static void gen_bars(gen_out *o, const dmm_model *m)
 {
     char b[6][40];
@@ -108,24 +122,25 @@ static void gen_panels(gen_out *o, const dmm_model *m)
 
 static void gen_model_struct(gen_out *o, const dmm_model *m)
 {
-    char b[3][40], panel[80];
+    char b[3][40], panel[80], driven[80];
     snprintf(panel, sizeof panel, "%s_panel", o->name);
+    snprintf(driven, sizeof driven, "%s_driven", o->name);
     fprintf(o->f,
             "const dmm_model %s_model = {\n"
             "    .n_nodes = %s_N_NODES,\n    .n_bars = %s_N_BARS,\n"
             "    .n_panels = %s_N_PANELS,\n    .n_unknowns = %s_N_UNKNOWNS,\n"
             "    .origin = %u,\n    .insertion = %u,\n    .force_length = %u,\n"
-            "    .jac_kind = %u,\n    .band_lower = %u,\n    .band_upper = %u,\n"
+            "    .jac_kind = %u,\n    .band = %u,\n    .n_driven = %s_N_DRIVEN,\n"
             "    .jac_len = %s_JAC_LEN,\n    .muscle_len0 = %s,\n    .lambda0 = %s,\n"
             "    .force_scale = %s,\n",
             o->name, o->up, o->up, o->up, o->up, m->origin, m->insertion,
-            m->force_length, m->jac_kind, m->band_lower, m->band_upper, o->up,
+            m->force_length, m->jac_kind, m->band, o->up, o->up,
             gen_float(m->muscle_len0, b[0]), gen_float(m->lambda0, b[1]),
             gen_float(m->force_scale, b[2]));
     fprintf(o->f,
-            "    .x0 = %s_x0,\n    .unk = %s_unk,\n    .mass = %s_mass,\n"
+            "    .x0 = %s_x0,\n    .unk = %s_unk,\n    .driven = %s,\n    .mass = %s_mass,\n"
             "    .force = %s_force,\n    .bar = %s_bar,\n    .panel = %s,\n};\n\n",
-            o->name, o->name, o->name, o->name, o->name,
+            o->name, o->name, m->n_driven != 0u ? driven : "0", o->name, o->name, o->name,
             m->n_panels != 0u ? panel : "0");
 }
 
@@ -138,13 +153,19 @@ static void gen_run(gen_out *o, const dmm_params *p)
     }
     fprintf(o->f,
             "const dmm_tick_config %s_config = {\n"
-            "    .dt = %s,\n    .integrator = %u, /* %s */\n    .theta = %s,\n"
-            "    .beta = %s,\n    .gamma = %s,\n    .velocity_dependence = %u,\n"
-            "    .iterations = %s_ITERATIONS,\n};\n\n",
-            o->name, gen_float(p->cfg.dt, b[0]), p->cfg.integrator,
-            dmm_integrator_name(p->cfg.integrator), gen_float(p->cfg.theta, b[1]),
+            "    .core = {\n        .dt = %s,\n        .theta = %s,\n        .beta = %s,\n"
+            "        .gamma = %s,\n        .integrator = %u, /* %s */\n"
+            "        .velocity_dependence = %u,\n        .iterations = %s_ITERATIONS,\n",
+            o->name, gen_float(p->cfg.dt, b[0]), gen_float(p->cfg.theta, b[1]),
             gen_float(p->cfg.beta, b[2]), gen_float(p->cfg.gamma, b[3]),
+            p->cfg.integrator, dmm_integrator_name(p->cfg.integrator),
             p->cfg.velocity_dependence, o->up);
+    fprintf(o->f,
+            "        .max_iterations = %u,\n        .tol_residual = %s,\n"
+            "        .tol_constraint = %s,\n        .max_step = %s,\n    },\n"
+            "    .fault_after = 0,\n};\n\n",
+            (unsigned)p->cfg.max_iterations, gen_float(p->cfg.tol_residual, b[0]),
+            gen_float(p->cfg.tol_constraint, b[1]), gen_float(p->cfg.max_step, b[2]));
     fprintf(o->f,
             "const dmm_schedule %s_schedule = {\n"
             "    .start_time = %s,\n    .duration = %s,\n    .dt = %s,\n"
@@ -214,31 +235,37 @@ static void gen_header(gen_out *o, const dmm_input *in, const char *model_name,
 {
     const dmm_model *m = &in->model;
     unsigned iters = in->p.cfg.iterations != 0u ? in->p.cfg.iterations
-                                                : (unsigned)DMM_DEVICE_ITERATIONS;
+                                                : (unsigned)DMM_TICK_ITERATIONS;
     gen_banner(o, "h", model_name, hash);
-    fprintf(o->f, "#ifndef %s_MODEL_H\n#define %s_MODEL_H\n\n", o->up, o->up);
+    fprintf(o->f, "#ifndef DMM_GEN_%s_MODEL_H\n#define DMM_GEN_%s_MODEL_H\n\n", o->up,
+            o->up);
     fprintf(o->f, "#include \"dmm.h\"\n#include \"dmm_run.h\"\n#include \"dmm_tick.h\"\n\n");
     fprintf(o->f,
-            "#if DMM_MODEL_FORMAT != 1\n#error \"%s_model.h was generated for model "
-            "format 1: regenerate it with dmmgen (make gen)\"\n#endif\n\n",
-            o->name);
+            "#if DMM_MODEL_FORMAT != %d\n#error \"%s_model.h was generated for model "
+            "format %d: regenerate it with dmmgen (make gen)\"\n#endif\n\n",
+            DMM_MODEL_FORMAT, o->name, DMM_MODEL_FORMAT);
+    fprintf(o->f, "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n");
     fprintf(o->f,
             "#define %s_N_NODES %uu\n#define %s_N_BARS %uu\n#define %s_N_PANELS %uu\n"
-            "#define %s_N_UNKNOWNS %uu\n#define %s_JAC_LEN %luu\n"
+            "#define %s_N_UNKNOWNS %uu\n#define %s_N_DRIVEN %uu\n#define %s_JAC_LEN %luu\n"
             "#define %s_ITERATIONS %uu\n#define %s_STEPS %luu\n",
             o->up, (unsigned)m->n_nodes, o->up, (unsigned)m->n_bars, o->up,
             (unsigned)m->n_panels, o->up, (unsigned)m->n_unknowns, o->up,
-            (unsigned long)m->jac_len, o->up, iters, o->up, (unsigned long)in->p.steps);
+            (unsigned)m->n_driven, o->up, (unsigned long)m->jac_len, o->up, iters, o->up,
+            (unsigned long)in->p.steps);
     fprintf(o->f,
-            "/* caller storage: float %s_mem[%s_MEM_LEN]; uint16_t %s_piv[%s_PIV_LEN]; */\n"
-            "#define %s_MEM_LEN DMM_MEM_LEN(%s_N_NODES, %s_N_BARS, %s_N_PANELS, \\\n"
-            "                              %s_N_UNKNOWNS, %s_JAC_LEN)\n"
-            "#define %s_PIV_LEN DMM_PIV_LEN(%s_N_UNKNOWNS)\n\n",
-            o->name, o->up, o->name, o->up, o->up, o->up, o->up, o->up, o->up, o->up,
-            o->up, o->up);
+            "/* Caller storage (dmm_storage), as dmm_state_len(), dmm_work_len() and\n"
+            " * dmm_index_len() of this model give it:\n"
+            " *   float %s_state[%s_STATE_LEN], %s_work[%s_WORK_LEN];\n"
+            " *   uint16_t %s_index[%s_INDEX_LEN]; */\n"
+            "#define %s_STATE_LEN %luu\n#define %s_WORK_LEN %luu\n#define %s_INDEX_LEN %luu\n\n",
+            o->name, o->up, o->name, o->up, o->name, o->up, o->up,
+            (unsigned long)dmm_state_len(m), o->up, (unsigned long)dmm_work_len(m), o->up,
+            (unsigned long)dmm_index_len(m));
     fprintf(o->f,
             "extern const dmm_model %s_model;\nextern const dmm_tick_config %s_config;\n"
-            "extern const dmm_schedule %s_schedule;\n\n#endif /* %s_MODEL_H */\n",
+            "extern const dmm_schedule %s_schedule;\n\n"
+            "#ifdef __cplusplus\n}\n#endif\n\n#endif /* DMM_GEN_%s_MODEL_H */\n",
             o->name, o->name, o->name, o->up);
 }
 
@@ -250,6 +277,7 @@ static void gen_source(gen_out *o, const dmm_input *in, const char *model_name,
     fprintf(o->f, "#include \"%s_model.h\"\n\n", o->name);
     gen_floats(o, "x0", m->x0, 2u * m->n_nodes);
     gen_ints(o, "unk", m->unk, 2u * m->n_nodes);
+    gen_driven(o, m);
     gen_floats(o, "mass", m->mass, m->n_nodes);
     gen_floats(o, "force", m->force, 2u * m->n_nodes);
     gen_bars(o, m);
@@ -261,8 +289,8 @@ static void gen_source(gen_out *o, const dmm_input *in, const char *model_name,
             o->name, o->name, o->up, o->name, o->name, o->up);
     if (m->jac_kind == (uint8_t)DMM_JAC_BAND) {
         fprintf(o->f,
-                "typedef char %s_check_jac[%s_JAC_LEN == (2u * %uu + %uu + 1u) * %s_N_UNKNOWNS ? 1 : -1];\n\n",
-                o->name, o->up, (unsigned)m->band_lower, (unsigned)m->band_upper, o->up);
+                "typedef char %s_check_jac[%s_JAC_LEN == (3u * %uu + 1u) * %s_N_UNKNOWNS ? 1 : -1];\n\n",
+                o->name, o->up, (unsigned)m->band, o->up);
     } else {
         fprintf(o->f,
                 "typedef char %s_check_jac[%s_JAC_LEN == %s_N_UNKNOWNS * %s_N_UNKNOWNS ? 1 : -1];\n\n",

@@ -11,9 +11,10 @@
 # writer and the app, and the C library.  Flash = text + rodata (+ exidx
 # and init arrays), RAM = data + bss; .data is counted in both, since a
 # part with real flash keeps its initial values there.
-# The muscle's own RAM is its static storage in main.c: fw_mem
-# (APPENDIX_B_MEM_LEN floats), fw_piv (APPENDIX_B_PIV_LEN uint16_t) and
-# fw_tick (sizeof(dmm_tick)), read from the symbol table.
+# The muscle's own RAM is its static storage in main.c: fw_state, fw_work
+# (APPENDIX_B_STATE_LEN, APPENDIX_B_WORK_LEN floats), fw_index
+# (APPENDIX_B_INDEX_LEN uint16_t) and fw_tick (sizeof(dmm_tick)), read from
+# the symbol table.
 # The stack figure is tools/stack-depth.sh for one dmm_tick_step.
 set -eu
 fw=${1:?usage: firmware-size.sh FW_DIR}
@@ -95,22 +96,23 @@ echo
 
 # Static storage of the muscle (nm -S: address size type name).
 "$NM" -S "$elf" | awk '
-    $4 == "fw_mem" || $4 == "fw_piv" || $4 == "fw_tick" {
+    $4 == "fw_state" || $4 == "fw_work" || $4 == "fw_index" || $4 == "fw_tick" {
         n = 0; hex = tolower($2)
         for (i = 1; i <= length(hex); i++) n = n * 16 + index("0123456789abcdef", substr(hex, i, 1)) - 1
         s[$4] = n
     }
     END {
-        if (!("fw_mem" in s) || !("fw_piv" in s) || !("fw_tick" in s)) {
-            print "firmware-size: fw_mem, fw_piv or fw_tick missing from the symbol table" > "/dev/stderr"
+        if (!("fw_state" in s) || !("fw_work" in s) || !("fw_index" in s) || !("fw_tick" in s)) {
+            print "firmware-size: fw_state, fw_work, fw_index or fw_tick missing from the symbol table" > "/dev/stderr"
             exit 1
         }
         printf "Instance + workspace (RAM, static in main.c): %d bytes\n", \
-            s["fw_mem"] + s["fw_piv"] + s["fw_tick"]
-        printf "  fw_mem   APPENDIX_B_MEM_LEN * 4 = %d * 4 = %d\n", s["fw_mem"] / 4, s["fw_mem"]
-        printf "  fw_piv   APPENDIX_B_PIV_LEN * 2 = %d * 2 = %d\n", \
-            s["fw_piv"] / 2, s["fw_piv"]
-        printf "  fw_tick  sizeof(dmm_tick)        = %d\n", s["fw_tick"]
+            s["fw_state"] + s["fw_work"] + s["fw_index"] + s["fw_tick"]
+        printf "  fw_state APPENDIX_B_STATE_LEN * 4 = %d * 4 = %d\n", s["fw_state"] / 4, s["fw_state"]
+        printf "  fw_work  APPENDIX_B_WORK_LEN * 4  = %d * 4 = %d\n", s["fw_work"] / 4, s["fw_work"]
+        printf "  fw_index APPENDIX_B_INDEX_LEN * 2 = %d * 2 = %d\n", \
+            s["fw_index"] / 2, s["fw_index"]
+        printf "  fw_tick  sizeof(dmm_tick)         = %d\n", s["fw_tick"]
     }'
 echo
 

@@ -1,22 +1,14 @@
 /*
- * dmm_tick.c - the bare-metal tick API over the core's dmm_step: the
- * fault contract of dmm_tick.h.
+ * dmm_tick.c - the bare-metal tick API over the core's dmm_step_inputs:
+ * the fault contract of dmm_tick.h.
  */
 #include "dmm_tick.h"
-
-#include "dmm_panel.h"
-#include "dmm_math.h"
 
 dmm_tick_config dmm_tick_config_default(float dt, uint16_t iterations)
 {
     dmm_tick_config c;
-    c.dt = dt;
-    c.integrator = (uint8_t)DMM_WILSON;
-    c.theta = 1.4f;
-    c.beta = 0.25f;
-    c.gamma = 0.5f;
-    c.velocity_dependence = 1u;
-    c.iterations = iterations;
+    c.core = dmm_settings_default(dt);
+    c.core.iterations = iterations;
     c.fault_after = 0u;
     return c;
 }
@@ -25,7 +17,7 @@ dmm_tick_config dmm_tick_config_default(float dt, uint16_t iterations)
 static void dmm_tick_publish(dmm_tick *t)
 {
     const dmm_instance *s = &t->core;
-    dmm_tick_output_t *o = &t->out;
+    dmm_tick_outputs *o = &t->out;
     o->muscle_force = s->out.muscle_force;
     o->muscle_length = s->out.muscle_length;
     o->bar_force = s->out.bar_force;
@@ -36,36 +28,25 @@ static void dmm_tick_publish(dmm_tick *t)
     o->lambda = s->lambda;
 }
 
-/* The core configuration of a tick configuration. */
-static dmm_config dmm_tick_core_config(const dmm_tick_config *c)
-{
-    dmm_config k = dmm_config_default(c->dt);
-    k.integrator = c->integrator;
-    k.theta = c->theta;
-    k.beta = c->beta;
-    k.gamma = c->gamma;
-    k.velocity_dependence = c->velocity_dependence;
-    k.iterations = c->iterations;
-    k.accept_unconverged = 0u; /* a step beyond 10x tolerance is a fault */
-    return k;
-}
-
 /* Has the instance's configuration been changed since init (by a stray
  * write, say)?  Compared field by field, NaN-safe. */
 static int dmm_tick_config_intact(const dmm_tick *t)
 {
-    const dmm_config *k = &t->core.cfg;
-    const dmm_tick_config *c = &t->cfg;
+    const dmm_settings *k = &t->core.cfg;
+    const dmm_settings *c = &t->cfg.core;
     return k->dt == c->dt && k->theta == c->theta && k->beta == c->beta &&
            k->gamma == c->gamma && k->integrator == c->integrator &&
            k->velocity_dependence == c->velocity_dependence &&
            k->iterations == c->iterations && k->iterations != 0u &&
+           k->max_iterations == c->max_iterations &&
+           k->tol_residual == c->tol_residual &&
+           k->tol_constraint == c->tol_constraint && k->max_step == c->max_step &&
            t->core.model != 0;
 }
 
 static void dmm_tick_clear(dmm_tick *t)
 {
-    dmm_tick_output_t *o = &t->out;
+    dmm_tick_outputs *o = &t->out;
     o->residual = 0.0f;
     o->constraint = 0.0f;
     o->outcome = (uint8_t)DMM_CONVERGED;
@@ -76,20 +57,17 @@ static void dmm_tick_clear(dmm_tick *t)
 }
 
 dmm_status dmm_tick_init(dmm_tick *t, const dmm_model *model,
-                         const dmm_tick_config *cfg, float *mem,
-                         uint32_t mem_len, uint16_t *piv, uint32_t piv_len)
+                         const dmm_tick_config *cfg, const dmm_storage *mem)
 {
-    dmm_config c;
     dmm_status st;
-    if (t == 0 || cfg == 0 || cfg->iterations == 0u) {
+    if (t == 0 || cfg == 0 || cfg->core.iterations == 0u) {
         return DMM_ERR_ARGUMENT;
     }
     t->cfg = *cfg;
     if (t->cfg.fault_after == 0u) {
         t->cfg.fault_after = (uint16_t)DMM_TICK_FAULT_AFTER;
     }
-    c = dmm_tick_core_config(cfg);
-    st = dmm_init(&t->core, model, &c, mem, mem_len, piv, piv_len);
+    st = dmm_init(&t->core, model, &cfg->core, mem);
     dmm_tick_clear(t);
     if (st == DMM_OK) {
         dmm_tick_publish(t);
@@ -103,7 +81,7 @@ dmm_status dmm_tick_reset(dmm_tick *t, float a0)
     if (t == 0 || t->core.model == 0) {
         return DMM_ERR_ARGUMENT;
     }
-    t->core.cfg = dmm_tick_core_config(&t->cfg);
+    t->core.cfg = t->cfg.core;
     st = dmm_reset(&t->core, a0);
     if (st == DMM_OK) {
         dmm_tick_clear(t);
@@ -113,34 +91,19 @@ dmm_status dmm_tick_reset(dmm_tick *t, float a0)
 }
 
 /* The safe outputs of a latched fault, in the core's spare output bank and
- * multiplier array (no step runs while latched): no force, every bar at
- * its reference length and at rest, every panel at its reference angle and
- * volume, no pressure. */
+ * multiplier array (no step runs while latched): the muscle at rest in its
+ * reference geometry, no pressure. */
 static void dmm_tick_latch(dmm_tick *t)
 {
     dmm_instance *s = &t->core;
-    const dmm_model *m = s->model;
     dmm_outputs *safe = &s->next;
     uint32_t k;
-    int c;
-    for (k = 0; k < m->n_bars; k++) {
-        safe->bar_force[k] = 0.0f;
-        safe->bar_length[k] = m->bar[k].len0;
-        safe->bar_rate[k] = 0.0f;
-    }
-    for (k = 0; k < m->n_panels; k++) {
-        dmm_panel_geom g;
-        float x[8];
-        for (c = 0; c < 8; c++) {
-            x[c] = m->x0[2u * m->panel[k].node[c >> 1] + (uint32_t)(c & 1)];
-        }
-        (void)dmm_panel_eval_into(x, &g, 0.0f, 0); /* the reference: validated */
-        safe->panel_alpha[k] = DMM_DEG_PER_RAD * dmm_asinf(g.sine);
-        safe->panel_volume[k] = 1.0f;
+    dmm_outputs_rest(s->model, safe);
+    for (k = 0; k < s->model->n_panels; k++) {
         s->lams[k] = 0.0f;
     }
-    t->out.muscle_force = 0.0f;
-    t->out.muscle_length = 1.0f;
+    t->out.muscle_force = safe->muscle_force;
+    t->out.muscle_length = safe->muscle_length;
     t->out.bar_force = safe->bar_force;
     t->out.bar_length = safe->bar_length;
     t->out.bar_rate = safe->bar_rate;
@@ -161,7 +124,7 @@ static uint16_t dmm_tick_outcome_fault(uint8_t outcome)
 /* Books a failed tick; latches after fault_after in a row. */
 static dmm_status dmm_tick_fail(dmm_tick *t, uint16_t faults, dmm_status st)
 {
-    dmm_tick_output_t *o = &t->out;
+    dmm_tick_outputs *o = &t->out;
     o->failed++;
     o->consecutive++;
     faults |= DMM_FAULT_HELD;
@@ -174,9 +137,9 @@ static dmm_status dmm_tick_fail(dmm_tick *t, uint16_t faults, dmm_status st)
     return st;
 }
 
-dmm_status dmm_tick_step(dmm_tick *t, float activation)
+dmm_status dmm_tick_step_inputs(dmm_tick *t, const dmm_inputs *in)
 {
-    dmm_tick_output_t *o;
+    dmm_tick_outputs *o;
     dmm_status st;
     if (t == 0) {
         return DMM_ERR_ARGUMENT;
@@ -187,10 +150,13 @@ dmm_status dmm_tick_step(dmm_tick *t, float activation)
         o->faults = DMM_FAULT_LATCHED;
         return DMM_ERR_LATCHED;
     }
-    if (!(activation >= 0.0f && activation <= 1.0f) || !dmm_tick_config_intact(t)) {
+    if (!dmm_tick_config_intact(t)) {
         return dmm_tick_fail(t, DMM_FAULT_INPUT, DMM_ERR_ARGUMENT);
     }
-    st = dmm_step(&t->core, activation);
+    st = dmm_step_inputs(&t->core, in);
+    if (st == DMM_ERR_ARGUMENT) { /* the core checks the inputs first */
+        return dmm_tick_fail(t, DMM_FAULT_INPUT, st);
+    }
     o->residual = t->core.info.residual;
     o->constraint = t->core.info.constraint;
     o->outcome = t->core.info.outcome;
@@ -206,7 +172,13 @@ dmm_status dmm_tick_step(dmm_tick *t, float activation)
     return DMM_OK;
 }
 
-const dmm_tick_output_t *dmm_tick_output(const dmm_tick *t)
+dmm_status dmm_tick_step(dmm_tick *t, float activation)
+{
+    dmm_inputs in = {activation, 0, 0};
+    return dmm_tick_step_inputs(t, &in);
+}
+
+const dmm_tick_outputs *dmm_tick_output(const dmm_tick *t)
 {
     return &t->out;
 }

@@ -30,8 +30,7 @@ FW_WARN := -std=c99 -Wall -Wextra -Wdouble-promotion -Wconversion -Wshadow \
 FW_OPT ?= -O3
 FW_CFLAGS := $(FW_ARCH) $(FW_OPT) -g -ffp-contract=off -ffunction-sections \
              -fdata-sections -fstack-usage -fcallgraph-info=su $(FW_WARN)
-FW_CPPFLAGS := -Iinclude -Icore -Iport/common -Iport/baremetal \
-               -Iport/baremetal/models -Iport/baremetal/cm4
+FW_CPPFLAGS := -Iinclude -Icore -Iport/baremetal/models -Iport/baremetal/cm4
 FW_LD_SCRIPT := port/baremetal/cm4/mps2_an386.ld
 FW_LDFLAGS := $(FW_ARCH) --specs=rdimon.specs -T $(FW_LD_SCRIPT) \
               -Wl,--gc-sections -Wl,-Map=$(FW_DIR)/dmm-appendix-b.map
@@ -48,8 +47,8 @@ FW_CSV := $(FW_DIR)/appendix-b.csv
 # test), one measures the stack a tick really uses.
 FW_FAULT_ELF := $(FW_DIR)/dmm-fault.elf
 FW_STACK_ELF := $(FW_DIR)/dmm-stack.elf
-FW_HEADERS := $(wildcard include/*.h core/*.h port/common/*.h port/baremetal/*.h \
-                port/baremetal/models/*.h port/baremetal/cm4/*.h)
+FW_HEADERS := $(wildcard include/*.h core/*.h port/baremetal/models/*.h \
+                port/baremetal/cm4/*.h)
 
 FW_QEMU := timeout 120 qemu-system-arm -M mps2-an386 -nographic \
            -semihosting-config enable=on,target=native
@@ -138,7 +137,7 @@ CROSS_UNIT_SRC ?= $(shell grep -L -E 'include "($(CROSS_HOST_ONLY))"' \
                     | grep -v /dev/null)
 CROSS_UNIT_BIN := $(patsubst tests/unit/%.c,$(CROSS_DIR)/tests/%,$(CROSS_UNIT_SRC))
 # the core, and the tick API with the shipped model tables (test_faults)
-CROSS_CORE_OBJ := $(patsubst %.c,$(CROSS_DIR)/obj/%.o,$(wildcard core/*.c) \
+CROSS_CORE_OBJ := $(patsubst %.c,$(CROSS_DIR)/obj/%.o,$(wildcard core/*.c core/builder/*.c) \
                     $(wildcard port/baremetal/*.c port/baremetal/models/*.c))
 CROSS_CFLAGS := $(CROSS_ARCH) $(FW_OPT) -g -ffp-contract=off $(FW_WARN) \
                 -isystem $(CROSS_DIR)/include
@@ -150,7 +149,7 @@ $(CROSS_DIR)/include/cmocka.h: $(CROSS_CMOCKA_H)
 $(CROSS_DIR)/obj/%.o: %.c $(FW_HEADERS) $(wildcard tests/unit/*.h) \
                       $(CROSS_DIR)/include/cmocka.h
 	@mkdir -p $(dir $@)
-	$(Q)$(CROSS_CC) $(FW_CPPFLAGS) $(CROSS_CFLAGS) -c $< -o $@
+	$(Q)$(CROSS_CC) $(FW_CPPFLAGS) -Icore/builder -Itests/unit $(CROSS_CFLAGS) -c $< -o $@
 
 $(CROSS_DIR)/libdmm.a: $(CROSS_CORE_OBJ)
 	$(Q)rm -f $@ && $(CROSS_AR) rcs $@ $^

@@ -26,7 +26,7 @@ int dmm_cli_plot(int argc, char **argv);
 int dmm_cli_load(int argc, char **argv, const char *cmd, dmm_input *in,
                  char **rest, int *n_rest);
 
-/* Instance storage for any model within dmm_config.h, and an instance
+/* Instance storage for any model within dmm_capacity.h, and an instance
  * put at rest with activation a(start_time).  Prints errors. */
 int dmm_cli_instance(const dmm_input *in, dmm_instance *inst);
 

@@ -36,7 +36,7 @@ static void dmm_check_counts(const dmm_input *in)
            "half-bandwidth %u\n",
            (unsigned)m->n_unknowns, free_dofs, (unsigned)m->n_panels,
            m->jac_kind == (uint8_t)DMM_JAC_BAND ? "band" : "dense",
-           (unsigned)m->n_unknowns, (unsigned)m->n_unknowns, (unsigned)m->band_lower);
+           (unsigned)m->n_unknowns, (unsigned)m->n_unknowns, (unsigned)m->band);
 }
 
 /* The loads of FORCE.DAT: how many act and their sum, and any on a fixed
@@ -134,10 +134,9 @@ static void dmm_check_capacity(const dmm_model *m)
            (unsigned)m->n_panels, DMM_MAX_PANELS,
            dmm_check_pct(m->n_panels, DMM_MAX_PANELS), (unsigned)m->n_unknowns,
            DMM_MAX_UNKNOWNS, dmm_check_pct(m->n_unknowns, DMM_MAX_UNKNOWNS));
-    printf("memory      %u floats of state and workspace, %u pivot indices\n",
-           (unsigned)DMM_MEM_LEN(m->n_nodes, m->n_bars, m->n_panels, m->n_unknowns,
-                                 m->jac_len),
-           (unsigned)DMM_PIV_LEN(m->n_unknowns));
+    printf("memory      %u floats of state, %u of scratch, %u index entries\n",
+           (unsigned)dmm_state_len(m), (unsigned)dmm_work_len(m),
+           (unsigned)dmm_index_len(m));
 }
 
 int dmm_cli_check(int argc, char **argv)

@@ -47,16 +47,14 @@ int dmm_cli_load(int argc, char **argv, const char *cmd, dmm_input *in,
     return DMM_EXIT_OK;
 }
 
-static float dmm_cli_mem[DMM_MEM_LEN(DMM_MAX_NODES, DMM_MAX_BARS, DMM_MAX_PANELS,
-                                     DMM_MAX_UNKNOWNS,
-                                     DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)];
-static uint16_t dmm_cli_piv[DMM_PIV_LEN(DMM_MAX_UNKNOWNS)];
+static float dmm_cli_state[DMM_MAX_STATE_LEN];
+static float dmm_cli_work[DMM_MAX_WORK_LEN];
+static uint16_t dmm_cli_index[DMM_MAX_INDEX_LEN];
 
 int dmm_cli_instance(const dmm_input *in, dmm_instance *inst)
 {
-    dmm_status st = dmm_init(inst, &in->model, &in->p.cfg, dmm_cli_mem,
-                             (uint32_t)(sizeof dmm_cli_mem / sizeof dmm_cli_mem[0]),
-                             dmm_cli_piv, DMM_PIV_LEN(DMM_MAX_UNKNOWNS));
+    dmm_storage mem = DMM_STORAGE(dmm_cli_state, dmm_cli_work, dmm_cli_index);
+    dmm_status st = dmm_init(inst, &in->model, &in->p.cfg, &mem);
     if (st == DMM_OK) {
         st = dmm_reset(inst, dmm_run_activation(&in->p.sched, 0));
     }

@@ -254,7 +254,7 @@ static int dmm_params_nodes(const dmm_pctx *c)
 
 static int dmm_params_solver(const dmm_pctx *c)
 {
-    dmm_config *cfg = &c->in->p.cfg;
+    dmm_settings *cfg = &c->in->p.cfg;
     static const char *const onoff[8] = {"on", "off", "yes", "no", "true", "false",
                                          "1", "0"};
     int integ = 0, vd = 0;
@@ -287,9 +287,7 @@ static int dmm_params_solver(const dmm_pctx *c)
         }
         c->in->p.jacobian = (uint8_t)jk;
     }
-    cfg->iterations = (uint16_t)it;
-    /* a fixed count is the device's iteration: its result is the result */
-    cfg->accept_unconverged = (uint8_t)(it != 0);
+    cfg->iterations = (uint16_t)it; /* a fixed count: the device's commit rule */
     return 0;
 }
 
@@ -417,7 +415,7 @@ static int dmm_actfile_read(dmm_input *in, const char *name, dmm_err *e)
 static void dmm_params_defaults(dmm_params *p)
 {
     p->mat = dmm_material_default();
-    p->cfg = dmm_config_default(0.025f);
+    p->cfg = dmm_settings_default(0.025f);
     p->sched.start_time = 0.0f;
     p->sched.duration = 1.0f;
     p->sched.dt = 0.025f;

@@ -39,7 +39,7 @@ typedef enum {
 /* Run parameters: PARAMS.DAT with --set on top. */
 typedef struct {
     dmm_material mat;
-    dmm_config cfg;
+    dmm_settings cfg;
     dmm_schedule sched;
     uint32_t steps;            /* round((duration - start_time) / dt) */
     uint8_t jacobian;          /* dmm_desc.jacobian: 0 auto, 1 dense, 2 band */

@@ -21,8 +21,10 @@
 #define SOAK_VOL_BOUND 1.0e-4 /* |V/V0 - 1| of Wilson's committed state */
 #define SOAK_REST_U 1.0e-4    /* mm from rest after a 2 s rest */
 
-static float soak_mem[APPENDIX_B_MEM_LEN];
-static uint16_t soak_piv[APPENDIX_B_PIV_LEN];
+static float soak_state[APPENDIX_B_STATE_LEN];
+static float soak_work[APPENDIX_B_WORK_LEN];
+static uint16_t soak_index[APPENDIX_B_INDEX_LEN];
+static const dmm_storage soak_mem = DMM_STORAGE(soak_state, soak_work, soak_index);
 static dmm_tick soak_tick;
 
 /* The drive: a random neural excitation (a new level in [0, 1] every 20
@@ -69,7 +71,7 @@ typedef struct {
     double vol_max, res_max, rest_u_max, force_max;
 } soak_stats;
 
-static int soak_finite(const dmm_tick_output_t *o)
+static int soak_finite(const dmm_tick_outputs *o)
 {
     uint32_t k;
     int ok = isfinite(o->muscle_force) && isfinite(o->muscle_length);
@@ -84,7 +86,7 @@ static int soak_finite(const dmm_tick_output_t *o)
     return ok;
 }
 
-static void soak_tick_checks(const dmm_tick_output_t *o, dmm_status st, soak_stats *s)
+static void soak_tick_checks(const dmm_tick_outputs *o, dmm_status st, soak_stats *s)
 {
     double vol = fabs((double)o->panel_volume[0] - 1.0);
     if (st != DMM_OK || (o->faults & (uint16_t)~DMM_FAULT_INACCURATE) != 0u) {
@@ -116,12 +118,11 @@ static void soak_rest_check(soak_stats *s)
 int main(int argc, char **argv)
 {
     uint32_t ticks = argc > 1 ? (uint32_t)strtoul(argv[1], NULL, 10) : 1000000u;
-    dmm_tick_config c = dmm_tick_config_default(SOAK_DT, (uint16_t)DMM_DEVICE_ITERATIONS);
+    dmm_tick_config c = dmm_tick_config_default(SOAK_DT, (uint16_t)DMM_TICK_ITERATIONS);
     soak_drive d = {12345u, 0.0f, 0.0f, 0u};
     soak_stats s = {0, 0, 0, 0, 0, 0, 0.0, 0.0, 0.0, 0.0};
     uint32_t k;
-    if (dmm_tick_init(&soak_tick, &appendix_b_model, &c, soak_mem, APPENDIX_B_MEM_LEN,
-                      soak_piv, APPENDIX_B_PIV_LEN) != DMM_OK) {
+    if (dmm_tick_init(&soak_tick, &appendix_b_model, &c, &soak_mem) != DMM_OK) {
         printf("not ok 1 - init\n1..1\n");
         return 1;
     }
@@ -134,7 +135,7 @@ int main(int argc, char **argv)
     }
     printf("# %u ticks at %g s (%u iterations each): max |V/V0-1| %.3g, max |R| %.3g N, "
            "max force %.4g N, %u inaccurate, %u rests, max |u| after rest %.3g mm\n",
-           (unsigned)ticks, (double)SOAK_DT, (unsigned)c.iterations, s.vol_max, s.res_max,
+           (unsigned)ticks, (double)SOAK_DT, (unsigned)c.core.iterations, s.vol_max, s.res_max,
            s.force_max, (unsigned)s.inaccurate, (unsigned)s.rests, s.rest_u_max);
     printf("%s 1 - %u ticks without a fault (%u faulty)\n", s.faults ? "not ok" : "ok",
            (unsigned)ticks, (unsigned)s.faults);

@@ -19,8 +19,10 @@
 #define FW_PAINT_SKIP 256u    /* left for fw_paint's own frame */
 #define FW_PATTERN 0xA5C3E187u
 
-static float fw_mem[APPENDIX_B_MEM_LEN];
-static uint16_t fw_piv[APPENDIX_B_PIV_LEN];
+static float fw_state[APPENDIX_B_STATE_LEN];
+static float fw_work[APPENDIX_B_WORK_LEN];
+static uint16_t fw_index[APPENDIX_B_INDEX_LEN];
+static const dmm_storage fw_mem = DMM_STORAGE(fw_state, fw_work, fw_index);
 static dmm_tick fw_tick;
 
 int main(int argc, char **argv);
@@ -122,8 +124,7 @@ int main(int argc, char **argv)
     uint32_t k;
     uint32_t worst = 0u;
     uintptr_t top;
-    if (dmm_tick_init(&fw_tick, &appendix_b_model, &appendix_b_config, fw_mem,
-                      APPENDIX_B_MEM_LEN, fw_piv, APPENDIX_B_PIV_LEN) != DMM_OK) {
+    if (dmm_tick_init(&fw_tick, &appendix_b_model, &appendix_b_config, &fw_mem) != DMM_OK) {
         return 1;
     }
     if (argc >= 3 && argv[1][0] == 'l') { /* "limit BYTES" */

@@ -30,8 +30,7 @@ for f in "$TMP"/block*.c; do
         -ffp-contract=off -O2 -std=c99 -Wall -Wextra -Wdouble-promotion -Wconversion \
         -Wshadow -Wundef -Wstrict-prototypes -Wmissing-prototypes -Wcast-qual \
         -Wno-unused-variable -Werror -fsyntax-only \
-        -I"$ROOT/include" -I"$ROOT/core" -I"$ROOT/port/baremetal" \
-        -I"$ROOT/port/baremetal/models" "$f" 2>"$TMP/err"
+        -I"$ROOT/include" -I"$ROOT/port/baremetal/models" "$f" 2>"$TMP/err"
     r=$?
     ok $r "the C example at docs/porting.md line $line compiles for the M4F"
     [ $r -eq 0 ] || sed 's/^/# /' "$TMP/err"

@@ -25,9 +25,10 @@ static const char *const fuzz_names[7] = {"N2.DAT",    "CONNECT.DAT", "SUPPORT.D
                                           "act.txt"};
 static char fuzz_dir[256];
 static dmm_input fuzz_in;
-static float fuzz_mem[DMM_MEM_LEN(DMM_MAX_NODES, DMM_MAX_BARS, DMM_MAX_PANELS,
-                                  DMM_MAX_UNKNOWNS, DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)];
-static uint16_t fuzz_piv[DMM_PIV_LEN(DMM_MAX_UNKNOWNS)];
+static float fuzz_state[DMM_MAX_STATE_LEN];
+static float fuzz_work[DMM_MAX_WORK_LEN];
+static uint16_t fuzz_index[DMM_MAX_INDEX_LEN];
+static const dmm_storage fuzz_mem = DMM_STORAGE(fuzz_state, fuzz_work, fuzz_index);
 
 static void fuzz_write(int k, const uint8_t *p, size_t n)
 {
@@ -59,11 +60,10 @@ static void fuzz_finite(float x)
 static void fuzz_run(void)
 {
     dmm_instance s;
-    dmm_config c = fuzz_in.p.cfg;
+    dmm_settings c = fuzz_in.p.cfg;
     uint32_t k, q;
     c.iterations = 2;
-    if (dmm_init(&s, &fuzz_in.model, &c, fuzz_mem, sizeof fuzz_mem / sizeof fuzz_mem[0],
-                 fuzz_piv, DMM_PIV_LEN(DMM_MAX_UNKNOWNS)) != DMM_OK) {
+    if (dmm_init(&s, &fuzz_in.model, &c, &fuzz_mem) != DMM_OK) {
         return;
     }
     if (dmm_probe_mechanism(&s) != DMM_OK) {

@@ -3,6 +3,9 @@
  */
 #include "dmm_test.h"
 
+#include "dmm_assemble.h"
+#include "dmm_step.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -60,12 +63,28 @@ void dmm_test_appendix_b(dmm_model_store *store, dmm_model *model)
 }
 
 void dmm_test_init(dmm_instance *inst, const dmm_model *model,
-                   const dmm_config *cfg, dmm_test_storage *s)
+                   const dmm_settings *cfg, dmm_test_storage *s)
 {
-    assert_int_equal(dmm_init(inst, model, cfg, s->mem,
-                              (uint32_t)(sizeof s->mem / sizeof s->mem[0]), s->piv,
-                              DMM_PIV_LEN(DMM_MAX_UNKNOWNS)),
-                     DMM_OK);
+    dmm_storage mem = dmm_test_mem(s);
+    assert_int_equal(dmm_init(inst, model, cfg, &mem), DMM_OK);
+}
+
+dmm_storage dmm_test_mem(dmm_test_storage *s)
+{
+    dmm_storage m = DMM_STORAGE(s->state, s->work, s->index);
+    return m;
+}
+
+float dmm_test_step_start(dmm_instance *s, float a)
+{
+    dmm_inputs in = {a, NULL, NULL};
+    return dmm_step_start(s, &in);
+}
+
+uint32_t dmm_test_jac_index(const dmm_model *m, uint32_t r, uint32_t c)
+{
+    dmm_lu_shape sh = dmm_asm_model_shape(m, 0);
+    return r * sh.stride + sh.offset + c;
 }
 
 double dmm_test_uniform(uint32_t *state, double lo, double hi)
@@ -105,4 +124,26 @@ double dmm_test_ref_fv(double r)
     if (r <= 0.0) return (1.0 + r) / (1.0 - 4.0 * r);
     if (r <= 1.0) return 2.0 - (1.0 - r) / (1.0 + 4.0 * r);
     return 2.0;
+}
+
+/* The panel with its Hessian as a dense 8x8 matrix (hess, row-major,
+ * cleared first), through the sink the assembly uses. */
+int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess,
+                   float hscale)
+{
+    dmm_panel_sink k;
+    int r;
+    if (hess == 0) {
+        return dmm_panel_eval_into(p, g, hscale, 0);
+    }
+    k.all_free = 1u;
+    for (r = 0; r < 8; r++) {
+        int c;
+        k.row[r] = hess + 8 * r;
+        k.col[r] = (int16_t)r;
+        for (c = 0; c < 8; c++) {
+            hess[8 * r + c] = 0.0f;
+        }
+    }
+    return dmm_panel_eval_into(p, g, hscale, &k);
 }

@@ -17,6 +17,7 @@
 
 #include "dmm.h"
 #include "dmm_build.h"
+#include "dmm_panel.h"
 
 /* 1 when both are finite and within tolerance, else 0. */
 int dmm_test_close(double actual, double expected, double abs_tol,
@@ -37,12 +38,15 @@ void dmm_test_assert_close(double actual, double expected, double abs_tol,
 void dmm_test_appendix_b_desc(dmm_desc *d);
 void dmm_test_appendix_b(dmm_model_store *store, dmm_model *model);
 
-/* Storage big enough for any model within dmm_config.h. */
+/* Storage big enough for any model within dmm_capacity.h. */
 typedef struct {
-    float mem[DMM_MEM_LEN(DMM_MAX_NODES, DMM_MAX_BARS, DMM_MAX_PANELS,
-                          DMM_MAX_UNKNOWNS, DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)];
-    uint16_t piv[DMM_PIV_LEN(DMM_MAX_UNKNOWNS)];
+    float state[DMM_MAX_STATE_LEN];
+    float work[DMM_MAX_WORK_LEN];
+    uint16_t index[DMM_MAX_INDEX_LEN];
 } dmm_test_storage;
+
+/* The dmm_storage of s. */
+dmm_storage dmm_test_mem(dmm_test_storage *s);
 
 /* What a suite that builds and runs one model at a time keeps. */
 typedef struct {
@@ -54,7 +58,21 @@ typedef struct {
 
 /* dmm_init with storage s (asserts DMM_OK). */
 void dmm_test_init(dmm_instance *inst, const dmm_model *model,
-                   const dmm_config *cfg, dmm_test_storage *s);
+                   const dmm_settings *cfg, dmm_test_storage *s);
+
+/* The panel with its Hessian as a dense 8x8 matrix (hess, row-major), or
+ * without it (hess NULL): dmm_panel_eval_into through a dense sink. */
+int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess, float hscale);
+
+/* An all-zero bar state, for suites that read one after a failed eval. */
+#define DMM_BAR_STATE_ZERO {{0.0f, 0.0f}, 0.0f, 0.0f, {0.0f, 0.0f}, 0.0f, 0.0f, 0.0f}
+
+/* Index of Jacobian entry (row r, column c) in inst->jac. */
+uint32_t dmm_test_jac_index(const dmm_model *m, uint32_t r, uint32_t c);
+
+/* dmm_step_start with the activation a only (the solve point's
+ * activation). */
+float dmm_test_step_start(dmm_instance *s, float a);
 
 /* Deterministic uniform numbers in [lo, hi) (xorshift). */
 double dmm_test_uniform(uint32_t *state, double lo, double hi);

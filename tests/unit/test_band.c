@@ -191,7 +191,7 @@ static void test_band_muscle_matches_dense(void **state)
 {
     dmm_model m[2];
     dmm_instance s[2];
-    dmm_config c = dmm_config_default(0.002f);
+    dmm_settings c = dmm_settings_default(0.002f);
     dmm_desc d;
     uint32_t k, i, q;
     (void)state;
@@ -202,7 +202,7 @@ static void test_band_muscle_matches_dense(void **state)
     assert_int_equal(m[0].jac_kind, DMM_JAC_DENSE);
     assert_int_equal(m[1].jac_kind, DMM_JAC_BAND);
     /* the ordering keeps the band narrow: a few nodes' DOFs plus a multiplier */
-    assert_true(m[1].band_lower <= 8u);
+    assert_true(m[1].band <= 8u);
     assert_true(2u * m[1].jac_len <= m[0].jac_len);
     for (i = 0; i < 2; i++) {
         dmm_test_init(&s[i], &m[i], &c, &band_mem[i]);
@@ -354,7 +354,7 @@ static void test_profile_covers_assembly(void **state)
     static uint16_t prof[3 * DMM_MAX_UNKNOWNS];
     dmm_model m;
     dmm_instance s;
-    dmm_config c = dmm_config_default(0.002f);
+    dmm_settings c = dmm_settings_default(0.002f);
     dmm_desc d = band_muscle(1);
     dmm_asm_norms nrm;
     uint32_t k, r, col, n, inside = 0;
@@ -364,13 +364,13 @@ static void test_profile_covers_assembly(void **state)
     for (k = 1; k <= 20; k++) {
         assert_int_equal(dmm_step(&s, (float)k / 40.0f), DMM_OK);
     }
-    (void)dmm_step_start(&s, 0.5f);
+    (void)dmm_test_step_start(&s, 0.5f);
     assert_int_equal(dmm_asm_eval(&s, 0.5f, 1, &nrm), DMM_CONVERGED);
     dmm_asm_profile(&m, prof);
     n = m.n_unknowns;
     for (r = 0; r < n; r++) {
         assert_true(prof[3 * r] <= r && prof[3 * r + 1] >= r);
-        assert_true(prof[3 * r] + m.band_lower >= r && prof[3 * r + 1] <= r + m.band_upper);
+        assert_true(prof[3 * r] + m.band >= r && prof[3 * r + 1] <= r + m.band);
         for (col = 0; col < n; col++) {
             float v = s.jac[r * n + col];
             if (v != 0.0f) {

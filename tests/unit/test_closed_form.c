@@ -99,7 +99,7 @@ static double series_tol(double slope)
 static void check_static_series(int fl)
 {
     static const double acts[] = {0.25, 0.5, 0.75, 1.0, 0.4};
-    dmm_config cfg = dmm_config_default(0.01f);
+    dmm_settings cfg = dmm_settings_default(0.01f);
     size_t k;
     cfg.integrator = DMM_STATIC;
     build_series(fl, 1.0e-9f);
@@ -157,7 +157,7 @@ static void test_series_reference_by_hand(void **state)
 static void check_velocity_series(int fl)
 {
     const double dt = 0.01;
-    dmm_config cfg = dmm_config_default((float)dt);
+    dmm_settings cfg = dmm_settings_default((float)dt);
     double u_ref = 0.0, u_core_prev = 0.0;
     int k;
     cfg.integrator = DMM_VELOCITY;
@@ -281,7 +281,7 @@ typedef struct {
 
 static void run_spring(uint8_t integ, spring_run *core, spring_run *ref)
 {
-    dmm_config cfg = dmm_config_default((float)SPR_DT);
+    dmm_settings cfg = dmm_settings_default((float)SPR_DT);
     double m = spring_mass();
     sdof s = {0.0, 0.0, 0.0};
     double umax = 2.0 * SPR_F / SPR_K, vmax = umax * 2.0 * PI / (20.0 * SPR_DT);
@@ -372,7 +372,7 @@ static void test_spring_wilson_damps(void **state)
 
 static void test_spring_static_and_velocity(void **state)
 {
-    dmm_config cfg = dmm_config_default((float)SPR_DT);
+    dmm_settings cfg = dmm_settings_default((float)SPR_DT);
     const double us = SPR_F / SPR_K;
     const double tol = 4.0 * EPS * (L0 + us);
     int k;

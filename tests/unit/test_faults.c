@@ -11,9 +11,7 @@
 #include "dmm_test.h"
 #include "dmm_tick.h"
 
-static float ft_mem[DMM_MEM_LEN(DMM_MAX_NODES, DMM_MAX_BARS, DMM_MAX_PANELS,
-                                DMM_MAX_UNKNOWNS, DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)];
-static uint16_t ft_piv[DMM_PIV_LEN(DMM_MAX_UNKNOWNS)];
+static dmm_test_storage ft_store;
 static dmm_tick ft;
 
 /* What must not change across a failed tick. */
@@ -38,7 +36,7 @@ static void ft_snap(ft_snapshot *p)
 static void ft_assert_intact(const ft_snapshot *p)
 {
     const dmm_model *m = ft.core.model;
-    const dmm_tick_output_t *o = dmm_tick_output(&ft);
+    const dmm_tick_outputs *o = dmm_tick_output(&ft);
     assert_memory_equal(p->u, ft.core.u, 2u * m->n_nodes * sizeof(float));
     assert_memory_equal(p->v, ft.core.v, 2u * m->n_nodes * sizeof(float));
     assert_memory_equal(p->lambda, ft.core.lambda, m->n_panels * sizeof(float));
@@ -51,7 +49,7 @@ static void ft_assert_intact(const ft_snapshot *p)
 static void ft_assert_finite(void)
 {
     const dmm_model *m = ft.core.model;
-    const dmm_tick_output_t *o = dmm_tick_output(&ft);
+    const dmm_tick_outputs *o = dmm_tick_output(&ft);
     uint32_t k;
     assert_true(isfinite(o->muscle_force) && isfinite(o->muscle_length));
     for (k = 0; k < m->n_bars; k++) {
@@ -66,10 +64,8 @@ static void ft_assert_finite(void)
 
 static void ft_init(const dmm_model *m, const dmm_tick_config *c)
 {
-    assert_int_equal(dmm_tick_init(&ft, m, c, ft_mem,
-                                   (uint32_t)(sizeof ft_mem / sizeof ft_mem[0]), ft_piv,
-                                   DMM_PIV_LEN(DMM_MAX_UNKNOWNS)),
-                     DMM_OK);
+    dmm_storage mem = dmm_test_mem(&ft_store);
+    assert_int_equal(dmm_tick_init(&ft, m, c, &mem), DMM_OK);
 }
 
 /* Appendix B at 1 kHz, 3 iterations, a few good ticks done. */
@@ -125,19 +121,20 @@ static void test_changed_configuration_is_refused(void **state)
     assert_int_equal(dmm_tick_step(&ft, 0.4f), DMM_OK);
 }
 
-/* An activation jump with one iteration cannot converge: held, intact. */
-static void test_diverging_step_is_held(void **state)
+/* An activation jump with one iteration cannot converge: committed all
+ * the same (SPEC.md 7, real-time iteration), flagged, outputs finite and
+ * changed; no failure counts towards the latch. */
+static void test_unconverged_step_is_committed(void **state)
 {
     dmm_tick_config c = dmm_tick_config_default(0.025f, 1);
-    ft_snapshot snap;
     (void)state;
     ft_init(&appendix_b_model, &c);
-    ft_snap(&snap);
-    assert_int_equal(dmm_tick_step(&ft, 1.0f), DMM_ERR_STEP_FAILED);
+    assert_int_equal(dmm_tick_step(&ft, 1.0f), DMM_OK);
     assert_int_equal(dmm_tick_output(&ft)->outcome, DMM_NOT_CONVERGED);
-    assert_int_equal(dmm_tick_output(&ft)->faults,
-                     DMM_FAULT_NOT_CONVERGED | DMM_FAULT_HELD);
-    ft_assert_intact(&snap);
+    assert_int_equal(dmm_tick_output(&ft)->faults, DMM_FAULT_NOT_CONVERGED);
+    assert_int_equal(dmm_tick_output(&ft)->committed, 1);
+    assert_int_equal(dmm_tick_output(&ft)->consecutive, 0);
+    assert_true(dmm_tick_output(&ft)->muscle_force > 0.0f);
     ft_assert_finite();
     /* a gentle activation the one iteration can follow: no fault */
     assert_int_equal(dmm_tick_step(&ft, 0.0f), DMM_OK);
@@ -213,7 +210,7 @@ static void test_nonfinite_state_is_contained_and_latches(void **state)
 
 static void test_latch_gives_safe_outputs_until_reset(void **state)
 {
-    const dmm_tick_output_t *o;
+    const dmm_tick_outputs *o;
     uint32_t k;
     (void)state;
     ft_warm();
@@ -280,17 +277,19 @@ static void test_inaccurate_is_committed_and_flagged(void **state)
 static void test_invalid_calls(void **state)
 {
     dmm_tick_config c = dmm_tick_config_default(0.001f, 0);
+    dmm_storage mem = dmm_test_mem(&ft_store), small = mem;
     (void)state;
-    assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &c, ft_mem, 10, ft_piv, 10),
-                     DMM_ERR_ARGUMENT);
-    c.iterations = 3;
-    assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &c, ft_mem, 10, ft_piv, 10),
-                     DMM_ERR_MEMORY);
-    c.dt = -1.0f;
-    assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &c, ft_mem,
-                                   (uint32_t)(sizeof ft_mem / sizeof ft_mem[0]), ft_piv,
-                                   DMM_PIV_LEN(DMM_MAX_UNKNOWNS)),
-                     DMM_ERR_ARGUMENT);
+    small.state_len = small.work_len = small.index_len = 10u;
+    assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &c, &small), DMM_ERR_ARGUMENT);
+    c.core.iterations = 3;
+    assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &c, &small), DMM_ERR_MEMORY);
+    small = mem;
+    small.work_len = APPENDIX_B_WORK_LEN - 1u; /* one float short */
+    assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &c, &small), DMM_ERR_MEMORY);
+    small.work_len = APPENDIX_B_WORK_LEN;
+    assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &c, &small), DMM_OK);
+    c.core.dt = -1.0f;
+    assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &c, &mem), DMM_ERR_ARGUMENT);
     assert_int_equal(dmm_tick_step(NULL, 0.1f), DMM_ERR_ARGUMENT);
 }
 
@@ -299,7 +298,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_activations_are_refused_and_held),
         cmocka_unit_test(test_changed_configuration_is_refused),
-        cmocka_unit_test(test_diverging_step_is_held),
+        cmocka_unit_test(test_unconverged_step_is_committed),
         cmocka_unit_test(test_mechanism_is_singular),
         cmocka_unit_test(test_collapsed_panel_is_a_fault),
         cmocka_unit_test(test_nonfinite_state_is_contained_and_latches),

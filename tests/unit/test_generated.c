@@ -69,8 +69,9 @@ static void test_schedule_and_config_equal_the_files(void **state)
                 p->sched.ramp_time == appendix_b_schedule.ramp_time &&
                 p->sched.activation == appendix_b_schedule.activation);
     assert_int_equal(p->steps, APPENDIX_B_STEPS);
-    assert_true(p->cfg.dt == appendix_b_config.dt && p->cfg.theta == appendix_b_config.theta);
-    assert_int_equal(p->cfg.integrator, appendix_b_config.integrator);
+    assert_true(p->cfg.dt == appendix_b_config.core.dt &&
+                p->cfg.theta == appendix_b_config.core.theta);
+    assert_int_equal(p->cfg.integrator, appendix_b_config.core.integrator);
 }
 
 /* Both models stepped with the generated fixed iteration count: every
@@ -78,7 +79,7 @@ static void test_schedule_and_config_equal_the_files(void **state)
 static void test_same_results_bit_for_bit(void **state)
 {
     dmm_instance a, b;
-    dmm_config c;
+    dmm_settings c;
     uint32_t k, i;
     (void)state;
     gen_read();

@@ -106,7 +106,7 @@ static void build_three_panels(dmm_force_length fl, double lam0)
 
 static void setup(int model, dmm_force_length fl, uint8_t integ, int fv)
 {
-    dmm_config cfg = dmm_config_default(0.025f);
+    dmm_settings cfg = dmm_settings_default(0.025f);
     if (model == APPENDIX_B) {
         build_appendix_b(fl, fl == DMM_FL_PIECEWISE ? 1.25 : 1.0);
     } else {
@@ -179,7 +179,7 @@ typedef struct {
 static void ref_kinematics(const dmm_instance *in, const double *z, ref_kin *k)
 {
     const dmm_model *m = in->model;
-    const dmm_config *c = &in->cfg;
+    const dmm_settings *c = &in->cfg;
     double dt = (double)c->dt;
     int d;
     for (d = 0; d < 2 * m->n_nodes; d++) {
@@ -301,8 +301,8 @@ static void row_noise(dmm_instance *in, float act, double *noise)
         for (c = 0; c < 4; c++) ref_add(noise, m->bar[b].unk[c], 8.0 * EPS * mag);
     }
     for (d = 0; d < 2 * m->n_nodes; d++) {
-        double acc = (double)in->c_a * ((double)in->us[d] - (double)in->u[d]) +
-                     (double)in->ka_v * (double)in->v[d] + (double)in->ka_a * (double)in->a[d];
+        double acc = (double)in->ic.c_a * ((double)in->us[d] - (double)in->u[d]) +
+                     (double)in->ic.ka_v * (double)in->v[d] + (double)in->ic.ka_a * (double)in->a[d];
         ref_add(noise, m->unk[d],
                 8.0 * EPS * (fabs((double)m->mass[d / 2] * acc) + fabs((double)m->force[d])));
     }
@@ -338,7 +338,7 @@ static int away_from_kinks(const dmm_instance *in, double act)
     const dmm_model *m = in->model;
     const double *kinks = m->force_length == DMM_FL_PIECEWISE ? kinks_pw : kinks_pb;
     int nk = m->force_length == DMM_FL_PIECEWISE ? 5 : 3, b, k;
-    double z[NU], cv = fabs((double)in->c_v);
+    double z[NU], cv = fabs((double)in->ic.c_v);
     ref_kin kin;
     iterate_of(in, z);
     ref_kinematics(in, z, &kin);
@@ -374,14 +374,18 @@ static void random_state(dmm_instance *in, uint32_t *seed, double act)
     const dmm_model *m = in->model;
     int d, p, tries;
     for (tries = 0; tries < 200; tries++) {
+        float step[2 * DMM_MAX_NODES];
         for (d = 0; d < 2 * m->n_nodes; d++) {
             int free_dof = m->unk[d] >= 0;
             in->u[d] = free_dof ? (float)dmm_test_uniform(seed, -0.3, 0.3) : 0.0f;
             in->v[d] = free_dof ? (float)dmm_test_uniform(seed, -20.0, 20.0) : 0.0f;
             in->a[d] = free_dof ? (float)dmm_test_uniform(seed, -1e3, 1e3) : 0.0f;
-            set_iterate(in, d,
-                        free_dof ? in->u[d] + (float)dmm_test_uniform(seed, -0.2, 0.2)
-                                 : 0.0f);
+            step[d] = free_dof ? (float)dmm_test_uniform(seed, -0.2, 0.2) : 0.0f;
+        }
+        /* the integrator's history terms of this committed state */
+        (void)dmm_test_step_start(in, (float)act);
+        for (d = 0; d < 2 * m->n_nodes; d++) {
+            set_iterate(in, d, m->unk[d] >= 0 ? in->u[d] + step[d] : 0.0f);
         }
         for (p = 0; p < m->n_panels; p++) {
             in->lams[p] = (float)dmm_test_uniform(seed, -0.1, 0.1);
@@ -480,10 +484,10 @@ static double core_entry(const dmm_instance *in, int r, int c)
 {
     const dmm_model *m = in->model;
     if (m->jac_kind == DMM_JAC_BAND &&
-        (r - c > (int)m->band_lower || c - r > (int)m->band_upper)) {
+        (r - c > (int)m->band || c - r > (int)m->band)) {
         return 0.0;
     }
-    return (double)in->jac[dmm_asm_jac_index(m, (uint32_t)r, (uint32_t)c)];
+    return (double)in->jac[dmm_test_jac_index(m, (uint32_t)r, (uint32_t)c)];
 }
 
 static void collect(dmm_instance *in, float act)

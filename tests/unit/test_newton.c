@@ -38,7 +38,7 @@ static float ramp(int k)
 /* Appendix B at dt = 0.025 after HISTORY converged steps of the ramp. */
 static void replay(uint8_t integ)
 {
-    dmm_config cfg = dmm_config_default(0.025f);
+    dmm_settings cfg = dmm_settings_default(0.025f);
     int k;
     cfg.integrator = integ;
     dmm_test_appendix_b(&fx.store, &fx.model);
@@ -56,7 +56,7 @@ static double start_residual(uint8_t integ)
     dmm_asm_norms n;
     float act;
     replay(integ);
-    act = dmm_step_start(in, NEXT_ACT); /* the iterate dmm_step starts from */
+    act = dmm_test_step_start(in, NEXT_ACT); /* the iterate dmm_step starts from */
     assert_int_equal(dmm_asm_eval(in, act, 0, &n), DMM_CONVERGED);
     return (double)n.residual;
 }
@@ -82,8 +82,8 @@ static double newton_update(dmm_instance *in, float act)
     assert_int_equal(dmm_asm_eval(in, act, 1, &n), DMM_CONVERGED);
     {
         dmm_lu_shape sh = m->jac_kind == DMM_JAC_BAND
-                              ? dmm_lu_band(m->n_unknowns, m->band_lower,
-                                            m->band_upper, in->reach)
+                              ? dmm_lu_band(m->n_unknowns, m->band,
+                                            m->band, in->reach)
                               : dmm_lu_dense(m->n_unknowns, in->reach);
         assert_int_equal(dmm_lu_factor(in->jac, &sh, in->piv), 0);
         dmm_lu_solve(in->jac, &sh, in->piv, in->rhs);
@@ -340,7 +340,7 @@ static void test_info_after_step(void **state)
  * 10^5 steps of 1 ms (and, at 1 kHz, stops moving after 2^24 steps). */
 static void test_time_is_steps_times_dt(void **state)
 {
-    dmm_config cfg = dmm_config_default(0.001f);
+    dmm_settings cfg = dmm_settings_default(0.001f);
     uint32_t k;
     (void)state;
     cfg.integrator = DMM_STATIC;
@@ -357,8 +357,10 @@ static void test_time_is_steps_times_dt(void **state)
     assert_true(fx.inst.t == 0.0f);
 }
 
-/* Too few iterations far from the solution: not committed, reported. */
-static void test_not_converged_is_not_committed(void **state)
+/* Too few iterations far from the solution.  A fixed count commits the
+ * iterate all the same (SPEC.md 7, real-time iteration) and says so;
+ * converging Newton that hits its cap does not commit. */
+static void test_not_converged_commit_rule(void **state)
 {
     dmm_instance *in = &fx.inst;
     float u2;
@@ -366,6 +368,17 @@ static void test_not_converged_is_not_committed(void **state)
     replay(DMM_WILSON);
     u2 = in->u[2];
     in->cfg.iterations = 1; /* residual 0.7 N after one update, > 10 tol */
+    assert_int_equal(dmm_step(in, NEXT_ACT), DMM_OK);
+    assert_int_equal(in->info.outcome, DMM_NOT_CONVERGED);
+    assert_true(in->u[2] != u2);
+    assert_true(in->t == (float)(HISTORY + 1) * 0.025f);
+    assert_int_equal(in->info.steps, HISTORY + 1);
+    assert_int_equal(in->info.failed_steps, 0);
+
+    replay(DMM_WILSON);
+    u2 = in->u[2];
+    in->cfg.iterations = 0;
+    in->cfg.max_iterations = 1;
     assert_int_equal(dmm_step(in, NEXT_ACT), DMM_ERR_STEP_FAILED);
     assert_int_equal(in->info.outcome, DMM_NOT_CONVERGED);
     assert_true(in->u[2] == u2);
@@ -386,7 +399,7 @@ int main(void)
         cmocka_unit_test(test_fixed_count_no_early_exit),
         cmocka_unit_test(test_converge_mode),
         cmocka_unit_test(test_info_after_step),
-        cmocka_unit_test(test_not_converged_is_not_committed),
+        cmocka_unit_test(test_not_converged_commit_rule),
         cmocka_unit_test(test_time_is_steps_times_dt),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -61,7 +61,7 @@ typedef struct {
 
 static drift run_ramp_hold(uint8_t integ, uint16_t iterations)
 {
-    dmm_config cfg = dmm_config_default(0.025f);
+    dmm_settings cfg = dmm_settings_default(0.025f);
     drift d = {0.0, 0.0, 0.0, 0.0};
     int k;
     cfg.integrator = integ;

@@ -92,9 +92,9 @@ kdef=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
     $c["method"] == "ours" { print $c["iterations"]; exit }' "$CSV")
 echo >>"$BLK/targets"
 if [ "$kmax" = "$kdef" ]; then
-    echo "The smallest count within 1e-4 on every model is $kmax; the default (DMM_DEVICE_ITERATIONS) is $kdef: met." >>"$BLK/targets"
+    echo "The smallest count within 1e-4 on every model is $kmax; the default (DMM_TICK_ITERATIONS) is $kdef: met." >>"$BLK/targets"
 else
-    echo "The smallest count within 1e-4 on every model is $kmax; the default (DMM_DEVICE_ITERATIONS) is $kdef: **not met**." >>"$BLK/targets"
+    echo "The smallest count within 1e-4 on every model is $kmax; the default (DMM_TICK_ITERATIONS) is $kdef: **not met**." >>"$BLK/targets"
 fi
 
 # ------------------------------------------------------------ machine

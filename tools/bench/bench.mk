@@ -9,11 +9,11 @@ BENCH_DIR := $(BUILD)/bench
 BENCH_HOST := $(BENCH_DIR)/bench_host
 
 $(BENCH_HOST): tools/bench/bench_host.c tools/bench/dmm_baseline.c \
-               tools/bench/dmm_baseline.h $(LIBHOST) $(LIBCORE)
+               tools/bench/dmm_baseline.h $(HOST_LIBS)
 	@mkdir -p $(dir $@)
 	@$(if $(V),,echo "  LD      $@")
 	$(Q)$(CC) $(CPPFLAGS) -Itools/bench $(HOST_CFLAGS) tools/bench/bench_host.c \
-	    tools/bench/dmm_baseline.c $(LIBHOST) $(LIBCORE) $(LDLIBS) -o $@
+	    tools/bench/dmm_baseline.c $(HOST_LIBS) $(LDLIBS) -o $@
 
 .PHONY: bench
 bench: deps $(BENCH_HOST) $(BUILD)/dmm-mkmuscle $(BUILD)/dmmgen \

@@ -26,8 +26,10 @@
 #define BENCH_TICKS BENCH_STEPS
 #endif
 
-static float bench_mem[BENCH_MEM_LEN];
-static uint16_t bench_piv[BENCH_PIV_LEN];
+static float bench_state[BENCH_STATE_LEN];
+static float bench_work[BENCH_WORK_LEN];
+static uint16_t bench_index[BENCH_INDEX_LEN];
+static const dmm_storage bench_mem = DMM_STORAGE(bench_state, bench_work, bench_index);
 static dmm_tick bench_tick;
 
 #ifdef BENCH_BASELINE
@@ -56,7 +58,8 @@ void __attribute__((noinline)) bench_tick_end(void)
 static dmm_status bench_step(float a)
 {
 #ifdef BENCH_BASELINE
-    return dmm_step_with(&bench_tick.core, a, dmm_baseline_newton, &bench_base);
+    dmm_inputs in = {a, 0, 0};
+    return dmm_step_with(&bench_tick.core, &in, dmm_baseline_newton, &bench_base);
 #else
     return dmm_tick_step(&bench_tick, a);
 #endif
@@ -66,9 +69,9 @@ int main(void)
 {
     const dmm_schedule *sc = &bench_schedule;
     uint32_t k, failed = 0u;
-    unsigned ram = (unsigned)(sizeof bench_mem + sizeof bench_piv + sizeof bench_tick);
-    if (dmm_tick_init(&bench_tick, &bench_model, &bench_config, bench_mem, BENCH_MEM_LEN,
-                      bench_piv, BENCH_PIV_LEN) != DMM_OK ||
+    unsigned ram = (unsigned)(sizeof bench_state + sizeof bench_work + sizeof bench_index +
+                              sizeof bench_tick);
+    if (dmm_tick_init(&bench_tick, &bench_model, &bench_config, &bench_mem) != DMM_OK ||
         dmm_tick_reset(&bench_tick, dmm_run_activation(sc, 0u)) != DMM_OK) {
         return 1;
     }
@@ -78,7 +81,6 @@ int main(void)
                           bench_base_piv, bench_base_row) != 0) {
         return 1;
     }
-    bench_tick.core.cfg.accept_unconverged = 1u;
     ram += (unsigned)(sizeof bench_base_mem + sizeof bench_base_piv + sizeof bench_base_row);
 #endif
     for (k = 1u; k <= BENCH_TICKS && k <= BENCH_STEPS; k++) {

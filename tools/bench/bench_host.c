@@ -20,6 +20,7 @@
 #include <time.h>
 
 #include "dmm_baseline.h"
+#include "dmm_tick.h"
 #include "dmm_cli.h"
 #include "dmm_reader.h"
 
@@ -32,9 +33,10 @@
 static dmm_input bh_in;
 static float bh_force[BH_MAX_STEPS + 1u];
 static float bh_u[BH_MAX_STEPS + 1u][DMM_MAX_DOFS];
-static float bh_mem[DMM_MEM_LEN(DMM_MAX_NODES, DMM_MAX_BARS, DMM_MAX_PANELS,
-                                DMM_MAX_UNKNOWNS, DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)];
-static uint16_t bh_piv[DMM_PIV_LEN(DMM_MAX_UNKNOWNS)];
+static float bh_state[DMM_MAX_STATE_LEN];
+static float bh_work[DMM_MAX_WORK_LEN];
+static uint16_t bh_index[DMM_MAX_INDEX_LEN];
+static const dmm_storage bh_mem = DMM_STORAGE(bh_state, bh_work, bh_index);
 static float bh_base_mem[DMM_BASELINE_MEM_LEN(DMM_MAX_NODES, DMM_MAX_PANELS)];
 static uint16_t bh_base_piv[DMM_BASELINE_N(DMM_MAX_NODES, DMM_MAX_PANELS)];
 static uint16_t bh_base_row[DMM_MAX_UNKNOWNS];
@@ -65,16 +67,14 @@ static int bh_cmp(const void *a, const void *b)
 static bh_result bh_run(uint32_t iterations, int base, int record)
 {
     const dmm_model *m = &bh_in.model;
-    dmm_config c = bh_in.p.cfg;
+    dmm_settings c = bh_in.p.cfg;
     dmm_instance s;
     dmm_baseline b;
     bh_result r = {0.0, 0.0, 0u};
     double fmax = 0.0, umax = 0.0, fdev = 0.0, udev = 0.0;
     uint32_t k, d, nd = 2u * m->n_nodes, steps = bh_in.p.steps;
     c.iterations = (uint16_t)iterations; /* the baseline: for the commit rule */
-    c.accept_unconverged = (uint8_t)(iterations != 0u);
-    if (dmm_init(&s, m, &c, bh_mem, (uint32_t)(sizeof bh_mem / sizeof bh_mem[0]), bh_piv,
-                 DMM_PIV_LEN(DMM_MAX_UNKNOWNS)) != DMM_OK ||
+    if (dmm_init(&s, m, &c, &bh_mem) != DMM_OK ||
         dmm_reset(&s, dmm_run_activation(&bh_in.p.sched, 0u)) != DMM_OK ||
         dmm_baseline_init(&b, &s, iterations, bh_base_mem,
                           (uint32_t)(sizeof bh_base_mem / sizeof bh_base_mem[0]),
@@ -85,7 +85,8 @@ static bh_result bh_run(uint32_t iterations, int base, int record)
     for (k = 1; k <= steps; k++) {
         float a = dmm_run_activation(&bh_in.p.sched, k);
         double t0 = bh_now_ns();
-        dmm_status st = base ? dmm_step_with(&s, a, dmm_baseline_newton, &b)
+        dmm_inputs in = {a, 0, 0};
+        dmm_status st = base ? dmm_step_with(&s, &in, dmm_baseline_newton, &b)
                              : dmm_step(&s, a);
         bh_tick_ns[k - 1u] = bh_now_ns() - t0;
         r.failed += st != DMM_OK;
@@ -163,7 +164,7 @@ int main(int argc, char **argv)
     printf("unknowns %u\n", (unsigned)m->n_unknowns);
     printf("baseline_unknowns %u\n", (unsigned)DMM_BASELINE_N(m->n_nodes, m->n_panels));
     printf("jacobian %s\n", m->jac_kind == DMM_JAC_BAND ? "band" : "dense");
-    printf("half_bandwidth %u\n", (unsigned)m->band_lower);
+    printf("half_bandwidth %u\n", (unsigned)m->band);
     printf("steps %u\n", (unsigned)bh_in.p.steps);
     printf("dt %g\n", (double)bh_in.p.cfg.dt);
     conv = bh_run(0u, 0, 1);
@@ -173,9 +174,9 @@ int main(int argc, char **argv)
         return 1;
     }
     k_ours = bh_sweep("ours", BH_MAX_K_OURS, 0);
-    printf("dev_ours_default %.3g\n", bh_run(DMM_DEVICE_ITERATIONS, 0, 0).dev);
+    printf("dev_ours_default %.3g\n", bh_run(DMM_TICK_ITERATIONS, 0, 0).dev);
     k_base = bh_sweep("base", BH_MAX_K_BASE, 1);
-    printf("ns_ours %.0f\n", bh_time(DMM_DEVICE_ITERATIONS, 0));
+    printf("ns_ours %.0f\n", bh_time(DMM_TICK_ITERATIONS, 0));
     printf("ns_base %.0f\n", bh_time(k_base != 0u ? k_base : BH_MAX_K_BASE, 1));
     (void)k_ours;
     return 0;

@@ -12,7 +12,7 @@
  */
 #include "dmm_baseline.h"
 
-#include "dmm_config.h"
+#include "dmm_capacity.h"
 #include "dmm_lu.h"
 
 int dmm_baseline_init(dmm_baseline *b, const dmm_instance *s, uint32_t iterations,

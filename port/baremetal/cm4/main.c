@@ -18,8 +18,10 @@
 #include "dmm_tick.h"
 
 /* The whole state of the muscle: static, sized by the generated macros. */
-static float fw_mem[APPENDIX_B_MEM_LEN];
-static uint16_t fw_piv[APPENDIX_B_PIV_LEN];
+static float fw_state[APPENDIX_B_STATE_LEN];
+static float fw_work[APPENDIX_B_WORK_LEN];
+static uint16_t fw_index[APPENDIX_B_INDEX_LEN];
+static const dmm_storage fw_mem = DMM_STORAGE(fw_state, fw_work, fw_index);
 static dmm_tick fw_tick;
 
 /* Fully buffered stdout: one semihosting write per 4 KiB, not per value. */
@@ -33,8 +35,7 @@ static void fw_put(void *ctx, const char *text, size_t len)
 static int fw_setup(const dmm_schedule *sc)
 {
     dmm_status st = dmm_tick_init(&fw_tick, &appendix_b_model, &appendix_b_config,
-                                  fw_mem, APPENDIX_B_MEM_LEN, fw_piv,
-                                  APPENDIX_B_PIV_LEN);
+                                  &fw_mem);
     /* The host CLI resets to a(0) after init; dmm_tick_init leaves the
      * muscle at rest with activation 0, so this only matters for a
      * schedule that starts active. */
@@ -56,7 +57,7 @@ static int fw_setup(const dmm_schedule *sc)
 
 static void fw_report_failure(dmm_status st, uint32_t k, const dmm_schedule *sc)
 {
-    const dmm_tick_output_t *o = dmm_tick_output(&fw_tick);
+    const dmm_tick_outputs *o = dmm_tick_output(&fw_tick);
     fprintf(stderr,
             "dmm firmware: appendix_b: tick %u of %u (t = %g s) failed: status %d, "
             "outcome %u, max |R| = %g N, max |V/V0 - 1| = %g\n",

@@ -54,14 +54,15 @@ const dmm_model appendix_b_model = {
     .insertion = 3,
     .force_length = 0,
     .jac_kind = 0,
-    .band_lower = 4,
-    .band_upper = 4,
+    .band = 4,
+    .n_driven = APPENDIX_B_N_DRIVEN,
     .jac_len = APPENDIX_B_JAC_LEN,
     .muscle_len0 = 30.4139996f,
     .lambda0 = 1.0f,
     .force_scale = 63.3470726f,
     .x0 = appendix_b_x0,
     .unk = appendix_b_unk,
+    .driven = 0,
     .mass = appendix_b_mass,
     .force = appendix_b_force,
     .bar = appendix_b_bar,
@@ -69,13 +70,20 @@ const dmm_model appendix_b_model = {
 };
 
 const dmm_tick_config appendix_b_config = {
-    .dt = 0.0250000004f,
-    .integrator = 0, /* wilson */
-    .theta = 1.39999998f,
-    .beta = 0.25f,
-    .gamma = 0.5f,
-    .velocity_dependence = 1,
-    .iterations = APPENDIX_B_ITERATIONS,
+    .core = {
+        .dt = 0.0250000004f,
+        .theta = 1.39999998f,
+        .beta = 0.25f,
+        .gamma = 0.5f,
+        .integrator = 0, /* wilson */
+        .velocity_dependence = 1,
+        .iterations = APPENDIX_B_ITERATIONS,
+        .max_iterations = 0,
+        .tol_residual = 0.0f,
+        .tol_constraint = 0.0f,
+        .max_step = 0.0f,
+    },
+    .fault_after = 0,
 };
 
 const dmm_schedule appendix_b_schedule = {

@@ -3,31 +3,43 @@
  * 'appendix-b' (input files FNV-1a-64 7002153cf7a1624f).  Do not edit: regenerate
  * with `make gen` (tools/dmmgen.c).  Units: mm, N, s, t.
  */
-#ifndef APPENDIX_B_MODEL_H
-#define APPENDIX_B_MODEL_H
+#ifndef DMM_GEN_APPENDIX_B_MODEL_H
+#define DMM_GEN_APPENDIX_B_MODEL_H
 
 #include "dmm.h"
 #include "dmm_run.h"
 #include "dmm_tick.h"
 
-#if DMM_MODEL_FORMAT != 1
-#error "appendix_b_model.h was generated for model format 1: regenerate it with dmmgen (make gen)"
+#if DMM_MODEL_FORMAT != 2
+#error "appendix_b_model.h was generated for model format 2: regenerate it with dmmgen (make gen)"
+#endif
+
+#ifdef __cplusplus
+extern "C" {
 #endif
 
 #define APPENDIX_B_N_NODES 4u
 #define APPENDIX_B_N_BARS 4u
 #define APPENDIX_B_N_PANELS 1u
 #define APPENDIX_B_N_UNKNOWNS 5u
+#define APPENDIX_B_N_DRIVEN 0u
 #define APPENDIX_B_JAC_LEN 25u
 #define APPENDIX_B_ITERATIONS 3u
 #define APPENDIX_B_STEPS 40u
-/* caller storage: float appendix_b_mem[APPENDIX_B_MEM_LEN]; uint16_t appendix_b_piv[APPENDIX_B_PIV_LEN]; */
-#define APPENDIX_B_MEM_LEN DMM_MEM_LEN(APPENDIX_B_N_NODES, APPENDIX_B_N_BARS, APPENDIX_B_N_PANELS, \
-                              APPENDIX_B_N_UNKNOWNS, APPENDIX_B_JAC_LEN)
-#define APPENDIX_B_PIV_LEN DMM_PIV_LEN(APPENDIX_B_N_UNKNOWNS)
+/* Caller storage (dmm_storage), as dmm_state_len(), dmm_work_len() and
+ * dmm_index_len() of this model give it:
+ *   float appendix_b_state[APPENDIX_B_STATE_LEN], appendix_b_work[APPENDIX_B_WORK_LEN];
+ *   uint16_t appendix_b_index[APPENDIX_B_INDEX_LEN]; */
+#define APPENDIX_B_STATE_LEN 102u
+#define APPENDIX_B_WORK_LEN 51u
+#define APPENDIX_B_INDEX_LEN 25u
 
 extern const dmm_model appendix_b_model;
 extern const dmm_tick_config appendix_b_config;
 extern const dmm_schedule appendix_b_schedule;
 
-#endif /* APPENDIX_B_MODEL_H */
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DMM_GEN_APPENDIX_B_MODEL_H */

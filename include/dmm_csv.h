@@ -15,6 +15,10 @@
 
 #include "dmm.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef void (*dmm_csv_sink)(void *ctx, const char *text, size_t len);
 
 typedef struct {
@@ -35,5 +39,9 @@ unsigned dmm_csv_columns(const dmm_model *m);
 
 /* Formats x in the shortest way that reads back exactly; returns length. */
 size_t dmm_csv_float(char *buf, size_t cap, float x);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* DMM_CSV_H */

@@ -10,6 +10,12 @@
 
 #include "dmm_build.h"
 
+/* Does bar x join nodes a and b (either way round)? */
+static inline int dmm_desc_bar_joins(const dmm_desc_bar *x, uint32_t a, uint32_t b)
+{
+    return (x->node[0] == a && x->node[1] == b) || (x->node[0] == b && x->node[1] == a);
+}
+
 typedef struct {
     uint32_t n_unknowns; /* free DOFs + panels */
     uint32_t band;       /* max |row - column| over structural nonzeros */

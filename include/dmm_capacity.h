@@ -1,5 +1,5 @@
 /*
- * dmm_config.h - compile-time capacity of the host-side model storage.
+ * dmm_capacity.h - compile-time capacity of the host-side model storage.
  *
  * The core itself never allocates: every array it touches is owned by the
  * caller and sized from the model's own dimensions.  These limits size the
@@ -8,8 +8,8 @@
  * fit is refused with an error naming the limit.  Override any of them on
  * the compiler command line, e.g. -DDMM_MAX_NODES=512.
  */
-#ifndef DMM_CONFIG_H
-#define DMM_CONFIG_H
+#ifndef DMM_CAPACITY_H
+#define DMM_CAPACITY_H
 
 #ifndef DMM_MAX_NODES
 #define DMM_MAX_NODES 160 /* nodes in one model */
@@ -27,8 +27,20 @@
 #define DMM_MAX_DOFS (2 * DMM_MAX_NODES)
 #define DMM_MAX_UNKNOWNS (DMM_MAX_DOFS + DMM_MAX_PANELS)
 
+/* Instance storage that holds any model within these limits (host tools
+ * and tests keep one static instance of this size): at least
+ * dmm_state_len(), dmm_work_len() and dmm_index_len() of such a model, the
+ * Jacobian taken dense (tests/unit/test_storage.c holds these bounds to
+ * the functions). */
+#define DMM_MAX_STATE_LEN                                                      \
+    (18 * DMM_MAX_NODES + 2 * DMM_MAX_PANELS + DMM_MAX_DOFS + 6 * DMM_MAX_BARS + \
+     4 * DMM_MAX_PANELS)
+#define DMM_MAX_WORK_LEN                                                       \
+    (4 * DMM_MAX_NODES + 2 * DMM_MAX_UNKNOWNS + DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)
+#define DMM_MAX_INDEX_LEN (5 * DMM_MAX_UNKNOWNS)
+
 #if DMM_MAX_UNKNOWNS > 32000
 #error "DMM_MAX_UNKNOWNS must fit the core's 16-bit indices"
 #endif
 
-#endif /* DMM_CONFIG_H */
+#endif /* DMM_CAPACITY_H */

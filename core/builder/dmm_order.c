@@ -7,6 +7,8 @@
  */
 #include "dmm_order.h"
 
+#include "dmm_assemble.h"
+
 #include <string.h>
 
 #define DMM_ORDER_NONE 0xFFFFu
@@ -29,9 +31,7 @@ static int dmm_order_adjacent(const dmm_desc *d, uint32_t a, uint32_t b)
 {
     uint32_t k;
     for (k = 0; k < d->n_bars; k++) {
-        const dmm_desc_bar *x = &d->bar[k];
-        if ((x->node[0] == a && x->node[1] == b) ||
-            (x->node[0] == b && x->node[1] == a)) {
+        if (dmm_desc_bar_joins(&d->bar[k], a, b)) {
             return 1;
         }
     }
@@ -169,13 +169,8 @@ static uint32_t dmm_order_number(const dmm_order_work *w, dmm_panel *panel,
 
 static uint32_t dmm_order_spread(const int16_t *idx, int count)
 {
-    int lo = 0x7FFF, hi = -1, c;
-    for (c = 0; c < count; c++) {
-        if (idx[c] >= 0) {
-            lo = idx[c] < lo ? idx[c] : lo;
-            hi = idx[c] > hi ? idx[c] : hi;
-        }
-    }
+    int lo, hi;
+    dmm_asm_span(idx, count, &lo, &hi);
     return hi > lo ? (uint32_t)(hi - lo) : 0u;
 }
 

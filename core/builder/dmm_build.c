@@ -38,11 +38,6 @@ static dmm_build_error dmm_build_fail(dmm_build_report *r, dmm_build_error e,
     return e;
 }
 
-static int dmm_build_positive(float x)
-{
-    return x > 0.0f && dmm_isfinite(x);
-}
-
 static dmm_build_error dmm_build_check_counts(const dmm_desc *d,
                                               dmm_build_report *r)
 {
@@ -64,8 +59,8 @@ static dmm_build_error dmm_build_check_counts(const dmm_desc *d,
 static dmm_build_error dmm_build_check_material(const dmm_material *m,
                                                 dmm_build_report *r)
 {
-    if (!dmm_build_positive(m->e_sheath) || !dmm_build_positive(m->e_tendon) ||
-        !dmm_build_positive(m->vmax) || !(m->sigma_max >= 0.0f) ||
+    if (!dmm_positive(m->e_sheath) || !dmm_positive(m->e_tendon) ||
+        !dmm_positive(m->vmax) || !(m->sigma_max >= 0.0f) ||
         !dmm_isfinite(m->sigma_max) || !(m->density >= 0.0f) ||
         !dmm_isfinite(m->density) || !dmm_isfinite(m->optimum_muscle_length) ||
         m->force_length > (uint8_t)DMM_FL_PIECEWISE) {
@@ -105,12 +100,6 @@ static float dmm_build_size(const dmm_desc *d)
     return big > 0.0f ? big : 1.0f;
 }
 
-static int dmm_build_same_bar(const dmm_desc_bar *a, const dmm_desc_bar *b)
-{
-    return (a->node[0] == b->node[0] && a->node[1] == b->node[1]) ||
-           (a->node[0] == b->node[1] && a->node[1] == b->node[0]);
-}
-
 static dmm_build_error dmm_build_check_bar(const dmm_desc *d, uint32_t k,
                                            float tiny, dmm_build_report *r)
 {
@@ -127,7 +116,7 @@ static dmm_build_error dmm_build_check_bar(const dmm_desc *d, uint32_t k,
         return dmm_build_fail(r, DMM_BUILD_BAR_TYPE, (int32_t)k, 0,
                               "bar type must be 1 (fibre), 2 (sheath) or 3 (tendon)");
     }
-    if (!dmm_build_positive(b->diameter) || !dmm_build_positive(b->depth)) {
+    if (!dmm_positive(b->diameter) || !dmm_positive(b->depth)) {
         return dmm_build_fail(r, DMM_BUILD_BAR_SIZE, (int32_t)k, 0,
                               "bar diameter and depth must be positive");
     }
@@ -138,7 +127,7 @@ static dmm_build_error dmm_build_check_bar(const dmm_desc *d, uint32_t k,
                               "bar has zero length");
     }
     for (m = 0; m < k; m++) {
-        if (dmm_build_same_bar(&d->bar[m], b)) {
+        if (dmm_desc_bar_joins(&d->bar[m], b->node[0], b->node[1])) {
             return dmm_build_fail(r, DMM_BUILD_BAR_DUPLICATE, (int32_t)k,
                                   (int32_t)m, "bar repeats an earlier bar");
         }
@@ -153,23 +142,11 @@ static int dmm_build_has_bar(const dmm_desc *d, uint32_t a, uint32_t b,
     uint32_t k;
     for (k = 0; k < d->n_bars; k++) {
         const dmm_desc_bar *x = &d->bar[k];
-        int joins = (x->node[0] == a && x->node[1] == b) ||
-                    (x->node[0] == b && x->node[1] == a);
-        if (joins && x->type == type) {
+        if (dmm_desc_bar_joins(x, a, b) && x->type == type) {
             return 1;
         }
     }
     return 0;
-}
-
-static void dmm_build_panel_coords(const dmm_desc *d, const uint16_t node[4],
-                                   float p[8])
-{
-    int k;
-    for (k = 0; k < 4; k++) {
-        p[2 * k] = d->xy[2u * node[k]];
-        p[2 * k + 1] = d->xy[2u * node[k] + 1];
-    }
 }
 
 static dmm_build_error dmm_build_check_panel_geometry(const dmm_desc *d,
@@ -179,7 +156,7 @@ static dmm_build_error dmm_build_check_panel_geometry(const dmm_desc *d,
     dmm_panel_geom g;
     float p[8];
     int c;
-    dmm_build_panel_coords(d, d->panel[k].node, p);
+    dmm_panel_gather(d->panel[k].node, d->xy, 0, p);
     if (dmm_panel_eval_into(p, &g, 0.0f, 0) != 0 || !(g.vol > 0.0f) ||
         !(dmm_absf(g.sine) > 1.0e-3f)) {
         return dmm_build_fail(r, DMM_BUILD_PANEL_DEGENERATE, (int32_t)k, 0,
@@ -340,7 +317,7 @@ static void dmm_build_panels(const dmm_desc *d, dmm_model_store *s)
         for (c = 0; c < 4; c++) {
             o->node[c] = d->panel[k].node[c];
         }
-        dmm_build_panel_coords(d, o->node, p);
+        dmm_panel_gather(o->node, d->xy, 0, p);
         (void)dmm_panel_eval_into(p, &g, 0.0f, 0);
         o->vol0 = g.vol;
         o->orient = g.sine > 0.0f ? 1.0f : -1.0f;
@@ -379,8 +356,7 @@ static void dmm_build_jacobian(const dmm_desc *d, const dmm_order_result *o,
     uint32_t n = o->n_unknowns;
     uint32_t w = 3u * o->band + 1u;
     int band = d->jacobian == 2u || (d->jacobian == 0u && w < n);
-    m->band_lower = (uint16_t)o->band;
-    m->band_upper = (uint16_t)o->band;
+    m->band = (uint16_t)o->band;
     m->jac_kind = (uint8_t)(band ? DMM_JAC_BAND : DMM_JAC_DENSE);
     m->jac_len = band ? w * n : n * n;
 }
@@ -423,6 +399,8 @@ dmm_build_error dmm_build(const dmm_desc *d, dmm_model_store *s,
     m->unk = s->unk;
     m->mass = s->mass;
     m->force = s->force;
+    m->n_driven = 0u;
+    m->driven = 0;
     m->bar = s->bar;
     m->panel = s->panel;
     if (r != 0) {

@@ -1,0 +1,155 @@
+/*
+ * dmm_integ.c - the integrators of SPEC.md section 6: their coefficients,
+ * the history terms of a step, the driven DOFs (section 6a), the Newton
+ * start and the update of the state at t + dt.
+ */
+#include "dmm_integ.h"
+
+#include "dmm_math.h"
+
+/* v_s = c_v du + kv_v v + kv_a a and a_s likewise (SPEC.md s. 6). */
+dmm_integ_coef dmm_integ_coefs(const dmm_settings *c)
+{
+    dmm_integ_coef k;
+    float dt = c->dt;
+    k.h = dt;
+    k.w = 1.0f;
+    k.c_v = k.kv_v = k.kv_a = 0.0f;
+    k.c_a = k.ka_v = k.ka_a = 0.0f;
+    if (c->integrator == (uint8_t)DMM_WILSON) {
+        float h = c->theta * dt;
+        k.h = h;
+        k.w = c->theta;
+        k.c_a = 6.0f / (h * h);
+        k.ka_v = -6.0f / h;
+        k.ka_a = -2.0f;
+        k.c_v = 3.0f / h;
+        k.kv_v = -2.0f;
+        k.kv_a = -0.5f * h;
+    } else if (c->integrator == (uint8_t)DMM_NEWMARK) {
+        float b = c->beta;
+        float g = c->gamma;
+        k.c_a = 1.0f / (b * dt * dt);
+        k.ka_v = -1.0f / (b * dt);
+        k.ka_a = -(0.5f / b - 1.0f);
+        k.c_v = g / (b * dt);
+        k.kv_v = 1.0f - g / b;
+        k.kv_a = dt * (1.0f - 0.5f * g / b);
+    } else if (c->integrator == (uint8_t)DMM_VELOCITY) {
+        k.c_v = 1.0f / dt;
+    }
+    return k;
+}
+
+/* The history terms of every free DOF (locals first: a store through one
+ * float pointer could otherwise alias every other one). */
+static void dmm_integ_history(dmm_instance *s)
+{
+    const uint16_t *free_dof = s->free_dof;
+    const float *v = s->v, *a = s->a;
+    float *hv = s->hv, *ha = s->ha;
+    const dmm_integ_coef c = s->ic;
+    uint32_t i, n = s->n_free;
+    for (i = 0; i < n; i++) {
+        uint32_t d = free_dof[i];
+        hv[d] = c.kv_v * v[d] + c.kv_a * a[d];
+        ha[d] = c.ka_v * v[d] + c.ka_a * a[d];
+    }
+}
+
+/* A driven DOF moves linearly within the step (SPEC.md s. 6a): at the
+ * solve point u = u_d(t) + h s, v = s, a = 0, s its slope over the step. */
+static void dmm_integ_driven(dmm_instance *s, const float *drive_next)
+{
+    const dmm_model *m = s->model;
+    uint32_t k;
+    for (k = 0; k < m->n_driven; k++) {
+        uint32_t d = m->driven[k];
+        float slope = (drive_next[k] - s->drive[k]) / s->cfg.dt;
+        s->us[d] = s->drive[k] + s->ic.h * slope;
+        s->dus[d] = s->us[d] - s->u[d];
+        s->vs[d] = slope;
+    }
+}
+
+/* Where Newton starts: the multipliers of the last step, and the
+ * displacement extrapolated from the committed state at its velocity,
+ * du = h v (at most max_step), so that the solve point's velocity starts
+ * near v (v - h a / 2 for Wilson, v for Newmark) and not at the reversed
+ * -2 v that du = 0 gives the Wilson formula: at 1 kHz the force-velocity
+ * law then sends Newton far off.  (Extrapolating with the acceleration as
+ * well overshoots at coarse steps, where Wilson's accelerations ring.)
+ * Static steps start from the last state. */
+static void dmm_integ_predict(dmm_instance *s)
+{
+    float hv = s->cfg.integrator == (uint8_t)DMM_STATIC ? 0.0f : s->ic.h;
+    float big = 0.0f;
+    uint32_t k;
+    for (k = 0; k < s->n_free; k++) {
+        big = dmm_maxf(big, dmm_absf(hv * s->v[s->free_dof[k]]));
+    }
+    if (big > s->max_step) {
+        hv *= s->max_step / big; /* the step limit applies to it too */
+    }
+    for (k = 0; k < s->n_free; k++) {
+        uint32_t d = s->free_dof[k];
+        s->dus[d] = hv * s->v[d];
+        s->us[d] = s->u[d] + s->dus[d];
+    }
+    for (k = 0; k < s->model->n_panels; k++) {
+        s->lams[k] = s->lambda[k];
+    }
+}
+
+float dmm_integ_prepare(dmm_instance *s, float act_next, const float *drive_next)
+{
+    dmm_integ_history(s);
+    dmm_integ_driven(s, drive_next != 0 ? drive_next : s->drive);
+    dmm_integ_predict(s);
+    if (s->cfg.integrator == (uint8_t)DMM_WILSON) {
+        return s->activation + s->ic.w * (act_next - s->activation);
+    }
+    return act_next;
+}
+
+/* The free DOFs' state at t + dt from the solve point (SPEC.md s. 6). */
+static void dmm_integ_finish_free(dmm_instance *s)
+{
+    const dmm_settings *c = &s->cfg;
+    float dt = c->dt;
+    uint32_t i;
+    for (i = 0; i < s->n_free; i++) {
+        uint32_t d = s->free_dof[i];
+        float du = s->dus[d];
+        float acc = dmm_integ_accel(&s->ic, du, s->ha[d]);
+        if (c->integrator == (uint8_t)DMM_WILSON) {
+            float an = s->a[d] + (acc - s->a[d]) / c->theta;
+            s->an[d] = an;
+            s->un[d] = s->u[d] + dt * s->v[d] +
+                       (dt * dt / 6.0f) * (an + 2.0f * s->a[d]);
+            s->vn[d] = s->v[d] + 0.5f * dt * (an + s->a[d]);
+        } else if (c->integrator == (uint8_t)DMM_NEWMARK) {
+            s->an[d] = acc;
+            s->un[d] = s->us[d];
+            s->vn[d] = s->v[d] + dt * ((1.0f - c->gamma) * s->a[d] + c->gamma * acc);
+        } else {
+            s->an[d] = 0.0f;
+            s->un[d] = s->us[d];
+            s->vn[d] = c->integrator == (uint8_t)DMM_VELOCITY ? du / dt : 0.0f;
+        }
+    }
+}
+
+void dmm_integ_finish(dmm_instance *s, const float *drive_next)
+{
+    const dmm_model *m = s->model;
+    const float *next = drive_next != 0 ? drive_next : s->drive;
+    uint32_t k;
+    dmm_integ_finish_free(s);
+    for (k = 0; k < m->n_driven; k++) {
+        uint32_t d = m->driven[k];
+        s->un[d] = next[k];
+        s->vn[d] = s->vs[d];
+        s->an[d] = 0.0f;
+    }
+}

@@ -1,0 +1,42 @@
+/*
+ * dmm_integ.h - core-internal: the time integrators of SPEC.md section 6
+ * behind one interface.  Only this module knows Wilson-theta, Newmark,
+ * velocity and static; the assembly and the Newton iteration read what it
+ * prepared (dmm_integ_coef, the history terms hv and ha, the driven DOFs'
+ * solve-point values).
+ *
+ * A step is  dmm_integ_prepare -> Newton on dus, lams -> dmm_integ_finish.
+ */
+#ifndef DMM_INTEG_H
+#define DMM_INTEG_H
+
+#include "dmm.h"
+
+/* The coefficients of inst->cfg (integrator, dt, theta, beta, gamma). */
+dmm_integ_coef dmm_integ_coefs(const dmm_settings *cfg);
+
+/* Start of a step: the history terms hv, ha of every free DOF from the
+ * committed state, the driven DOFs' solve-point displacement and velocity
+ * (from their values at t and drive_next at t + dt; NULL: held), and the
+ * Newton start (dmm_integ_predict).  Returns the activation at the solve
+ * point for the activation act_next at t + dt. */
+float dmm_integ_prepare(dmm_instance *inst, float act_next,
+                        const float *drive_next);
+
+/* The candidate state un, vn, an at t + dt from the solve point (every
+ * free and driven DOF; a fixed DOF stays 0). */
+void dmm_integ_finish(dmm_instance *inst, const float *drive_next);
+
+/* The solve point's velocity of a free DOF from its increment: inline,
+ * the assembly's innermost use of the integrator. */
+static inline float dmm_integ_velocity(const dmm_integ_coef *c, float du, float hv)
+{
+    return c->c_v * du + hv;
+}
+
+static inline float dmm_integ_accel(const dmm_integ_coef *c, float du, float ha)
+{
+    return c->c_a * du + ha;
+}
+
+#endif /* DMM_INTEG_H */

@@ -1,0 +1,215 @@
+/*
+ * dmm_newton.c - the Newton iteration of one time step at its solve point
+ * (SPEC.md section 7): a fixed count of limited updates (the device's
+ * schedule), or safeguarded updates to convergence (the host's).
+ */
+#include "dmm_newton.h"
+
+#include "dmm_lu.h"
+#include "dmm_math.h"
+
+#define DMM_DEFAULT_MAX_ITER 100u
+
+/* Factors the assembled Jacobian, dense or band as the model says. */
+dmm_outcome dmm_newton_factor(dmm_instance *s, const dmm_lu_shape *sh)
+{
+    uint32_t bad = dmm_lu_factor(s->jac, sh, s->piv);
+    if (bad != 0u) {
+        s->info.failed_unknown = (int16_t)(bad - 1u);
+        return DMM_SINGULAR;
+    }
+    return DMM_ASM_OK;
+}
+
+/* Solves J dz = -[R; c] with the Jacobian just assembled, into s->dz:
+ * in place in rhs, whose buffer then becomes dz (and dz's the next rhs,
+ * which every assembly clears first), so nothing is copied. */
+static dmm_outcome dmm_newton_solve(dmm_instance *s)
+{
+    const dmm_model *m = s->model;
+    dmm_lu_shape sh = dmm_asm_shape(s);
+    float *x = s->rhs;
+    uint32_t k;
+    if (dmm_newton_factor(s, &sh) != DMM_ASM_OK) {
+        return DMM_SINGULAR;
+    }
+    dmm_lu_solve(s->jac, &sh, s->piv, x);
+    s->rhs = s->dz;
+    s->dz = x;
+    for (k = 0; k < m->n_unknowns; k++) {
+        if (!dmm_isfinite(x[k])) {
+            return DMM_NONFINITE;
+        }
+    }
+    return DMM_ASM_OK;
+}
+
+/* z += alpha dz */
+static void dmm_newton_move(dmm_instance *s, float alpha)
+{
+    const dmm_model *m = s->model;
+    uint32_t k;
+    for (k = 0; k < s->n_free; k++) {
+        uint32_t d = s->free_dof[k];
+        s->dus[d] += alpha * s->dz[m->unk[d]];
+    }
+    for (k = 0; k < m->n_panels; k++) {
+        s->lams[k] += alpha * s->dz[m->panel[k].lam];
+    }
+}
+
+/* The fraction of dz to take: all of it, unless a displacement would move
+ * by more than max_step.  Far from the solution (a soft structure at rest
+ * under its first load) a full Newton correction can be many times the
+ * bar lengths; near it the limit never binds, so convergence stays
+ * quadratic.  The cost is the same every iteration. */
+static float dmm_newton_fraction(const dmm_instance *s)
+{
+    const dmm_model *m = s->model;
+    float big = 0.0f;
+    uint32_t k;
+    for (k = 0; k < s->n_free; k++) {
+        big = dmm_maxf(big, dmm_absf(s->dz[m->unk[s->free_dof[k]]]));
+    }
+    return big > s->max_step ? s->max_step / big : 1.0f;
+}
+
+/* A Newton update with the step limit (the device's iteration). */
+static dmm_outcome dmm_newton_update(dmm_instance *s)
+{
+    dmm_outcome o = dmm_newton_solve(s);
+    if (o == DMM_ASM_OK) {
+        dmm_newton_move(s, dmm_newton_fraction(s));
+    }
+    return o;
+}
+
+static dmm_outcome dmm_newton_classify(const dmm_instance *s, const dmm_asm_norms *n)
+{
+    if (n->residual <= s->tol_r && n->constraint <= s->tol_g) {
+        return DMM_CONVERGED;
+    }
+    if (n->residual <= 10.0f * s->tol_r && n->constraint <= 10.0f * s->tol_g) {
+        return DMM_INACCURATE;
+    }
+    return DMM_NOT_CONVERGED;
+}
+
+/* Exactly cfg.iterations updates (the device's fixed schedule), then the residual at the last iterate. */
+static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n)
+{
+    uint32_t k;
+    dmm_outcome o;
+    for (k = 0; k < s->cfg.iterations; k++) {
+        o = dmm_asm_eval(s, act, 1, n);
+        if (o == DMM_ASM_OK) {
+            o = dmm_newton_update(s);
+        }
+        if (o != DMM_ASM_OK) {
+            return o;
+        }
+        s->info.iterations = (uint16_t)(k + 1u);
+    }
+    o = dmm_asm_eval(s, act, 0, n);
+    return o == DMM_ASM_OK ? dmm_newton_classify(s, n) : o;
+}
+
+/* The size of an iterate's error: the residual in units of the model's
+ * force scale, or the relative volume error, whichever is worse. */
+static float dmm_newton_merit(const dmm_instance *s, const dmm_asm_norms *n)
+{
+    return dmm_maxf(n->residual / s->model->force_scale, n->constraint);
+}
+
+/* How an update is accepted: a polishing update always; a loose one when
+ * its merit is at most twice the last (lets a Newton path whose residual
+ * rises before it falls go on); a monotone one only when it decreases the
+ * merit (Armijo, 1e-4), which breaks Newton's cycling across a kink. */
+typedef enum { DMM_ACCEPT_ANY, DMM_ACCEPT_LOOSE, DMM_ACCEPT_MONOTONE } dmm_newton_rule;
+
+static int dmm_newton_acceptable(dmm_newton_rule rule, float merit, float merit0, float alpha)
+{
+    if (rule == DMM_ACCEPT_ANY) {
+        return 1;
+    }
+    if (rule == DMM_ACCEPT_LOOSE) {
+        return merit <= 2.0f * merit0;
+    }
+    return merit <= (1.0f - 1.0e-4f * alpha) * merit0;
+}
+
+/* Moves by alpha dz and assembles there, halving the move (up to 30 times)
+ * while the rule refuses it; the last move is kept if it evaluates.  A move
+ * to where a bar or panel collapses is always halved. */
+static dmm_outcome dmm_newton_try(dmm_instance *s, float act, float alpha,
+                                      float merit0, dmm_newton_rule rule,
+                                      dmm_asm_norms *n)
+{
+    dmm_outcome o = DMM_COLLAPSED;
+    int tries;
+    dmm_newton_move(s, alpha);
+    for (tries = 0; tries < 30; tries++) {
+        o = dmm_asm_eval(s, act, 1, n);
+        if (o == DMM_ASM_OK &&
+            (tries == 29 || dmm_newton_acceptable(rule, dmm_newton_merit(s, n), merit0, alpha))) {
+            return o;
+        }
+        alpha *= 0.5f;
+        dmm_newton_move(s, -alpha);
+    }
+    return o;
+}
+
+/* Within tolerance, within 10x tolerance, or neither, in tolerance units. */
+static float dmm_newton_scaled(const dmm_instance *s, const dmm_asm_norms *n)
+{
+    return dmm_maxf(n->residual / s->tol_r, n->constraint / s->tol_g);
+}
+
+/* Host mode: limited, safeguarded Newton updates until within tolerance,
+ * then one more (it takes the error to rounding level even along soft
+ * directions, where a small residual can still mean a visible error), at
+ * most max_iterations updates.  Stops early when float rounding stalls the
+ * residual within 10x tolerance (outcome DMM_INACCURATE). */
+static dmm_outcome dmm_newton_converge(dmm_instance *s, float act,
+                                       dmm_asm_norms *n)
+{
+    uint32_t cap = s->cfg.max_iterations != 0u ? s->cfg.max_iterations
+                                               : DMM_DEFAULT_MAX_ITER;
+    float last = 3.0e38f;
+    float best = 3.0e38f;
+    uint32_t k, since_best = 0;
+    int polished = 0;
+    dmm_outcome o = dmm_asm_eval(s, act, 1, n);
+    for (k = 0; o == DMM_ASM_OK; k++) {
+        float scaled = dmm_newton_scaled(s, n);
+        float merit = dmm_newton_merit(s, n);
+        dmm_newton_rule rule;
+        if (scaled <= 1.0f) {
+            if (polished) {
+                return DMM_CONVERGED;
+            }
+            polished = 1;
+        } else if (k == cap || (scaled <= 10.0f && scaled > 0.5f * last)) {
+            return dmm_newton_classify(s, n);
+        }
+        last = scaled;
+        since_best = merit < best ? 0u : since_best + 1u;
+        best = merit < best ? merit : best;
+        /* six updates without a new best merit: Newton is cycling */
+        rule = polished ? DMM_ACCEPT_ANY
+                        : (since_best >= 6u ? DMM_ACCEPT_MONOTONE : DMM_ACCEPT_LOOSE);
+        o = dmm_newton_solve(s);
+        if (o == DMM_ASM_OK) {
+            o = dmm_newton_try(s, act, dmm_newton_fraction(s), merit, rule, n);
+        }
+        s->info.iterations = (uint16_t)(k + 1u);
+    }
+    return o;
+}
+
+dmm_outcome dmm_newton(dmm_instance *s, float act, dmm_asm_norms *n)
+{
+    return s->cfg.iterations != 0u ? dmm_newton_count(s, act, n)
+                                   : dmm_newton_converge(s, act, n);
+}
