@@ -3,6 +3,7 @@
  * ranges, --set overrides, and the activation file.
  */
 #include "dmm_params.h"
+#include "dmm_signal.h"
 
 #include <ctype.h>
 #include <stdio.h>
@@ -329,85 +330,24 @@ static int dmm_params_schedule(const dmm_pctx *c)
 
 /* ---------------------------------------------------------- activation file */
 
-/* The activation file named in PARAMS.DAT: relative to the model
- * directory, matched without regard to case like the model's own files. */
-static int dmm_actfile_locate(dmm_input *in, const char *name, char *path,
-                              dmm_err *e)
-{
-    const dmm_param_src *src = &in->p.src[DMM_KEY_ACTIVATION_FILE];
-    char dir[DMM_TEXT_PATH];
-    const char *base;
-    FILE *f;
-    if (name[0] == '/') {
-        snprintf(path, DMM_TEXT_PATH, "%s", name);
-    } else {
-        snprintf(path, DMM_TEXT_PATH, "%s/%s", in->dir, name);
-    }
-    f = fopen(path, "rb");
-    if (f != NULL) {
-        fclose(f);
-        return 0;
-    }
-    base = strrchr(path, '/');
-    snprintf(dir, sizeof dir, "%.*s", (int)(base - path), path);
-    if (dmm_text_find(dir, base + 1, path, DMM_TEXT_PATH, e) == 1) {
-        return 0;
-    }
-    dmm_err_set(e, src->path, src->line, "activation_file '%s' is missing (no %s/%s)",
-                name, dir, base + 1);
-    return -1;
-}
-
-static int dmm_actfile_sample(dmm_input *in, char *line, const char *path,
-                              uint32_t ln, dmm_err *e)
-{
-    char *f[DMM_TEXT_MAX_FIELDS];
-    uint32_t k = in->n_act;
-    int n = dmm_text_fields(line, 1, f);
-    if (n != 2) {
-        dmm_err_set(e, path, ln, "expected 2 fields (time activation), found %d", n);
-        return -1;
-    }
-    if (k >= (uint32_t)DMM_READER_MAX_SAMPLES) {
-        dmm_err_set(e, path, ln, "more than %d samples", DMM_READER_MAX_SAMPLES);
-        return -1;
-    }
-    if (dmm_text_float(f[0], "time", path, ln, &in->act_t[k], e) != 0 ||
-        dmm_text_float(f[1], "activation", path, ln, &in->act_a[k], e) != 0) {
-        return -1;
-    }
-    if (!(in->act_a[k] >= 0.0f && in->act_a[k] <= 1.0f)) {
-        dmm_err_set(e, path, ln, "activation %s is outside [0, 1]", f[1]);
-        return -1;
-    }
-    if (k > 0u && !(in->act_t[k] > in->act_t[k - 1u])) {
-        dmm_err_set(e, path, ln,
-                    "time %s does not increase (previous sample at %g); times "
-                    "must be strictly increasing",
-                    f[0], (double)in->act_t[k - 1u]);
-        return -1;
-    }
-    in->n_act++;
-    return 0;
-}
-
+/* The activation file named in PARAMS.DAT (dmm_signal: relative to the
+ * model directory, plain text or OpenSim storage, values in [0, 1]). */
 static int dmm_actfile_read(dmm_input *in, const char *name, dmm_err *e)
 {
-    dmm_text t;
-    char *line;
-    int rc = 0;
-    if (dmm_actfile_locate(in, name, in->p.activation_file, e) != 0 ||
-        dmm_text_open(&t, in->p.activation_file, e) != 0) {
-        return -1;
+    static const char *const label[1] = {"activation"};
+    const dmm_param_src *src = &in->p.src[DMM_KEY_ACTIVATION_FILE];
+    const dmm_signal_spec spec = {1u, label, "activation", 0.0f, 1.0f};
+    dmm_signal sig;
+    int rc = -1;
+    sig.t = in->act_t;
+    sig.v = in->act_a;
+    sig.cap = (uint32_t)DMM_READER_MAX_SAMPLES;
+    sig.len = 0u;
+    if (dmm_signal_locate(in->dir, name, dmm_key_name[DMM_KEY_ACTIVATION_FILE], src->path,
+                          src->line, in->p.activation_file, e) == 0) {
+        rc = dmm_signal_read(in->p.activation_file, &spec, &sig, e);
     }
-    while (rc == 0 && (line = dmm_text_next(&t)) != NULL) {
-        rc = dmm_actfile_sample(in, line, t.path, t.line, e);
-    }
-    dmm_text_close(&t);
-    if (rc == 0 && in->n_act == 0u) {
-        dmm_err_set(e, in->p.activation_file, 0, "no samples (lines 'time activation')");
-        rc = -1;
-    }
+    in->n_act = sig.len;
     in->p.sched.table_t = in->act_t;
     in->p.sched.table_a = in->act_a;
     in->p.sched.table_len = in->n_act;
