@@ -14,6 +14,7 @@
 
 #include "dmm_signal.h"
 #include "dmm_test.h"
+#include "dmm_text.h" /* dmm_err; and marks the suite host-only (firmware.mk) */
 
 #define CAP 8u
 #define COLS 4u
