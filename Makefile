@@ -172,6 +172,7 @@ $(BUILD)/checks/soak: tests/checks/soak.c $(LIBHOST) $(LIBBUILDER) $(LIBMODELS) 
 	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) $^ $(LDLIBS) -o $@
 
 FUZZ_SRC := tests/fuzz/fuzz_reader.c $(CORE_SRC) $(BUILDER_SRC) port/host/dmm_text.c \
+            port/host/dmm_signal.c \
             port/host/dmm_reader.c port/host/dmm_params.c
 $(BUILD)/fuzz/fuzz_reader: $(FUZZ_SRC) $(ALL_HEADERS)
 	@mkdir -p $(dir $@)

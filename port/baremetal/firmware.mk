@@ -131,7 +131,7 @@ CROSS_ARCH := -mthumb -mcpu=cortex-a7 -mfpu=vfpv4 -mfloat-abi=hard
 CROSS_DIR := $(BUILD)/cross
 CROSS_CMOCKA_H ?= /usr/include/cmocka.h
 CROSS_CMOCKA_LIB ?= /usr/lib/arm-linux-gnueabihf/libcmocka.so.0
-CROSS_HOST_ONLY := dmm_reader\.h|dmm_cli\.h|dmm_params\.h|dmm_text\.h
+CROSS_HOST_ONLY := dmm_reader\.h|dmm_cli\.h|dmm_params\.h|dmm_text\.h|dmm_signal\.h
 CROSS_UNIT_SRC ?= $(shell grep -L -E 'include "($(CROSS_HOST_ONLY))"' \
                     $(wildcard tests/unit/test_*.c tests/unit/xfail_*.c) /dev/null \
                     | grep -v /dev/null)
