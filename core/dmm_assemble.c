@@ -148,14 +148,15 @@ static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
     return DMM_ASM_OK;
 }
 
-/* Inertia M a_s and the external load F on every free DOF (locals as in
+/* Inertia M a_s and the external load F (at the solve point, set by
+ * dmm_inputs_loads) on every free DOF (locals as in
  * dmm_asm_trial_velocity). */
 static void dmm_asm_nodes(dmm_instance *inst, int want_jac)
 {
     const dmm_model *m = inst->model;
     const uint16_t *free_dof = inst->free_dof;
     const int16_t *unk = m->unk;
-    const float *mass = m->mass, *force = m->force;
+    const float *mass = m->mass, *force = inst->fs;
     const float *dus = inst->dus, *ha = inst->ha;
     float *rhs = inst->rhs;
     const dmm_integ_coef c = inst->ic;

@@ -45,7 +45,7 @@ static inline void dmm_bar_fibre(const dmm_bar *b, dmm_force_length fl, float ac
     float lam = s->len * b->inv_lopt;
     float dfl, dfp, dfv;
     float fl_val = dmm_law_active(fl, lam, &dfl);
-    float fp_val = dmm_law_passive(lam, &dfp);
+    float fp_val = dmm_law_passive_of(b->law, lam, &dfp);
     float fv_val = 1.0f;
     dfv = 0.0f;
     if (use_fv) {
@@ -88,6 +88,11 @@ static inline int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const floa
     s->rate = s->n[0] * s->dv[0] + s->n[1] * s->dv[1];
     if (b->type == (uint8_t)DMM_BAR_FIBRE) {
         dmm_bar_fibre(b, fl, act, use_fv, s);
+    } else if (b->law == (uint8_t)DMM_LAW_TOE) {
+        float slope;
+        s->force = b->stiff * dmm_law_toe(elong, b->toe, &slope);
+        s->k_len = b->stiff * slope;
+        s->k_rate = 0.0f;
     } else {
         s->force = b->stiff * elong;
         s->k_len = b->stiff;

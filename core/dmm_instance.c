@@ -36,27 +36,30 @@ static int dmm_settings_valid(const dmm_settings *c)
     return c->dt > 0.0f && dmm_isfinite(c->dt) && c->theta >= 1.0f &&
            dmm_isfinite(c->theta) && c->beta > 0.0f && dmm_isfinite(c->beta) &&
            c->gamma >= 0.0f && dmm_isfinite(c->gamma) &&
-           c->integrator <= (uint8_t)DMM_STATIC && c->tol_residual >= 0.0f &&
+           c->integrator <= (uint8_t)DMM_BDF2 && c->tol_residual >= 0.0f &&
            dmm_isfinite(c->tol_residual) && c->tol_constraint >= 0.0f &&
            dmm_isfinite(c->tol_constraint) && c->max_step >= 0.0f &&
            dmm_isfinite(c->max_step);
 }
 
-/* State: u, v, a, their candidates un, vn, an and the solve-point iterate
- * dus, us, vs (2 per node each: the iterate is not needed between steps,
- * but its fixed DOFs' zeros are, and a shared scratch would not keep
- * them), lambda and lams, the driven displacements, two output banks. */
+/* State: u, v, a, their candidates un, vn, an, the states before up, vp
+ * (BDF2), the solve-point iterate dus, us, vs and loads fs (2 per node
+ * each: the iterate is not needed between steps, but its fixed DOFs'
+ * zeros are, and a shared scratch would not keep them), lambda and lams,
+ * the driven displacements and loads at t, two output banks. */
 uint32_t dmm_state_len(const dmm_model *m)
 {
     if (m == 0) {
         return 0u;
     }
-    return 18u * (uint32_t)m->n_nodes + 2u * (uint32_t)m->n_panels +
-           (uint32_t)m->n_driven + 2u * dmm_outputs_len(m);
+    return 24u * (uint32_t)m->n_nodes + 2u * (uint32_t)m->n_panels +
+           (uint32_t)m->n_driven + (uint32_t)m->n_loads + 2u * dmm_outputs_len(m);
 }
 
 /* Scratch: the history terms hv, ha (2 per node each), rhs, dz, the
- * Jacobian; everything in it is written in a step before it is read. */
+ * Jacobian; everything in it is written in a step before it is read (hv
+ * also holds the constraints' share of the reactions in the outputs,
+ * after the step's last use of it). */
 uint32_t dmm_work_len(const dmm_model *m)
 {
     if (m == 0) {
@@ -133,12 +136,16 @@ static void dmm_carve_state(dmm_instance *s, float *cur)
     s->un = dmm_take(&cur, nd);
     s->vn = dmm_take(&cur, nd);
     s->an = dmm_take(&cur, nd);
+    s->up = dmm_take(&cur, nd);
+    s->vp = dmm_take(&cur, nd);
+    s->fs = dmm_take(&cur, nd);
     s->dus = dmm_take(&cur, nd);
     s->us = dmm_take(&cur, nd);
     s->vs = dmm_take(&cur, nd);
     s->lambda = dmm_take(&cur, m->n_panels);
     s->lams = dmm_take(&cur, m->n_panels);
     s->drive = dmm_take(&cur, m->n_driven);
+    s->load = dmm_take(&cur, m->n_loads);
     dmm_outputs_carve(&s->out, &cur, m);
     dmm_outputs_carve(&s->next, &cur, m);
 }
@@ -185,19 +192,25 @@ static void dmm_zero(float *x, uint32_t n)
 static void dmm_instance_rest(dmm_instance *s)
 {
     const dmm_model *m = s->model;
-    uint32_t nd = 2u * m->n_nodes;
+    uint32_t nd = 2u * m->n_nodes, k;
     dmm_zero(s->u, nd);
     dmm_zero(s->v, nd);
     dmm_zero(s->a, nd);
     dmm_zero(s->un, nd);
     dmm_zero(s->vn, nd);
     dmm_zero(s->an, nd);
+    dmm_zero(s->up, nd);
+    dmm_zero(s->vp, nd);
+    dmm_zero(s->fs, nd);
     dmm_zero(s->dus, nd);
     dmm_zero(s->us, nd);
     dmm_zero(s->vs, nd);
     dmm_zero(s->lambda, m->n_panels);
     dmm_zero(s->lams, m->n_panels);
     dmm_zero(s->drive, m->n_driven);
+    for (k = 0; k < m->n_loads; k++) {
+        s->load[k] = m->load[k].magnitude;
+    }
 }
 
 static void dmm_info_clear(dmm_step_info *i)
@@ -227,6 +240,7 @@ dmm_status dmm_reset(dmm_instance *s, float activation)
     s->out = s->next;
     s->next = t;
     s->activation = activation;
+    s->excitation = activation;
     return DMM_OK;
 }
 

@@ -37,8 +37,53 @@ dmm_integ_coef dmm_integ_coefs(const dmm_settings *c)
         k.kv_a = dt * (1.0f - 0.5f * g / b);
     } else if (c->integrator == (uint8_t)DMM_VELOCITY) {
         k.c_v = 1.0f / dt;
+    } else if (c->integrator == (uint8_t)DMM_BDF2) {
+        /* v = (3u - 4u_t + u_p) / (2 dt), a = (3v - 4v_t + v_p) / (2 dt):
+           the history terms come from the last two states (hv, ha are set
+           by dmm_integ_history_bdf2) */
+        k.c_v = 1.5f / dt;
+        k.c_a = 2.25f / (dt * dt);
     }
     return k;
+}
+
+/* The coefficients of a BDF2 step: backward Euler (v = du / dt,
+ * a = (v - v_t) / dt) on the first step after init or reset, when there
+ * is no state before the committed one. */
+static dmm_integ_coef dmm_integ_coefs_step(const dmm_instance *s)
+{
+    dmm_integ_coef k = s->ic;
+    if (s->cfg.integrator == (uint8_t)DMM_BDF2) {
+        float dt = s->cfg.dt;
+        int first = s->info.steps == 0u;
+        k.c_v = first ? 1.0f / dt : 1.5f / dt;
+        k.c_a = first ? 1.0f / (dt * dt) : 2.25f / (dt * dt);
+    }
+    return k;
+}
+
+/* BDF2's history terms: hv = (u_p - u) / (2 dt) and
+ * ha = (3 hv + v_p - 4 v) / (2 dt); on its backward-Euler first step
+ * hv = 0 and ha = -v / dt. */
+static void dmm_integ_history_bdf2(dmm_instance *s)
+{
+    const uint16_t *free_dof = s->free_dof;
+    const float *u = s->u, *v = s->v, *up = s->up, *vp = s->vp;
+    float *hv = s->hv, *ha = s->ha;
+    const float dt = s->cfg.dt;
+    const float inv2 = 0.5f / dt;
+    int first = s->info.steps == 0u;
+    uint32_t i, n = s->n_free;
+    for (i = 0; i < n; i++) {
+        uint32_t d = free_dof[i];
+        if (first) {
+            hv[d] = 0.0f;
+            ha[d] = -v[d] / dt;
+        } else {
+            hv[d] = (up[d] - u[d]) * inv2;
+            ha[d] = (3.0f * hv[d] + vp[d] - 4.0f * v[d]) * inv2;
+        }
+    }
 }
 
 /* The history terms of every free DOF (locals first: a store through one
@@ -103,7 +148,12 @@ static void dmm_integ_predict(dmm_instance *s)
 
 float dmm_integ_prepare(dmm_instance *s, float act_next, const float *drive_next)
 {
-    dmm_integ_history(s);
+    if (s->cfg.integrator == (uint8_t)DMM_BDF2) {
+        s->ic = dmm_integ_coefs_step(s);
+        dmm_integ_history_bdf2(s);
+    } else {
+        dmm_integ_history(s);
+    }
     dmm_integ_driven(s, drive_next != 0 ? drive_next : s->drive);
     dmm_integ_predict(s);
     if (s->cfg.integrator == (uint8_t)DMM_WILSON) {
@@ -132,6 +182,10 @@ static void dmm_integ_finish_free(dmm_instance *s)
             s->an[d] = acc;
             s->un[d] = s->us[d];
             s->vn[d] = s->v[d] + dt * ((1.0f - c->gamma) * s->a[d] + c->gamma * acc);
+        } else if (c->integrator == (uint8_t)DMM_BDF2) {
+            s->an[d] = acc;
+            s->un[d] = s->us[d];
+            s->vn[d] = dmm_integ_velocity(&s->ic, du, s->hv[d]);
         } else {
             s->an[d] = 0.0f;
             s->un[d] = s->us[d];

@@ -1,7 +1,7 @@
 /*
  * dmm_integ.h - core-internal: the time integrators of SPEC.md section 6
  * behind one interface.  Only this module knows Wilson-theta, Newmark,
- * velocity and static; the assembly and the Newton iteration read what it
+ * BDF2, velocity and static; the assembly and the Newton iteration read what it
  * prepared (dmm_integ_coef, the history terms hv and ha, the driven DOFs'
  * solve-point values).
  *

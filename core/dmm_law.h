@@ -82,6 +82,45 @@ static inline float dmm_law_passive(float lambda, float *deriv)
     return (e - offset) + k * e * (lambda - DMM_LAW_PASSIVE_KNEE);
 }
 
+/* The passive law of a fibre (SPEC.md s. 3): the formula, or with
+ * DMM_PASSIVE_TENSION_ONLY max(0, the formula) with slope 0 where it is
+ * clipped (a relaxed fibre below its slack length carries nothing). */
+static inline float dmm_law_passive_of(uint8_t variant, float lambda, float *deriv)
+{
+    float f = dmm_law_passive(lambda, deriv);
+    if (variant == (uint8_t)DMM_PASSIVE_TENSION_ONLY && !(f > 0.0f)) {
+        *deriv = 0.0f;
+        return 0.0f;
+    }
+    return f;
+}
+
+/* e^3, the toe law's k = 3 (SPEC.md s. 3). */
+#define DMM_LAW_TOE_E3 20.0855369f
+
+/* The toe law of a sheath or tendon in units of its E A / l0: the force
+ * over stiff for elongation e, with toe elongation toe = e_t l0:
+ *   0                                   e <= 0
+ *   toe (exp(3 e / toe) - 1) / (3 e^3)  0 < e <= toe
+ *   (e - toe) + toe (e^3 - 1) / (3 e^3) e > toe
+ * and its slope (1 at the toe, so value and slope are continuous). */
+static inline float dmm_law_toe(float e, float toe, float *deriv)
+{
+    const float inv = 1.0f / (3.0f * DMM_LAW_TOE_E3);
+    float x;
+    if (!(e > 0.0f)) {
+        *deriv = 0.0f;
+        return 0.0f;
+    }
+    if (e > toe) {
+        *deriv = 1.0f;
+        return (e - toe) + toe * (DMM_LAW_TOE_E3 - 1.0f) * inv;
+    }
+    x = dmm_expf(3.0f * e / toe);
+    *deriv = x / DMM_LAW_TOE_E3;
+    return toe * (x - 1.0f) * inv;
+}
+
 /* Hill's hyperbola for shortening (r < 0), its mirror for lengthening,
  * saturating at 0 and 2; continuous slope 5 at r = 0. */
 static inline float dmm_law_velocity(float r, float *deriv)

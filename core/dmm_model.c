@@ -22,7 +22,13 @@ static int dmm_model_bar_ok(const dmm_model *m, const dmm_bar *b)
         return 0;
     }
     if (b->type == (uint8_t)DMM_BAR_FIBRE &&
-        (!dmm_positive(b->inv_lopt) || !dmm_positive(b->inv_vmax))) {
+        (!dmm_positive(b->inv_lopt) || !dmm_positive(b->inv_vmax) ||
+         b->law > (uint8_t)DMM_PASSIVE_TENSION_ONLY)) {
+        return 0;
+    }
+    if (b->type != (uint8_t)DMM_BAR_FIBRE &&
+        (b->law > (uint8_t)DMM_LAW_TOE ||
+         (b->law == (uint8_t)DMM_LAW_TOE && !dmm_positive(b->toe)))) {
         return 0;
     }
     for (c = 0; c < 4; c++) {
@@ -59,8 +65,7 @@ static int dmm_model_nodes_ok(const dmm_model *m)
 {
     uint32_t k;
     for (k = 0; k < 2u * m->n_nodes; k++) {
-        if (!dmm_isfinite(m->x0[k]) || !dmm_isfinite(m->force[k]) ||
-            !dmm_model_unk_ok(m, m->unk[k])) {
+        if (!dmm_isfinite(m->x0[k]) || !dmm_model_unk_ok(m, m->unk[k])) {
             return 0;
         }
     }
@@ -94,11 +99,54 @@ static int dmm_model_driven_ok(const dmm_model *m)
     return 1;
 }
 
+/* Is DOF d one of the driven ones? */
+static int dmm_model_is_driven(const dmm_model *m, uint32_t d)
+{
+    uint32_t k;
+    for (k = 0; k < m->n_driven; k++) {
+        if (m->driven[k] == d) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* The loads: each on a DOF of the model that is not driven (a driven
+ * DOF's reaction is the force the driver applies, SPEC.md 6a), finite. */
+static int dmm_model_loads_ok(const dmm_model *m)
+{
+    uint32_t k;
+    if (m->n_loads != 0u && m->load == 0) {
+        return 0;
+    }
+    for (k = 0; k < m->n_loads; k++) {
+        const dmm_load *l = &m->load[k];
+        if (l->dof >= 2u * m->n_nodes || !dmm_isfinite(l->magnitude) ||
+            dmm_model_is_driven(m, l->dof)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Activation dynamics and the tendon index. */
+static int dmm_model_muscle_ok(const dmm_model *m)
+{
+    if (m->act_dynamics > (uint8_t)DMM_ACT_FIRST_ORDER ||
+        (m->act_dynamics == (uint8_t)DMM_ACT_FIRST_ORDER &&
+         (!dmm_positive(m->tau_act) || !dmm_positive(m->tau_deact)))) {
+        return 0;
+    }
+    return m->tendon == -1 ||
+           (m->tendon >= 0 && (uint32_t)m->tendon < m->n_bars &&
+            m->bar[m->tendon].type == (uint8_t)DMM_BAR_TENDON);
+}
+
 static int dmm_model_header_ok(const dmm_model *m)
 {
     uint32_t n = m->n_unknowns;
     uint32_t want;
-    if (m->x0 == 0 || m->unk == 0 || m->mass == 0 || m->force == 0 ||
+    if (m->x0 == 0 || m->unk == 0 || m->mass == 0 ||
         m->bar == 0 || (m->panel == 0 && m->n_panels != 0u)) {
         return 0;
     }
@@ -123,7 +171,7 @@ dmm_status dmm_model_check(const dmm_model *m)
 {
     uint32_t k;
     if (m == 0 || !dmm_model_header_ok(m) || !dmm_model_nodes_ok(m) ||
-        !dmm_model_driven_ok(m)) {
+        !dmm_model_driven_ok(m) || !dmm_model_loads_ok(m) || !dmm_model_muscle_ok(m)) {
         return DMM_ERR_MODEL;
     }
     for (k = 0; k < m->n_bars; k++) {

@@ -16,14 +16,16 @@ void dmm_outputs_carve(dmm_outputs *o, float **cur, const dmm_model *m)
     o->bar_force = dmm_take(cur, m->n_bars);
     o->bar_length = dmm_take(cur, m->n_bars);
     o->bar_rate = dmm_take(cur, m->n_bars);
+    o->bar_length_norm = dmm_take(cur, m->n_bars);
+    o->bar_rate_norm = dmm_take(cur, m->n_bars);
     o->panel_alpha = dmm_take(cur, m->n_panels);
     o->panel_volume = dmm_take(cur, m->n_panels);
+    o->reaction = dmm_take(cur, m->n_driven);
 }
-
 
 uint32_t dmm_outputs_len(const dmm_model *m)
 {
-    return 3u * (uint32_t)m->n_bars + 2u * (uint32_t)m->n_panels;
+    return 5u * (uint32_t)m->n_bars + 2u * (uint32_t)m->n_panels + (uint32_t)m->n_driven;
 }
 
 /* The pinnation angle (degrees) of a panel's mean sine. */
@@ -32,7 +34,57 @@ static float dmm_outputs_angle(float sine)
     return DMM_DEG_PER_RAD * dmm_asinf(sine);
 }
 
-/* Bar outputs at the candidate state; the bars' x force on the insertion. */
+/* The force f on node `node` in direction dir: +f when the node is the
+ * bar's j, -f when it is its i (its share of f_int = N de/du). */
+static float dmm_outputs_end(const dmm_bar *b, uint32_t node, float f)
+{
+    if (b->node[1] == node) {
+        return f;
+    }
+    return b->node[0] == node ? -f : 0.0f;
+}
+
+/* The bar's share of the driven DOFs' reactions. */
+static void dmm_outputs_bar_reactions(const dmm_model *m, const dmm_bar *b,
+                                      const dmm_bar_state *st, float *r)
+{
+    uint32_t k;
+    for (k = 0; k < m->n_driven; k++) {
+        uint32_t d = m->driven[k];
+        r[k] += dmm_outputs_end(b, d >> 1, st->force * st->n[d & 1u]);
+    }
+}
+
+/* The fibres' means, and the tendon's force, length and strain. */
+static void dmm_outputs_fibres(const dmm_model *m, dmm_outputs *o)
+{
+    float n = 0.0f, l = 0.0f, v = 0.0f, ln = 0.0f, vn = 0.0f;
+    uint32_t k;
+    for (k = 0; k < m->n_bars; k++) {
+        if (m->bar[k].type == (uint8_t)DMM_BAR_FIBRE) {
+            n += 1.0f;
+            l += o->bar_length[k];
+            v += o->bar_rate[k];
+            ln += o->bar_length_norm[k];
+            vn += o->bar_rate_norm[k];
+        }
+    }
+    n = n > 0.0f ? 1.0f / n : 0.0f;
+    o->fibre_length = l * n;
+    o->fibre_velocity = v * n;
+    o->fibre_length_norm = ln * n;
+    o->fibre_velocity_norm = vn * n;
+    o->tendon_force = o->tendon_length = o->tendon_strain = 0.0f;
+    if (m->tendon >= 0) {
+        const dmm_bar *t = &m->bar[m->tendon];
+        o->tendon_force = o->bar_force[m->tendon];
+        o->tendon_length = o->bar_length[m->tendon];
+        o->tendon_strain = (o->tendon_length - t->len0) / t->len0;
+    }
+}
+
+/* Bar outputs at the candidate state; the bars' x force on the insertion
+ * and their share of the reactions. */
 static dmm_outcome dmm_outputs_bars(dmm_instance *s, float act, float *fx)
 {
     const dmm_model *m = s->model;
@@ -50,23 +102,44 @@ static dmm_outcome dmm_outputs_bars(dmm_instance *s, float act, float *fx)
         o->bar_force[k] = st.force;
         o->bar_length[k] = st.len;
         o->bar_rate[k] = st.rate;
+        o->bar_length_norm[k] = st.len * b->inv_lopt;
+        o->bar_rate_norm[k] = st.rate * b->inv_vmax;
         if (b->node[1] == m->insertion) {
             *fx += st.force * st.n[0];
         } else if (b->node[0] == m->insertion) {
             *fx -= st.force * st.n[0];
         }
+        dmm_outputs_bar_reactions(m, b, &st, o->reaction);
     }
+    dmm_outputs_fibres(m, o);
     return DMM_CONVERGED;
 }
 
+/* The panel's constraint force lambda grad V on the driven DOFs. */
+static void dmm_outputs_panel_reactions(const dmm_model *m, const dmm_panel *p,
+                                        float lam, const float grad[8], float *r)
+{
+    uint32_t k;
+    int c;
+    for (k = 0; k < m->n_driven; k++) {
+        uint32_t d = m->driven[k];
+        for (c = 0; c < 4; c++) {
+            if (p->node[c] == (d >> 1)) {
+                r[k] += lam * grad[2 * c + (int)(d & 1u)];
+            }
+        }
+    }
+}
+
 /* Panel outputs at the candidate state; adds the constraints' x force on
- * the insertion, lambda grad V. */
-static dmm_outcome dmm_outputs_panels(dmm_instance *s, float *fx)
+ * the insertion, lambda grad V, and their share of the reactions. */
+static dmm_outcome dmm_outputs_panels(dmm_instance *s, float *fx, float *rp)
 {
     const dmm_model *m = s->model;
     dmm_outputs *o = &s->next;
     uint32_t k;
     int c;
+    o->constraint = 0.0f;
     for (k = 0; k < m->n_panels; k++) {
         const dmm_panel *p = &m->panel[k];
         dmm_panel_geom g;
@@ -79,17 +152,34 @@ static dmm_outcome dmm_outputs_panels(dmm_instance *s, float *fx)
         }
         o->panel_volume[k] = g.vol / p->vol0;
         o->panel_alpha[k] = dmm_outputs_angle(g.sine);
+        o->constraint = dmm_maxf(o->constraint, dmm_absf(o->panel_volume[k] - 1.0f));
         for (c = 0; c < 4; c++) {
             if (p->node[c] == m->insertion) {
                 *fx += s->lams[k] * g.grad[2 * c];
             }
         }
+        dmm_outputs_panel_reactions(m, p, s->lams[k], g.grad, rp);
     }
     return DMM_CONVERGED;
 }
 
+static int dmm_outputs_finite(const dmm_outputs *o, uint32_t n_driven)
+{
+    uint32_t k;
+    for (k = 0; k < n_driven; k++) {
+        if (!dmm_isfinite(o->reaction[k])) {
+            return 0;
+        }
+    }
+    return dmm_isfinite(o->muscle_force) && dmm_isfinite(o->muscle_length) &&
+           dmm_isfinite(o->fibre_velocity) && dmm_isfinite(o->tendon_strain);
+}
+
 /* Outputs at the candidate state (un, vn, lams) and activation act into
- * s->next.  Returns DMM_CONVERGED or the fault that prevents them. */
+ * s->next.  The reaction of a driven DOF is [f_int + sum lambda grad V]
+ * there (SPEC.md 6a; the model carries no load on a driven DOF), bars and
+ * constraints summed apart and then added, as the muscle force.  Returns
+ * DMM_CONVERGED or the fault that prevents them. */
 dmm_outcome dmm_outputs_eval(dmm_instance *s, float act)
 {
     const dmm_model *m = s->model;
@@ -97,20 +187,29 @@ dmm_outcome dmm_outputs_eval(dmm_instance *s, float act)
     uint32_t ins = 2u * m->insertion;
     uint32_t org = 2u * m->origin;
     float fx, fp = 0.0f;
-    dmm_outcome r = dmm_outputs_bars(s, act, &fx);
+    float *rp = s->hv; /* the constraints' share: scratch the step no
+                          longer needs (n_driven <= 2 n_nodes) */
+    dmm_outcome r;
+    uint32_t k;
+    for (k = 0; k < m->n_driven; k++) {
+        o->reaction[k] = 0.0f;
+        rp[k] = 0.0f;
+    }
+    r = dmm_outputs_bars(s, act, &fx);
     if (r == DMM_CONVERGED) {
-        r = dmm_outputs_panels(s, &fp);
+        r = dmm_outputs_panels(s, &fp, rp);
     }
     if (r != DMM_CONVERGED) {
         return r;
     }
     fx += fp;
+    for (k = 0; k < m->n_driven; k++) {
+        o->reaction[k] += rp[k];
+    }
     o->muscle_force = m->muscle_len0 > 0.0f ? fx : -fx;
     o->muscle_length = ((m->x0[ins] + s->un[ins]) - (m->x0[org] + s->un[org])) /
                        m->muscle_len0;
-    return dmm_isfinite(o->muscle_force) && dmm_isfinite(o->muscle_length)
-               ? DMM_CONVERGED
-               : DMM_NONFINITE;
+    return dmm_outputs_finite(o, m->n_driven) ? DMM_CONVERGED : DMM_NONFINITE;
 }
 
 void dmm_outputs_rest(const dmm_model *m, dmm_outputs *o)
@@ -120,6 +219,11 @@ void dmm_outputs_rest(const dmm_model *m, dmm_outputs *o)
         o->bar_force[k] = 0.0f;
         o->bar_length[k] = m->bar[k].len0;
         o->bar_rate[k] = 0.0f;
+        o->bar_length_norm[k] = m->bar[k].len0 * m->bar[k].inv_lopt;
+        o->bar_rate_norm[k] = 0.0f;
+    }
+    for (k = 0; k < m->n_driven; k++) {
+        o->reaction[k] = 0.0f;
     }
     for (k = 0; k < m->n_panels; k++) {
         dmm_panel_geom g;
@@ -131,4 +235,6 @@ void dmm_outputs_rest(const dmm_model *m, dmm_outputs *o)
     }
     o->muscle_force = 0.0f;
     o->muscle_length = 1.0f;
+    o->constraint = 0.0f;
+    dmm_outputs_fibres(m, o);
 }

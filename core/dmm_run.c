@@ -50,33 +50,54 @@ int dmm_run_grid_valid(const dmm_schedule *s, uint32_t steps)
     return steps >= 1u && steps <= 16777216u && s->dt > prod + sum;
 }
 
-static float dmm_run_table(const dmm_schedule *s, float t)
+/* Linear interpolation in x over times t[0 .. len-1] (strictly
+ * increasing), held outside. */
+static float dmm_run_interp(const float *t, const float *x, uint32_t len, float at)
 {
-    uint32_t lo = 0, hi = s->table_len - 1u;
+    uint32_t lo = 0, hi = len - 1u;
     float w;
-    if (t <= s->table_t[0]) {
-        return s->table_a[0];
+    if (at <= t[0]) {
+        return x[0];
     }
-    if (t >= s->table_t[hi]) {
-        return s->table_a[hi];
+    if (at >= t[hi]) {
+        return x[hi];
     }
-    while (hi - lo > 1u) { /* table_t[lo] < t < table_t[hi] */
+    while (hi - lo > 1u) { /* t[lo] < at < t[hi] */
         uint32_t mid = lo + (hi - lo) / 2u;
-        if (s->table_t[mid] <= t) {
+        if (t[mid] <= at) {
             lo = mid;
         } else {
             hi = mid;
         }
     }
-    w = (t - s->table_t[lo]) / (s->table_t[hi] - s->table_t[lo]);
-    return s->table_a[lo] + w * (s->table_a[hi] - s->table_a[lo]);
+    w = (at - t[lo]) / (t[hi] - t[lo]);
+    return x[lo] + w * (x[hi] - x[lo]);
+}
+
+float dmm_run_series_at(const dmm_series *s, uint32_t c, float t)
+{
+    return dmm_run_interp(s->t, s->v + (size_t)c * s->len, s->len, t);
+}
+
+float *dmm_run_series(const dmm_schedule *sc, const dmm_series *s, uint32_t k,
+                      float *out)
+{
+    float t = dmm_run_time(sc, k);
+    uint32_t c;
+    if (s->len == 0u || s->t == 0 || s->v == 0) {
+        return 0;
+    }
+    for (c = 0; c < s->cols; c++) {
+        out[c] = dmm_run_series_at(s, c, t);
+    }
+    return out;
 }
 
 float dmm_run_activation(const dmm_schedule *s, uint32_t k)
 {
     float elapsed, f;
     if (s->table_a != 0 && s->table_len > 0u) {
-        return dmm_run_table(s, dmm_run_time(s, k));
+        return dmm_run_interp(s->table_t, s->table_a, s->table_len, dmm_run_time(s, k));
     }
     if (k == 0u) {
         return 0.0f;

@@ -6,27 +6,18 @@
 #include "dmm.h"
 
 #include "dmm_assemble.h"
+#include "dmm_inputs.h"
 #include "dmm_integ.h"
 #include "dmm_math.h"
 #include "dmm_newton.h"
 #include "dmm_outputs.h"
 #include "dmm_step.h"
 
-/* The inputs every step takes: an initialised instance, an activation in
- * [0, 1] and finite driven displacements (SPEC.md s. 6a). */
+/* The inputs every step takes: an initialised instance, and inputs in
+ * range (dmm_inputs_valid). */
 static int dmm_step_inputs_valid(const dmm_instance *s, const dmm_inputs *in)
 {
-    uint32_t k;
-    if (s == 0 || s->model == 0 || in == 0 ||
-        !(in->excitation >= 0.0f && in->excitation <= 1.0f)) { /* false for NaN */
-        return 0;
-    }
-    for (k = 0; in->drive != 0 && k < s->model->n_driven; k++) {
-        if (!dmm_isfinite(in->drive[k])) {
-            return 0;
-        }
-    }
-    return 1;
+    return s != 0 && s->model != 0 && dmm_inputs_valid(s->model, in);
 }
 
 /* The one commit rule (SPEC.md s. 7): a fixed count of iterations commits
@@ -48,21 +39,35 @@ static void dmm_swap(float **a, float **b)
     *b = t;
 }
 
-/* Publishes the candidate state and outputs. */
-static void dmm_step_commit(dmm_instance *s, const dmm_inputs *in)
+/* (up, u, un) -> (u, un, up): the state before, the state, a free
+ * candidate buffer. */
+static void dmm_rotate(float **before, float **now, float **next)
+{
+    float *t = *before;
+    *before = *now;
+    *now = *next;
+    *next = t;
+}
+
+/* Publishes the candidate state and outputs; act is a(t + dt). */
+static void dmm_step_commit(dmm_instance *s, const dmm_inputs *in, float act)
 {
     const dmm_model *m = s->model;
     dmm_outputs t = s->out;
     uint32_t k;
-    dmm_swap(&s->u, &s->un);
-    dmm_swap(&s->v, &s->vn);
+    dmm_rotate(&s->up, &s->u, &s->un);
+    dmm_rotate(&s->vp, &s->v, &s->vn);
     dmm_swap(&s->a, &s->an);
     dmm_swap(&s->lambda, &s->lams);
     s->out = s->next;
     s->next = t;
-    s->activation = in->excitation;
+    s->activation = act;
+    s->excitation = in->excitation;
     for (k = 0; in->drive != 0 && k < m->n_driven; k++) {
         s->drive[k] = in->drive[k];
+    }
+    for (k = 0; in->load != 0 && k < m->n_loads; k++) {
+        s->load[k] = in->load[k];
     }
     s->info.steps++;
     /* from the count, not by adding dt each step: summed in float, t
@@ -73,15 +78,15 @@ static void dmm_step_commit(dmm_instance *s, const dmm_inputs *in)
 
 /* After Newton ended with outcome o and norms n: the candidate state and
  * its outputs, then the commit, or the failure with the state untouched. */
-static dmm_status dmm_step_end(dmm_instance *s, const dmm_inputs *in, dmm_outcome o,
-                               const dmm_asm_norms *n)
+static dmm_status dmm_step_end(dmm_instance *s, const dmm_inputs *in, float act,
+                               dmm_outcome o, const dmm_asm_norms *n)
 {
     s->info.residual = n->residual;
     s->info.constraint = n->constraint;
     if (dmm_step_commit_allowed(s, o)) {
         dmm_outcome out;
         dmm_integ_finish(s, in->drive);
-        out = dmm_outputs_eval(s, in->excitation);
+        out = dmm_outputs_eval(s, act);
         if (out != DMM_CONVERGED) {
             o = out;
         }
@@ -91,26 +96,31 @@ static dmm_status dmm_step_end(dmm_instance *s, const dmm_inputs *in, dmm_outcom
         s->info.failed_steps++;
         return DMM_ERR_STEP_FAILED;
     }
-    dmm_step_commit(s, in);
+    dmm_step_commit(s, in, act);
     return DMM_OK;
 }
 
-float dmm_step_start(dmm_instance *s, const dmm_inputs *in)
+float dmm_step_start(dmm_instance *s, const dmm_inputs *in, float act_next)
 {
+    float act_s;
     s->info.iterations = 0u;
     s->info.failed_unknown = -1;
-    return dmm_integ_prepare(s, in->excitation, in->drive);
+    act_s = dmm_integ_prepare(s, act_next, in->drive);
+    dmm_inputs_loads(s, in->load);
+    return act_s;
 }
 
 dmm_status dmm_step_inputs(dmm_instance *s, const dmm_inputs *in)
 {
     dmm_asm_norms n = {0.0f, 0.0f};
     dmm_outcome o;
+    float act;
     if (!dmm_step_inputs_valid(s, in)) {
         return DMM_ERR_ARGUMENT;
     }
-    o = dmm_newton(s, dmm_step_start(s, in), &n);
-    return dmm_step_end(s, in, o, &n);
+    act = dmm_inputs_activation(s, in->excitation);
+    o = dmm_newton(s, dmm_step_start(s, in, act), &n);
+    return dmm_step_end(s, in, act, o, &n);
 }
 
 dmm_status dmm_step(dmm_instance *s, float activation)
@@ -127,11 +137,13 @@ dmm_status dmm_step_with(dmm_instance *s, const dmm_inputs *in, dmm_newton_fn fn
 {
     dmm_asm_norms n = {0.0f, 0.0f};
     dmm_outcome o;
+    float act;
     if (fn == 0 || !dmm_step_inputs_valid(s, in)) {
         return DMM_ERR_ARGUMENT;
     }
-    o = fn(s, dmm_step_start(s, in), &n, ctx);
-    return dmm_step_end(s, in, o, &n);
+    act = dmm_inputs_activation(s, in->excitation);
+    o = fn(s, dmm_step_start(s, in, act), &n, ctx);
+    return dmm_step_end(s, in, act, o, &n);
 }
 
 dmm_status dmm_probe_mechanism(dmm_instance *s)

@@ -10,10 +10,11 @@
 #include "dmm.h"
 #include "dmm_assemble.h"
 
-/* Prepares the next step with inputs in (dmm_integ_prepare: history terms,
- * driven DOFs, the Newton start) and returns the activation at the solve
+/* Prepares the next step with inputs in and activation act_next at
+ * t + dt (dmm_integ_prepare: history terms, driven DOFs, the Newton start;
+ * the loads at the solve point) and returns the activation at the solve
  * point. */
-float dmm_step_start(dmm_instance *s, const dmm_inputs *in);
+float dmm_step_start(dmm_instance *s, const dmm_inputs *in, float act_next);
 
 /* Whether a step whose Newton iteration ended with outcome o is committed
  * (SPEC.md s. 7; dmm_step.c says the rule). */

@@ -70,9 +70,28 @@ typedef enum {
 
 typedef enum {
     DMM_BAR_FIBRE = 1,  /* active fibre bundle, A = pi D^2 / 4 */
-    DMM_BAR_SHEATH = 2, /* tendon sheath (aponeurosis), A = D h, linear */
-    DMM_BAR_TENDON = 3  /* tendon, A = D h, linear */
+    DMM_BAR_SHEATH = 2, /* tendon sheath (aponeurosis), A = D h */
+    DMM_BAR_TENDON = 3  /* tendon, A = D h */
 } dmm_bar_type;
+
+/* The law of a sheath or tendon (SPEC.md s. 3). */
+typedef enum {
+    DMM_LAW_LINEAR = 0, /* N = E A e / l0, in tension and compression */
+    DMM_LAW_TOE = 1     /* tension only: exponential toe up to the toe
+                           strain, then linear; value and slope continuous */
+} dmm_bar_law;
+
+/* The fibres' passive law (SPEC.md s. 3). */
+typedef enum {
+    DMM_PASSIVE_THESIS = 0,      /* the formula, slightly negative below 1 */
+    DMM_PASSIVE_TENSION_ONLY = 1 /* max(0, the formula) */
+} dmm_passive;
+
+/* How the activation follows the excitation (SPEC.md s. 6a). */
+typedef enum {
+    DMM_ACT_DIRECT = 0,     /* a = e */
+    DMM_ACT_FIRST_ORDER = 1 /* da/dt = (e - a) / tau(e, a) (Thelen 2003) */
+} dmm_act_dynamics;
 
 typedef enum {
     DMM_FL_PARABOLA = 0, /* thesis ch. 7.3 (Woittiez), the default */
@@ -81,7 +100,7 @@ typedef enum {
 
 /* Layout version of dmm_model and its element structs: generated model
  * tables check it and refuse to compile against another. */
-#define DMM_MODEL_FORMAT 2
+#define DMM_MODEL_FORMAT 3
 
 /* Unknown index of a DOF that is not an unknown (supported or driven). */
 #define DMM_FIXED (-1)
@@ -90,12 +109,21 @@ typedef struct {
     uint16_t node[2];  /* node i, node j (0-based) */
     int16_t unk[4];    /* unknown index of u_ix, u_iy, u_jx, u_jy or DMM_FIXED */
     uint8_t type;      /* dmm_bar_type */
+    uint8_t law;       /* sheath/tendon: dmm_bar_law; fibre: dmm_passive */
     float d0[2];       /* reference vector X_j - X_i (mm) */
     float len0;        /* reference length |d0| (mm) */
     float stiff;       /* sheath/tendon: E A / len0 (N/mm); fibre: sigma_max A (N) */
     float inv_lopt;    /* fibre: 1 / l_opt (1/mm); 0 otherwise */
     float inv_vmax;    /* fibre: 1 / (vmax l_opt) (s/mm); 0 otherwise */
+    float toe;         /* toe law: elongation at the toe strain, e_t l0
+                          (mm); 0 otherwise */
 } dmm_bar;
+
+/* An external load: FORCE.DAT's line (SPEC.md s. 1, 6a). */
+typedef struct {
+    uint16_t dof;      /* 2 node + dir (0-based) */
+    float magnitude;   /* N, the constant value (held when no input) */
+} dmm_load;
 
 typedef struct {
     uint16_t node[4];  /* n1..n4: fibres n1-n2, n3-n4; sheaths n1-n3, n2-n4 */
@@ -119,21 +147,27 @@ typedef struct {
     uint16_t origin;     /* origin node (0-based) */
     uint16_t insertion;  /* insertion node (0-based) */
     uint8_t force_length;  /* dmm_force_length */
+    uint8_t act_dynamics;  /* dmm_act_dynamics */
     uint8_t jac_kind;      /* dmm_jac_kind */
     uint16_t band;         /* Jacobian half-bandwidth (band storage): the
                               structure is symmetric, so lower = upper */
     uint16_t n_driven;     /* DOFs driven in time (SPEC.md s. 6a) */
+    uint16_t n_loads;      /* external loads (FORCE.DAT lines) */
+    int16_t tendon;        /* the one tendon bar ending at the insertion,
+                              or -1 (none, or more than one) */
     uint32_t jac_len;      /* floats of Jacobian storage */
     float muscle_len0;     /* reference insertion-origin x distance (mm) */
     float lambda0;         /* reference fibre length / optimum length */
     float force_scale;     /* N: scale of the residual tolerance */
+    float tau_act;         /* activation time constant (s) */
+    float tau_deact;       /* deactivation time constant (s) */
     const float *x0;       /* [2 n_nodes] reference coordinates (mm) */
     const int16_t *unk;    /* [2 n_nodes] unknown index of each DOF, or
                               DMM_FIXED (a supported or a driven DOF) */
     const uint16_t *driven;/* [n_driven] the driven DOFs (2 node + dir), in
                               the order of their inputs; NULL when none */
     const float *mass;     /* [n_nodes] lumped nodal mass (t) */
-    const float *force;    /* [2 n_nodes] external nodal force (N) */
+    const dmm_load *load;  /* [n_loads] in FORCE.DAT order; NULL when none */
     const dmm_bar *bar;    /* [n_bars] */
     const dmm_panel *panel;/* [n_panels] */
 } dmm_model;
@@ -150,7 +184,9 @@ typedef enum {
     DMM_WILSON = 0,  /* Wilson-theta, solve at t + theta dt (the default) */
     DMM_NEWMARK = 1, /* Newmark (beta, gamma), solve at t + dt */
     DMM_VELOCITY = 2,/* no inertia, v = (u - u_t) / dt */
-    DMM_STATIC = 3   /* no inertia, v = 0, f_V = 1 */
+    DMM_STATIC = 3,  /* no inertia, v = 0, f_V = 1 */
+    DMM_BDF2 = 4     /* BDF2, solve at t + dt, L-stable (backward Euler on
+                        the first step after init or reset) */
 } dmm_integrator;
 
 /* How an instance is stepped: one struct for the host and the device (the
@@ -182,9 +218,12 @@ dmm_settings dmm_settings_default(float dt);
 /* What one step is given, at its end time t + dt.  A NULL array means
  * "as at the last step" (held). */
 typedef struct {
-    float excitation;  /* activation a(t + dt) in [0, 1] */
-    const float *drive;/* [n_driven] displacement of each driven DOF (mm) */
-    const float *load; /* reserved for loads in time; NULL */
+    float excitation;  /* e(t + dt) in [0, 1]: the activation itself
+                          unless the model has activation dynamics */
+    const float *drive;/* [n_driven] displacement of each driven DOF (mm),
+                          in model->driven order */
+    const float *load; /* [n_loads] magnitude of each load (N), in
+                          model->load order */
 } dmm_inputs;
 
 /* Caller-owned storage of one instance (sizes from the functions below). */
@@ -222,11 +261,23 @@ uint32_t dmm_index_len(const dmm_model *model);
 typedef struct {
     float muscle_force;   /* N, positive when pulling insertion to origin */
     float muscle_length;  /* current / reference insertion-origin x distance */
+    float fibre_length;   /* mean fibre length (mm); 0 without fibres */
+    float fibre_velocity; /* mean fibre elongation rate (mm/s) */
+    float fibre_length_norm;   /* mean l / l_opt */
+    float fibre_velocity_norm; /* mean rate / (vmax l_opt) */
+    float tendon_force;   /* model->tendon's axial force (N); 0 if none */
+    float tendon_length;  /* its length (mm) */
+    float tendon_strain;  /* (l - l0) / l0 */
+    float constraint;     /* max |V/V0 - 1| over the panels */
     float *bar_force;     /* [n_bars] axial force, tension positive (N) */
     float *bar_length;    /* [n_bars] current length (mm) */
     float *bar_rate;      /* [n_bars] elongation rate (mm/s) */
+    float *bar_length_norm; /* [n_bars] fibres: l / l_opt; others 0 */
+    float *bar_rate_norm;   /* [n_bars] fibres: rate / (vmax l_opt); others 0 */
     float *panel_alpha;   /* [n_panels] pinnation angle asin(mean sine) (deg) */
     float *panel_volume;  /* [n_panels] V / V0 */
+    float *reaction;      /* [n_driven] force the driver applies to each
+                             driven DOF (N) */
 } dmm_outputs;
 
 /* What the last step did. */
@@ -245,8 +296,9 @@ typedef struct {
  * solve point t + h, with du = u_s - u(t),
  *   v_s = c_v du + hv,  a_s = c_a du + ha,
  * where the history terms hv, ha of each free DOF are set once a step from
- * the committed state; an input x at the solve point is x(t) + w (x(t + dt)
- * - x(t)). */
+ * the committed state (kv_*, ka_* for Wilson and Newmark; bdf2 takes them
+ * from the two last states); an input x at the solve point is
+ * x(t) + w (x(t + dt) - x(t)). */
 typedef struct {
     float h;              /* solve point offset (s): theta dt or dt */
     float w;              /* input weight at the solve point: h / dt */
@@ -267,9 +319,13 @@ typedef struct {
     /* state (dmm_storage.state): the committed state at time t ... */
     float t;              /* time of the committed state: steps x dt (s) */
     float activation;     /* a(t) */
+    float excitation;     /* e(t) */
     float *u, *v, *a;     /* [2 n_nodes] displacement, velocity, accel. */
+    float *up, *vp;       /* [2 n_nodes] u, v of the step before (bdf2) */
     float *lambda;        /* [n_panels] multipliers, thesis units N/mm^2 */
     float *drive;         /* [n_driven] driven displacements at t (mm) */
+    float *load;          /* [n_loads] load magnitudes at t (N) */
+    float *fs;            /* [2 n_nodes] load at the solve point (N) */
     /* ... and the candidate of the step under way, swapped in when it
        succeeds (lams is also the Newton iterate of the multipliers) */
     float *un, *vn, *an;  /* [2 n_nodes] */

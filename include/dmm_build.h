@@ -37,6 +37,13 @@ typedef struct {
     float density;    /* t/mm^3 (1e-9) */
     float optimum_muscle_length; /* L_opt (mm); <= 0: L_m0, so lambda0 = 1 */
     uint8_t force_length;        /* dmm_force_length */
+    uint8_t passive;             /* dmm_passive (thesis) */
+    uint8_t sheath_law;          /* dmm_bar_law (linear) */
+    uint8_t tendon_law;          /* dmm_bar_law (linear) */
+    float sheath_toe_strain;     /* toe strain of the toe law (0.02) */
+    float tendon_toe_strain;     /* (0.02) */
+    uint8_t act_dynamics;        /* dmm_act_dynamics (direct) */
+    float tau_act, tau_deact;    /* s (0.01, 0.04) */
     int32_t origin;   /* 0-based node; -1: first node */
     int32_t insertion;/* 0-based node; -1: last node */
 } dmm_material;
@@ -47,8 +54,17 @@ dmm_material dmm_material_default(void);
 typedef struct {
     uint32_t n_nodes, n_bars, n_panels;
     const float *xy;          /* [2 n_nodes] reference coordinates (mm) */
-    const uint8_t *fixed;     /* [2 n_nodes] nonzero: the DOF is supported */
+    const uint8_t *fixed;     /* [2 n_nodes] nonzero: not an unknown (a
+                                 support, or a driven DOF) */
     const float *force;       /* [2 n_nodes] external force (N), or NULL */
+    const uint16_t *load_dof; /* [n_loads] the DOFs that carry a load, in
+                                 the order of their inputs (FORCE.DAT's);
+                                 NULL: every DOF with a nonzero force, in
+                                 DOF order */
+    uint32_t n_loads;
+    const uint16_t *driven;   /* [n_driven] the driven DOFs (2 node + dir),
+                                 in the order of their inputs */
+    uint32_t n_driven;
     const dmm_desc_bar *bar;  /* [n_bars] */
     const dmm_desc_panel *panel; /* [n_panels] */
     dmm_material mat;
@@ -56,12 +72,18 @@ typedef struct {
                          dense one, else dense; 1: dense; 2: band */
 } dmm_desc;
 
+/* An empty description: no nodes, bars, panels, loads or driven DOFs,
+ * NULL arrays, the default material and the automatic Jacobian storage.
+ * Start every description from it, so that a field added later is 0. */
+dmm_desc dmm_desc_default(void);
+
 /* Storage a built model points into (host-sized, see dmm_capacity.h). */
 typedef struct {
     float x0[DMM_MAX_DOFS];
     int16_t unk[DMM_MAX_DOFS];
     float mass[DMM_MAX_NODES];
-    float force[DMM_MAX_DOFS];
+    dmm_load load[DMM_MAX_DOFS];
+    uint16_t driven[DMM_MAX_DOFS];
     dmm_bar bar[DMM_MAX_BARS];
     dmm_panel panel[DMM_MAX_PANELS];
 } dmm_model_store;
@@ -87,7 +109,12 @@ typedef enum {
     DMM_BUILD_PANEL_TWISTED,    /* panel item: corner sines disagree in sign */
     DMM_BUILD_MATERIAL,         /* a material constant out of range */
     DMM_BUILD_MUSCLE_NODES,     /* origin/insertion out of range or equal */
-    DMM_BUILD_MUSCLE_LENGTH     /* insertion and origin share an x */
+    DMM_BUILD_MUSCLE_LENGTH,    /* insertion and origin share an x */
+    DMM_BUILD_DRIVEN,           /* DOF item: driven but not out of the
+                                   unknowns (fixed), out of range, or twice */
+    DMM_BUILD_DRIVEN_LOAD,      /* DOF item: driven and loaded */
+    DMM_BUILD_LOAD              /* DOF item: a load list entry out of range
+                                   or twice */
 } dmm_build_error;
 
 typedef struct {

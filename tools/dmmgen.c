@@ -81,19 +81,20 @@ static void gen_driven(gen_out *o, const dmm_model *m)
 
 static void gen_bars(gen_out *o, const dmm_model *m)
 {
-    char b[6][40];
+    char b[7][40];
     unsigned k;
     fprintf(o->f, "static const dmm_bar %s_bar[%u] = {\n", o->name, (unsigned)m->n_bars);
     for (k = 0; k < m->n_bars; k++) {
         const dmm_bar *x = &m->bar[k];
         fprintf(o->f,
-                "    {.node = {%u, %u}, .unk = {%d, %d, %d, %d}, .type = %u,\n"
+                "    {.node = {%u, %u}, .unk = {%d, %d, %d, %d}, .type = %u, .law = %u,\n"
                 "     .d0 = {%s, %s}, .len0 = %s, .stiff = %s,\n"
-                "     .inv_lopt = %s, .inv_vmax = %s},\n",
+                "     .inv_lopt = %s, .inv_vmax = %s, .toe = %s},\n",
                 x->node[0], x->node[1], x->unk[0], x->unk[1], x->unk[2], x->unk[3],
-                x->type, gen_float(x->d0[0], b[0]), gen_float(x->d0[1], b[1]),
+                x->type, x->law, gen_float(x->d0[0], b[0]), gen_float(x->d0[1], b[1]),
                 gen_float(x->len0, b[2]), gen_float(x->stiff, b[3]),
-                gen_float(x->inv_lopt, b[4]), gen_float(x->inv_vmax, b[5]));
+                gen_float(x->inv_lopt, b[4]), gen_float(x->inv_vmax, b[5]),
+                gen_float(x->toe, b[6]));
     }
     fprintf(o->f, "};\n\n");
 }
@@ -120,28 +121,50 @@ static void gen_panels(gen_out *o, const dmm_model *m)
     fprintf(o->f, "};\n\n");
 }
 
+/* The loads in FORCE.DAT order: the order of a load input's columns. */
+static void gen_loads(gen_out *o, const dmm_model *m)
+{
+    char b[40];
+    unsigned k;
+    if (m->n_loads == 0u) {
+        return;
+    }
+    fprintf(o->f, "/* inputs.load[k] is the magnitude of load k (N) */\n"
+                  "static const dmm_load %s_load[%u] = {\n", o->name, (unsigned)m->n_loads);
+    for (k = 0; k < m->n_loads; k++) {
+        fprintf(o->f, "    {.dof = %u, .magnitude = %s}, /* %u: node %u %c */\n",
+                (unsigned)m->load[k].dof, gen_float(m->load[k].magnitude, b), k,
+                m->load[k].dof / 2u + 1u, (m->load[k].dof & 1u) ? 'y' : 'x');
+    }
+    fprintf(o->f, "};\n\n");
+}
+
 static void gen_model_struct(gen_out *o, const dmm_model *m)
 {
-    char b[3][40], panel[80], driven[80];
+    char b[5][40], panel[80], driven[80], load[80];
     snprintf(panel, sizeof panel, "%s_panel", o->name);
     snprintf(driven, sizeof driven, "%s_driven", o->name);
+    snprintf(load, sizeof load, "%s_load", o->name);
     fprintf(o->f,
             "const dmm_model %s_model = {\n"
             "    .n_nodes = %s_N_NODES,\n    .n_bars = %s_N_BARS,\n"
             "    .n_panels = %s_N_PANELS,\n    .n_unknowns = %s_N_UNKNOWNS,\n"
             "    .origin = %u,\n    .insertion = %u,\n    .force_length = %u,\n"
+            "    .act_dynamics = %u,\n"
             "    .jac_kind = %u,\n    .band = %u,\n    .n_driven = %s_N_DRIVEN,\n"
+            "    .n_loads = %s_N_LOADS,\n    .tendon = %d,\n"
             "    .jac_len = %s_JAC_LEN,\n    .muscle_len0 = %s,\n    .lambda0 = %s,\n"
-            "    .force_scale = %s,\n",
+            "    .force_scale = %s,\n    .tau_act = %s,\n    .tau_deact = %s,\n",
             o->name, o->up, o->up, o->up, o->up, m->origin, m->insertion,
-            m->force_length, m->jac_kind, m->band, o->up, o->up,
-            gen_float(m->muscle_len0, b[0]), gen_float(m->lambda0, b[1]),
-            gen_float(m->force_scale, b[2]));
+            m->force_length, m->act_dynamics, m->jac_kind, m->band, o->up, o->up,
+            (int)m->tendon, o->up, gen_float(m->muscle_len0, b[0]),
+            gen_float(m->lambda0, b[1]), gen_float(m->force_scale, b[2]),
+            gen_float(m->tau_act, b[3]), gen_float(m->tau_deact, b[4]));
     fprintf(o->f,
             "    .x0 = %s_x0,\n    .unk = %s_unk,\n    .driven = %s,\n    .mass = %s_mass,\n"
-            "    .force = %s_force,\n    .bar = %s_bar,\n    .panel = %s,\n};\n\n",
-            o->name, o->name, m->n_driven != 0u ? driven : "0", o->name, o->name, o->name,
-            m->n_panels != 0u ? panel : "0");
+            "    .load = %s,\n    .bar = %s_bar,\n    .panel = %s,\n};\n\n",
+            o->name, o->name, m->n_driven != 0u ? driven : "0", o->name,
+            m->n_loads != 0u ? load : "0", o->name, m->n_panels != 0u ? panel : "0");
 }
 
 static void gen_run(gen_out *o, const dmm_params *p)
@@ -247,12 +270,12 @@ static void gen_header(gen_out *o, const dmm_input *in, const char *model_name,
     fprintf(o->f, "#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n");
     fprintf(o->f,
             "#define %s_N_NODES %uu\n#define %s_N_BARS %uu\n#define %s_N_PANELS %uu\n"
-            "#define %s_N_UNKNOWNS %uu\n#define %s_N_DRIVEN %uu\n#define %s_JAC_LEN %luu\n"
-            "#define %s_ITERATIONS %uu\n#define %s_STEPS %luu\n",
+            "#define %s_N_UNKNOWNS %uu\n#define %s_N_DRIVEN %uu\n#define %s_N_LOADS %uu\n"
+            "#define %s_JAC_LEN %luu\n#define %s_ITERATIONS %uu\n#define %s_STEPS %luu\n",
             o->up, (unsigned)m->n_nodes, o->up, (unsigned)m->n_bars, o->up,
             (unsigned)m->n_panels, o->up, (unsigned)m->n_unknowns, o->up,
-            (unsigned)m->n_driven, o->up, (unsigned long)m->jac_len, o->up, iters, o->up,
-            (unsigned long)in->p.steps);
+            (unsigned)m->n_driven, o->up, (unsigned)m->n_loads, o->up,
+            (unsigned long)m->jac_len, o->up, iters, o->up, (unsigned long)in->p.steps);
     fprintf(o->f,
             "/* Caller storage (dmm_storage), as dmm_state_len(), dmm_work_len() and\n"
             " * dmm_index_len() of this model give it:\n"
@@ -279,7 +302,7 @@ static void gen_source(gen_out *o, const dmm_input *in, const char *model_name,
     gen_ints(o, "unk", m->unk, 2u * m->n_nodes);
     gen_driven(o, m);
     gen_floats(o, "mass", m->mass, m->n_nodes);
-    gen_floats(o, "force", m->force, 2u * m->n_nodes);
+    gen_loads(o, m);
     gen_bars(o, m);
     gen_panels(o, m);
     fprintf(o->f,

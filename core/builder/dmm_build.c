@@ -20,9 +20,35 @@ dmm_material dmm_material_default(void)
     m.density = 1.0e-9f;
     m.optimum_muscle_length = 0.0f;
     m.force_length = (uint8_t)DMM_FL_PARABOLA;
+    m.passive = (uint8_t)DMM_PASSIVE_THESIS;
+    m.sheath_law = (uint8_t)DMM_LAW_LINEAR;
+    m.tendon_law = (uint8_t)DMM_LAW_LINEAR;
+    m.sheath_toe_strain = 0.02f;
+    m.tendon_toe_strain = 0.02f;
+    m.act_dynamics = (uint8_t)DMM_ACT_DIRECT;
+    m.tau_act = 0.01f;
+    m.tau_deact = 0.04f;
     m.origin = -1;
     m.insertion = -1;
     return m;
+}
+
+dmm_desc dmm_desc_default(void)
+{
+    dmm_desc d;
+    d.n_nodes = d.n_bars = d.n_panels = 0u;
+    d.xy = 0;
+    d.fixed = 0;
+    d.force = 0;
+    d.load_dof = 0;
+    d.n_loads = 0u;
+    d.driven = 0;
+    d.n_driven = 0u;
+    d.bar = 0;
+    d.panel = 0;
+    d.mat = dmm_material_default();
+    d.jacobian = 0u;
+    return d;
 }
 
 static dmm_build_error dmm_build_fail(dmm_build_report *r, dmm_build_error e,
@@ -63,7 +89,13 @@ static dmm_build_error dmm_build_check_material(const dmm_material *m,
         !dmm_positive(m->vmax) || !(m->sigma_max >= 0.0f) ||
         !dmm_isfinite(m->sigma_max) || !(m->density >= 0.0f) ||
         !dmm_isfinite(m->density) || !dmm_isfinite(m->optimum_muscle_length) ||
-        m->force_length > (uint8_t)DMM_FL_PIECEWISE) {
+        m->force_length > (uint8_t)DMM_FL_PIECEWISE ||
+        m->passive > (uint8_t)DMM_PASSIVE_TENSION_ONLY ||
+        m->sheath_law > (uint8_t)DMM_LAW_TOE || m->tendon_law > (uint8_t)DMM_LAW_TOE ||
+        !(m->sheath_toe_strain > 0.0f && m->sheath_toe_strain < 1.0f) ||
+        !(m->tendon_toe_strain > 0.0f && m->tendon_toe_strain < 1.0f) ||
+        m->act_dynamics > (uint8_t)DMM_ACT_FIRST_ORDER || !dmm_positive(m->tau_act) ||
+        !dmm_positive(m->tau_deact)) {
         return dmm_build_fail(r, DMM_BUILD_MATERIAL, 0, 0,
                               "material constant out of range");
     }
@@ -220,6 +252,45 @@ static dmm_build_error dmm_build_check_muscle(const dmm_desc *d,
     return DMM_BUILD_OK;
 }
 
+/* Is DOF q in list[0..n-1] before position `before`? */
+static int dmm_build_listed(const uint16_t *list, uint32_t before, uint16_t q)
+{
+    uint32_t k;
+    for (k = 0; k < before; k++) {
+        if (list[k] == q) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* The driven DOFs (not unknowns, each once, not loaded: a driven DOF's
+ * reaction is what the driver applies) and the load list (each DOF once). */
+static dmm_build_error dmm_build_check_inputs(const dmm_desc *d, dmm_build_report *r)
+{
+    uint32_t k, nd = 2u * d->n_nodes;
+    for (k = 0; d->load_dof != 0 && k < d->n_loads; k++) {
+        uint16_t q = d->load_dof[k];
+        if (q >= nd || dmm_build_listed(d->load_dof, k, q)) {
+            return dmm_build_fail(r, DMM_BUILD_LOAD, (int32_t)k, 0,
+                                  "load on a DOF that does not exist, or twice");
+        }
+    }
+    for (k = 0; k < d->n_driven; k++) {
+        uint16_t q = d->driven[k];
+        if (q >= nd || !d->fixed[q] || dmm_build_listed(d->driven, k, q)) {
+            return dmm_build_fail(r, DMM_BUILD_DRIVEN, (int32_t)q, 0,
+                                  "driven DOF out of range, free, or listed twice");
+        }
+        if ((d->load_dof != 0 && dmm_build_listed(d->load_dof, d->n_loads, q)) ||
+            (d->load_dof == 0 && d->force != 0 && d->force[q] != 0.0f)) {
+            return dmm_build_fail(r, DMM_BUILD_DRIVEN_LOAD, (int32_t)q, 0,
+                                  "a driven DOF cannot also carry a load");
+        }
+    }
+    return DMM_BUILD_OK;
+}
+
 static dmm_build_error dmm_build_validate(const dmm_desc *d, uint32_t *origin,
                                           uint32_t *insertion,
                                           dmm_build_report *r)
@@ -246,6 +317,9 @@ static dmm_build_error dmm_build_validate(const dmm_desc *d, uint32_t *origin,
     if (e == DMM_BUILD_OK) {
         e = dmm_build_check_muscle(d, origin, insertion, r);
     }
+    if (e == DMM_BUILD_OK) {
+        e = dmm_build_check_inputs(d, r);
+    }
     return e;
 }
 
@@ -267,6 +341,8 @@ static void dmm_build_bars(const dmm_desc *d, float lambda0,
         o->node[0] = b->node[0];
         o->node[1] = b->node[1];
         o->type = b->type;
+        o->law = 0u;
+        o->toe = 0.0f;
         o->d0[0] = d->xy[2 * j] - d->xy[2 * i];
         o->d0[1] = d->xy[2 * j + 1] - d->xy[2 * i + 1];
         len = sqrtf(o->d0[0] * o->d0[0] + o->d0[1] * o->d0[1]);
@@ -277,12 +353,18 @@ static void dmm_build_bars(const dmm_desc *d, float lambda0,
             o->stiff = m->sigma_max * area;
             o->inv_lopt = 1.0f / lopt;
             o->inv_vmax = 1.0f / (m->vmax * lopt);
+            o->law = m->passive;
         } else {
-            float e = b->type == (uint8_t)DMM_BAR_SHEATH ? m->e_sheath : m->e_tendon;
+            int sheath = b->type == (uint8_t)DMM_BAR_SHEATH;
+            float e = sheath ? m->e_sheath : m->e_tendon;
             area = b->diameter * b->depth;
             o->stiff = e * area / len;
             o->inv_lopt = 0.0f;
             o->inv_vmax = 0.0f;
+            o->law = sheath ? m->sheath_law : m->tendon_law;
+            if (o->law == (uint8_t)DMM_LAW_TOE) {
+                o->toe = (sheath ? m->sheath_toe_strain : m->tendon_toe_strain) * len;
+            }
         }
         half = 0.5f * m->density * area * len;
         s->mass[i] += half;
@@ -290,7 +372,8 @@ static void dmm_build_bars(const dmm_desc *d, float lambda0,
     }
 }
 
-static float dmm_build_force_scale(const dmm_desc *d, const dmm_model_store *s)
+static float dmm_build_force_scale(const dmm_desc *d, const dmm_model_store *s,
+                                   uint32_t n_loads)
 {
     float big = 0.0f;
     uint32_t k;
@@ -300,10 +383,50 @@ static float dmm_build_force_scale(const dmm_desc *d, const dmm_model_store *s)
                                                     : 0.01f * b->stiff * b->len0;
         big = dmm_maxf(big, f);
     }
-    for (k = 0; k < 2u * d->n_nodes; k++) {
-        big = dmm_maxf(big, dmm_absf(s->force[k]));
+    for (k = 0; k < n_loads; k++) {
+        big = dmm_maxf(big, dmm_absf(s->load[k].magnitude));
     }
     return big > 0.0f ? big : 1.0f;
+}
+
+/* The load list: the DOFs of load_dof in order, or every DOF with a
+ * nonzero force in DOF order.  Returns its length. */
+static uint32_t dmm_build_loads(const dmm_desc *d, dmm_model_store *s)
+{
+    uint32_t k, n = 0;
+    if (d->load_dof != 0) {
+        for (k = 0; k < d->n_loads; k++) {
+            uint16_t q = d->load_dof[k];
+            s->load[n].dof = q;
+            s->load[n++].magnitude = d->force != 0 ? d->force[q] : 0.0f;
+        }
+        return n;
+    }
+    for (k = 0; d->force != 0 && k < 2u * d->n_nodes; k++) {
+        if (d->force[k] != 0.0f) {
+            s->load[n].dof = (uint16_t)k;
+            s->load[n++].magnitude = d->force[k];
+        }
+    }
+    return n;
+}
+
+/* The one tendon bar that ends at the insertion, or -1. */
+static int16_t dmm_build_tendon(const dmm_desc *d, uint32_t insertion)
+{
+    int16_t found = -1;
+    uint32_t k;
+    for (k = 0; k < d->n_bars; k++) {
+        const dmm_desc_bar *b = &d->bar[k];
+        if (b->type == (uint8_t)DMM_BAR_TENDON &&
+            (b->node[0] == insertion || b->node[1] == insertion)) {
+            if (found >= 0) {
+                return -1;
+            }
+            found = (int16_t)k;
+        }
+    }
+    return found;
 }
 
 static void dmm_build_panels(const dmm_desc *d, dmm_model_store *s)
@@ -364,7 +487,7 @@ static void dmm_build_jacobian(const dmm_desc *d, const dmm_order_result *o,
 dmm_build_error dmm_build(const dmm_desc *d, dmm_model_store *s,
                           dmm_model *m, dmm_build_report *r)
 {
-    uint32_t origin = 0, insertion = 0, k;
+    uint32_t origin = 0, insertion = 0, k, n_loads;
     float lm0, lambda0;
     dmm_order_result ord;
     dmm_build_error e = dmm_build_validate(d, &origin, &insertion, r);
@@ -377,8 +500,8 @@ dmm_build_error dmm_build(const dmm_desc *d, dmm_model_store *s,
                   : 1.0f;
     for (k = 0; k < 2u * d->n_nodes; k++) {
         s->x0[k] = d->xy[k];
-        s->force[k] = d->force != 0 ? d->force[k] : 0.0f;
     }
+    n_loads = dmm_build_loads(d, s);
     dmm_build_bars(d, lambda0, s);
     dmm_build_panels(d, s);
     dmm_order_unknowns(d, origin, s->panel, s->unk, &ord);
@@ -394,13 +517,21 @@ dmm_build_error dmm_build(const dmm_desc *d, dmm_model_store *s,
     dmm_build_jacobian(d, &ord, m);
     m->muscle_len0 = lm0;
     m->lambda0 = lambda0;
-    m->force_scale = dmm_build_force_scale(d, s);
+    m->force_scale = dmm_build_force_scale(d, s, n_loads);
     m->x0 = s->x0;
     m->unk = s->unk;
     m->mass = s->mass;
-    m->force = s->force;
-    m->n_driven = 0u;
-    m->driven = 0;
+    m->n_loads = (uint16_t)n_loads;
+    m->load = n_loads != 0u ? s->load : 0;
+    m->n_driven = (uint16_t)d->n_driven;
+    for (k = 0; k < d->n_driven; k++) {
+        s->driven[k] = d->driven[k];
+    }
+    m->driven = d->n_driven != 0u ? s->driven : 0;
+    m->act_dynamics = d->mat.act_dynamics;
+    m->tau_act = d->mat.tau_act;
+    m->tau_deact = d->mat.tau_deact;
+    m->tendon = dmm_build_tendon(d, insertion);
     m->bar = s->bar;
     m->panel = s->panel;
     if (r != 0) {

@@ -47,11 +47,12 @@ static void dmm_check_loads(const dmm_model *m)
 {
     unsigned k, applied = 0u, held = 0u;
     double sum[2] = {0.0, 0.0};
-    for (k = 0; k < 2u * m->n_nodes; k++) {
-        if (m->force[k] != 0.0f) {
-            if (m->unk[k] >= 0) {
+    for (k = 0; k < m->n_loads; k++) {
+        const dmm_load *l = &m->load[k];
+        if (l->magnitude != 0.0f) {
+            if (m->unk[l->dof] >= 0) {
                 applied++;
-                sum[k & 1u] += (double)m->force[k];
+                sum[l->dof & 1u] += (double)l->magnitude;
             } else {
                 held++;
             }
@@ -60,10 +61,11 @@ static void dmm_check_loads(const dmm_model *m)
     printf("loads       %u on free DOFs (sum x %g N, y %g N)", applied, sum[0], sum[1]);
     if (held > 0u) {
         printf("; %u on fixed DOFs, carried by their supports, not applied:", held);
-        for (k = 0; k < 2u * m->n_nodes; k++) {
-            if (m->force[k] != 0.0f && m->unk[k] < 0) {
-                printf(" node %u %c %g N", k / 2u + 1u, (k & 1u) ? 'y' : 'x',
-                       (double)m->force[k]);
+        for (k = 0; k < m->n_loads; k++) {
+            const dmm_load *l = &m->load[k];
+            if (l->magnitude != 0.0f && m->unk[l->dof] < 0) {
+                printf(" node %u %c %g N", l->dof / 2u + 1u, (l->dof & 1u) ? 'y' : 'x',
+                       (double)l->magnitude);
             }
         }
     }

@@ -56,7 +56,7 @@ void dmm_test_appendix_b_desc(dmm_desc *d)
 
 void dmm_test_appendix_b(dmm_model_store *store, dmm_model *model)
 {
-    dmm_desc d;
+    dmm_desc d = dmm_desc_default();
     dmm_build_report r;
     dmm_test_appendix_b_desc(&d);
     assert_int_equal(dmm_build(&d, store, model, &r), DMM_BUILD_OK);
@@ -78,7 +78,7 @@ dmm_storage dmm_test_mem(dmm_test_storage *s)
 float dmm_test_step_start(dmm_instance *s, float a)
 {
     dmm_inputs in = {a, NULL, NULL};
-    return dmm_step_start(s, &in);
+    return dmm_step_start(s, &in, a);
 }
 
 uint32_t dmm_test_jac_index(const dmm_model *m, uint32_t r, uint32_t c)

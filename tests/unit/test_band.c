@@ -149,7 +149,7 @@ static dmm_desc_panel band_panels[BAND_PANELS];
 /* Uni-pinnate: bottom sheath nodes 2k, top sheath nodes 2k+1, a tendon. */
 static dmm_desc band_muscle(uint8_t jacobian)
 {
-    dmm_desc d;
+    dmm_desc d = dmm_desc_default();
     uint32_t k, nb = 0, nn = 2u * BAND_PANELS + 3u;
     memset(band_fixed, 0, sizeof band_fixed);
     for (k = 0; k <= BAND_PANELS; k++) {
@@ -192,7 +192,7 @@ static void test_band_muscle_matches_dense(void **state)
     dmm_model m[2];
     dmm_instance s[2];
     dmm_settings c = dmm_settings_default(0.002f);
-    dmm_desc d;
+    dmm_desc d = dmm_desc_default();
     uint32_t k, i, q;
     (void)state;
     for (i = 0; i < 2; i++) {

@@ -39,7 +39,7 @@ static void build_series(int fl, float density)
     static const uint8_t fixed[6] = {1, 1, 0, 1, 1, 1};
     static const dmm_desc_bar bars[2] = {{{0, 1}, 1, 5.0f, 5.0f},
                                          {{1, 2}, 3, 0.1f, 1.0f}};
-    dmm_desc d;
+    dmm_desc d = dmm_desc_default();
     memset(&d, 0, sizeof d);
     d.n_nodes = 3;
     d.n_bars = 2;
@@ -215,7 +215,7 @@ static void build_spring(float density)
     static const uint8_t fixed[4] = {1, 1, 0, 1};
     static const float force[4] = {0.0f, 0.0f, (float)SPR_F, 0.0f};
     static const dmm_desc_bar bars[1] = {{{0, 1}, 3, 0.1f, 1.0f}};
-    dmm_desc d;
+    dmm_desc d = dmm_desc_default();
     memset(&d, 0, sizeof d);
     d.n_nodes = 2;
     d.n_bars = 1;

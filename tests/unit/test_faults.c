@@ -147,7 +147,7 @@ static void test_mechanism_is_singular(void **state)
     static float xy[10];
     static uint8_t fixed[10];
     dmm_model model;
-    dmm_desc d;
+    dmm_desc d = dmm_desc_default();
     dmm_tick_config c = dmm_tick_config_default(0.001f, 3);
     ft_snapshot snap;
     (void)state;

@@ -39,13 +39,25 @@ static void test_tables_equal_the_files(void **state)
     assert_memory_equal(f->x0, g->x0, 2u * f->n_nodes * sizeof(float));
     assert_memory_equal(f->unk, g->unk, 2u * f->n_nodes * sizeof(int16_t));
     assert_memory_equal(f->mass, g->mass, f->n_nodes * sizeof(float));
-    assert_memory_equal(f->force, g->force, 2u * f->n_nodes * sizeof(float));
+    assert_int_equal(f->n_loads, g->n_loads);
+    assert_int_equal(f->n_driven, g->n_driven);
+    assert_int_equal(f->tendon, g->tendon);
+    assert_int_equal(f->act_dynamics, g->act_dynamics);
+    assert_true(f->tau_act == g->tau_act && f->tau_deact == g->tau_deact);
+    for (k = 0; k < f->n_loads; k++) {
+        assert_true(f->load[k].dof == g->load[k].dof &&
+                    f->load[k].magnitude == g->load[k].magnitude);
+    }
+    for (k = 0; k < f->n_driven; k++) {
+        assert_int_equal(f->driven[k], g->driven[k]);
+    }
     for (k = 0; k < f->n_bars; k++) {
         const dmm_bar *a = &f->bar[k], *b = &g->bar[k];
         assert_true(a->node[0] == b->node[0] && a->node[1] == b->node[1] &&
                     a->type == b->type && a->d0[0] == b->d0[0] && a->d0[1] == b->d0[1] &&
                     a->len0 == b->len0 && a->stiff == b->stiff &&
-                    a->inv_lopt == b->inv_lopt && a->inv_vmax == b->inv_vmax);
+                    a->inv_lopt == b->inv_lopt && a->inv_vmax == b->inv_vmax &&
+                    a->law == b->law && a->toe == b->toe);
         assert_memory_equal(a->unk, b->unk, sizeof a->unk);
     }
     for (k = 0; k < f->n_panels; k++) {

@@ -46,7 +46,7 @@ static uint8_t storage = 1;
 /* Thesis appendix B with a chosen f_L and lambda0 (L_opt = L_m0 / lam0). */
 static void build_appendix_b(dmm_force_length fl, double lam0)
 {
-    dmm_desc d;
+    dmm_desc d = dmm_desc_default();
     dmm_test_appendix_b_desc(&d);
     d.mat.force_length = (uint8_t)fl;
     d.mat.optimum_muscle_length = (float)(30.414 / lam0);
@@ -67,7 +67,7 @@ static void build_three_panels(dmm_force_length fl, double lam0)
     static float force[18];
     static dmm_desc_bar bars[11];
     static dmm_desc_panel panel[3];
-    dmm_desc d;
+    dmm_desc d = dmm_desc_default();
     int k, nb = 0;
     for (k = 0; k < 4; k++) {
         xy[4 * k] = (float)(10 * k);
@@ -252,7 +252,7 @@ static void ref_residual(const dmm_instance *in, double act, const double *z,
         }
     }
     for (d = 0; d < 2 * m->n_nodes; d++) {
-        ref_add(R, m->unk[d], (double)m->mass[d / 2] * k.as[d] - (double)m->force[d]);
+        ref_add(R, m->unk[d], (double)m->mass[d / 2] * k.as[d] - (double)in->fs[d]);
     }
     for (p = 0; p < m->n_panels; p++) {
         const dmm_panel *pn = &m->panel[p];
@@ -304,7 +304,7 @@ static void row_noise(dmm_instance *in, float act, double *noise)
         double acc = (double)in->ic.c_a * ((double)in->us[d] - (double)in->u[d]) +
                      (double)in->ic.ka_v * (double)in->v[d] + (double)in->ic.ka_a * (double)in->a[d];
         ref_add(noise, m->unk[d],
-                8.0 * EPS * (fabs((double)m->mass[d / 2] * acc) + fabs((double)m->force[d])));
+                8.0 * EPS * (fabs((double)m->mass[d / 2] * acc) + fabs((double)in->fs[d])));
     }
     for (p = 0; p < m->n_panels; p++) {
         const dmm_panel *pn = &m->panel[p];

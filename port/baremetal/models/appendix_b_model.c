@@ -15,23 +15,19 @@ static const int16_t appendix_b_unk[8] = {
 static const float appendix_b_mass[4] = {
     8.99507711e-07f, 8.99507711e-07f, 8.99507654e-07f, 8.99507654e-07f};
 
-static const float appendix_b_force[8] = {
-    0.0f, 0.0f, 0.0f, 0.0f,
-    0.0f, 0.0f, 0.0f, 0.0f};
-
 static const dmm_bar appendix_b_bar[4] = {
-    {.node = {0, 1}, .unk = {-1, -1, 3, 4}, .type = 1,
+    {.node = {0, 1}, .unk = {-1, -1, 3, 4}, .type = 1, .law = 0,
      .d0 = {10.6859999f, 3.28800011f}, .len0 = 11.1804085f, .stiff = 63.3470726f,
-     .inv_lopt = 0.0894421712f, .inv_vmax = 0.0111802714f},
-    {.node = {0, 2}, .unk = {-1, -1, 0, 1}, .type = 2,
+     .inv_lopt = 0.0894421712f, .inv_vmax = 0.0111802714f, .toe = 0.0f},
+    {.node = {0, 2}, .unk = {-1, -1, 0, 1}, .type = 2, .law = 0,
      .d0 = {19.7280006f, -3.28800011f}, .len0 = 20.000124f, .stiff = 42.5997353f,
-     .inv_lopt = 0.0f, .inv_vmax = 0.0f},
-    {.node = {1, 3}, .unk = {3, 4, -1, -1}, .type = 2,
+     .inv_lopt = 0.0f, .inv_vmax = 0.0f, .toe = 0.0f},
+    {.node = {1, 3}, .unk = {3, 4, -1, -1}, .type = 2, .law = 0,
      .d0 = {19.7280006f, -3.28800011f}, .len0 = 20.000124f, .stiff = 42.5997353f,
-     .inv_lopt = 0.0f, .inv_vmax = 0.0f},
-    {.node = {2, 3}, .unk = {0, 1, -1, -1}, .type = 1,
+     .inv_lopt = 0.0f, .inv_vmax = 0.0f, .toe = 0.0f},
+    {.node = {2, 3}, .unk = {0, 1, -1, -1}, .type = 1, .law = 0,
      .d0 = {10.6859989f, 3.28800011f}, .len0 = 11.1804075f, .stiff = 63.3470726f,
-     .inv_lopt = 0.0894421786f, .inv_vmax = 0.0111802723f},
+     .inv_lopt = 0.0894421786f, .inv_vmax = 0.0111802723f, .toe = 0.0f},
 };
 
 static const dmm_panel appendix_b_panel[1] = {
@@ -53,18 +49,23 @@ const dmm_model appendix_b_model = {
     .origin = 0,
     .insertion = 3,
     .force_length = 0,
+    .act_dynamics = 0,
     .jac_kind = 0,
     .band = 4,
     .n_driven = APPENDIX_B_N_DRIVEN,
+    .n_loads = APPENDIX_B_N_LOADS,
+    .tendon = -1,
     .jac_len = APPENDIX_B_JAC_LEN,
     .muscle_len0 = 30.4139996f,
     .lambda0 = 1.0f,
     .force_scale = 63.3470726f,
+    .tau_act = 0.00999999978f,
+    .tau_deact = 0.0399999991f,
     .x0 = appendix_b_x0,
     .unk = appendix_b_unk,
     .driven = 0,
     .mass = appendix_b_mass,
-    .force = appendix_b_force,
+    .load = 0,
     .bar = appendix_b_bar,
     .panel = appendix_b_panel,
 };
