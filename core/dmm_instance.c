@@ -5,6 +5,7 @@
 #include "dmm.h"
 
 #include "dmm_assemble.h"
+#include "dmm_inputs.h"
 #include "dmm_integ.h"
 #include "dmm_lu.h"
 #include "dmm_math.h"
@@ -226,11 +227,34 @@ static void dmm_info_clear(dmm_step_info *i)
 
 dmm_status dmm_reset(dmm_instance *s, float activation)
 {
+    dmm_inputs in = {activation, 0, 0};
+    return dmm_reset_inputs(s, &in);
+}
+
+/* The inputs at t = 0 into the state. */
+static void dmm_instance_inputs(dmm_instance *s, const dmm_inputs *in)
+{
+    const dmm_model *m = s->model;
+    uint32_t k;
+    for (k = 0; in->drive != 0 && k < m->n_driven; k++) {
+        s->drive[k] = in->drive[k];
+        s->u[m->driven[k]] = s->un[m->driven[k]] = in->drive[k];
+    }
+    for (k = 0; in->load != 0 && k < m->n_loads; k++) {
+        s->load[k] = in->load[k];
+    }
+}
+
+dmm_status dmm_reset_inputs(dmm_instance *s, const dmm_inputs *in)
+{
     dmm_outputs t;
-    if (s == 0 || s->model == 0 || !(activation >= 0.0f && activation <= 1.0f)) {
+    float activation;
+    if (s == 0 || s->model == 0 || !dmm_inputs_valid(s->model, in)) {
         return DMM_ERR_ARGUMENT;
     }
+    activation = in->excitation;
     dmm_instance_rest(s);
+    dmm_instance_inputs(s, in);
     s->t = 0.0f;
     dmm_info_clear(&s->info);
     if (dmm_outputs_eval(s, activation) != DMM_CONVERGED) {

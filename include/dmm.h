@@ -365,6 +365,12 @@ dmm_status dmm_init(dmm_instance *inst, const dmm_model *model,
 /* Back to rest at t = 0 with the given activation a(0) in [0, 1]. */
 dmm_status dmm_reset(dmm_instance *inst, float activation);
 
+/* Back to rest at t = 0 with the inputs at t = 0: a(0) = e(0) =
+ * in->excitation, the loads in->load (NULL: the model's magnitudes), the
+ * driven DOFs at in->drive (NULL: 0; the model is at rest in its
+ * reference geometry only when they are 0). */
+dmm_status dmm_reset_inputs(dmm_instance *inst, const dmm_inputs *in);
+
 /* Advances from t to t + dt with the inputs at t + dt (SPEC.md s. 6a).
  * DMM_OK: committed (info.outcome says how well it converged), outputs
  * updated.  DMM_ERR_STEP_FAILED: state, time and outputs are those before

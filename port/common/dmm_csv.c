@@ -43,9 +43,29 @@ size_t dmm_csv_float(char *buf, size_t cap, float x)
     return n > 0 ? (size_t)n : 0u;
 }
 
+/* Does the model have fibres (the fibre columns)? */
+static int dmm_csv_has_fibres(const dmm_model *m)
+{
+    unsigned k;
+    for (k = 0; k < m->n_bars; k++) {
+        if (m->bar[k].type == (uint8_t)DMM_BAR_FIBRE) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static int dmm_csv_has_excitation(const dmm_model *m)
+{
+    return m->act_dynamics == (uint8_t)DMM_ACT_FIRST_ORDER;
+}
+
 unsigned dmm_csv_columns(const dmm_model *m)
 {
-    return 4u + 2u * m->n_nodes + 3u * m->n_panels + m->n_bars + 2u;
+    return 4u + 2u * m->n_nodes + 3u * m->n_panels + m->n_bars + 2u +
+           (unsigned)dmm_csv_has_excitation(m) + m->n_driven +
+           4u * (unsigned)dmm_csv_has_fibres(m) + 3u * (unsigned)(m->tendon >= 0) +
+           2u * m->n_bars;
 }
 
 static void dmm_csv_put(const dmm_csv *w, const char *s)
@@ -59,6 +79,43 @@ static void dmm_csv_name(const dmm_csv *w, const char *prefix, unsigned k,
     char buf[48];
     int n = snprintf(buf, sizeof buf, "%c%s%u%s", w->sep, prefix, k, suffix);
     w->put(w->ctx, buf, (size_t)n);
+}
+
+/* A column name with the separator before it. */
+static void dmm_csv_label(const dmm_csv *w, const char *name)
+{
+    char buf[48];
+    int n = snprintf(buf, sizeof buf, "%c%s", w->sep, name);
+    w->put(w->ctx, buf, (size_t)n);
+}
+
+/* The columns after `constraint` (docs/file-formats.md). */
+static void dmm_csv_header_more(const dmm_csv *w, const dmm_model *m)
+{
+    unsigned k;
+    if (dmm_csv_has_excitation(m)) {
+        dmm_csv_label(w, "excitation");
+    }
+    for (k = 0; k < m->n_driven; k++) {
+        dmm_csv_name(w, "reaction", m->driven[k] / 2u + 1u,
+                     (m->driven[k] & 1u) ? "y" : "x");
+    }
+    if (dmm_csv_has_fibres(m)) {
+        dmm_csv_label(w, "fibre_length");
+        dmm_csv_label(w, "fibre_velocity");
+        dmm_csv_label(w, "fibre_length_norm");
+        dmm_csv_label(w, "fibre_velocity_norm");
+    }
+    if (m->tendon >= 0) {
+        dmm_csv_label(w, "tendon_force");
+        dmm_csv_label(w, "tendon_length");
+        dmm_csv_label(w, "tendon_strain");
+    }
+    for (k = 1; k <= m->n_bars; k++) {
+        dmm_csv_name(w, "length", k, "");
+        dmm_csv_name(w, "velocity", k, "");
+    }
+    dmm_csv_put(w, "\n");
 }
 
 void dmm_csv_header(const dmm_csv *w, const dmm_model *m)
@@ -80,8 +137,9 @@ void dmm_csv_header(const dmm_csv *w, const dmm_model *m)
     for (k = 1; k <= m->n_bars; k++) {
         dmm_csv_name(w, "force", k, "");
     }
-    n = snprintf(buf, sizeof buf, "%cresidual%cconstraint\n", w->sep, w->sep);
+    n = snprintf(buf, sizeof buf, "%cresidual%cconstraint", w->sep, w->sep);
     w->put(w->ctx, buf, (size_t)n);
+    dmm_csv_header_more(w, m);
 }
 
 static void dmm_csv_value(const dmm_csv *w, float x, int first)
@@ -93,6 +151,36 @@ static void dmm_csv_value(const dmm_csv *w, float x, int first)
     }
     n += dmm_csv_float(buf + n, sizeof buf - n, x);
     w->put(w->ctx, buf, n);
+}
+
+/* The values after `constraint`, as dmm_csv_header_more names them. */
+static void dmm_csv_row_more(const dmm_csv *w, const dmm_instance *s)
+{
+    const dmm_model *m = s->model;
+    const dmm_outputs *o = &s->out;
+    unsigned k;
+    if (dmm_csv_has_excitation(m)) {
+        dmm_csv_value(w, s->excitation, 0);
+    }
+    for (k = 0; k < m->n_driven; k++) {
+        dmm_csv_value(w, o->reaction[k], 0);
+    }
+    if (dmm_csv_has_fibres(m)) {
+        dmm_csv_value(w, o->fibre_length, 0);
+        dmm_csv_value(w, o->fibre_velocity, 0);
+        dmm_csv_value(w, o->fibre_length_norm, 0);
+        dmm_csv_value(w, o->fibre_velocity_norm, 0);
+    }
+    if (m->tendon >= 0) {
+        dmm_csv_value(w, o->tendon_force, 0);
+        dmm_csv_value(w, o->tendon_length, 0);
+        dmm_csv_value(w, o->tendon_strain, 0);
+    }
+    for (k = 0; k < m->n_bars; k++) {
+        dmm_csv_value(w, o->bar_length[k], 0);
+        dmm_csv_value(w, o->bar_rate[k], 0);
+    }
+    dmm_csv_put(w, "\n");
 }
 
 void dmm_csv_row(const dmm_csv *w, const dmm_instance *s, float t)
@@ -116,6 +204,6 @@ void dmm_csv_row(const dmm_csv *w, const dmm_instance *s, float t)
         dmm_csv_value(w, o->bar_force[k], 0);
     }
     dmm_csv_value(w, s->info.residual, 0);
-    dmm_csv_value(w, s->info.constraint, 0);
-    dmm_csv_put(w, "\n");
+    dmm_csv_value(w, o->constraint, 0);
+    dmm_csv_row_more(w, s);
 }

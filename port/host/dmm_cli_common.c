@@ -56,7 +56,13 @@ int dmm_cli_instance(const dmm_input *in, dmm_instance *inst)
     dmm_storage mem = DMM_STORAGE(dmm_cli_state, dmm_cli_work, dmm_cli_index);
     dmm_status st = dmm_init(inst, &in->model, &in->p.cfg, &mem);
     if (st == DMM_OK) {
-        st = dmm_reset(inst, dmm_run_activation(&in->p.sched, 0));
+        static float drive[DMM_MAX_DOFS], load[DMM_MAX_DOFS];
+        const dmm_schedule *sc = &in->p.sched;
+        dmm_inputs x;
+        x.excitation = dmm_run_activation(sc, 0);
+        x.drive = dmm_run_series(sc, &sc->motion, 0, drive);
+        x.load = dmm_run_series(sc, &sc->loads, 0, load);
+        st = dmm_reset_inputs(inst, &x);
     }
     if (st != DMM_OK) {
         fprintf(stderr, "dmm: %s: the model cannot be set up (status %d)\n", in->dir,

@@ -165,19 +165,40 @@ static void dmm_run_failure(const dmm_input *in, const dmm_instance *s, uint32_t
             (double)s->tol_r, (double)s->info.constraint, (double)s->tol_g);
 }
 
+/* SPEC.md 8: a run whose committed volume drift exceeds 1e-3 says so on
+ * stderr once, with the first time it happened. */
+static void dmm_run_drift(const dmm_instance *s, float t, int *warned)
+{
+    if (!*warned && s->out.constraint > 1.0e-3f) {
+        fprintf(stderr,
+                "dmm run: warning: at t = %g s the committed state's volume is off "
+                "by %.3g (max |V/V0 - 1| > 1e-3; Wilson-theta holds the constraint at "
+                "t + theta dt only: bdf2 or newmark hold it at every committed state)\n",
+                (double)t, (double)s->out.constraint);
+        *warned = 1;
+    }
+}
+
 static int dmm_run_steps_write(const dmm_input *in, dmm_instance *s,
                                const dmm_csv *w, const dmm_run_out *o)
 {
+    static float drive[DMM_MAX_DOFS], load[DMM_MAX_DOFS];
     const dmm_schedule *sc = &in->p.sched;
     uint32_t k;
+    int warned = 0;
     dmm_csv_row(w, s, dmm_run_time(sc, 0));
     for (k = 1; k <= in->p.steps; k++) {
-        if (dmm_step(s, dmm_run_activation(sc, k)) != DMM_OK) {
+        dmm_inputs x;
+        x.excitation = dmm_run_activation(sc, k);
+        x.drive = dmm_run_series(sc, &sc->motion, k, drive);
+        x.load = dmm_run_series(sc, &sc->loads, k, load);
+        if (dmm_step_inputs(s, &x) != DMM_OK) {
             dmm_run_progress(o, in->p.steps, in->p.steps, 0.0f);
             dmm_run_failure(in, s, k);
             return DMM_EXIT_FAILED;
         }
         dmm_csv_row(w, s, dmm_run_time(sc, k));
+        dmm_run_drift(s, dmm_run_time(sc, k), &warned);
         dmm_run_progress(o, k, in->p.steps, dmm_run_time(sc, k));
     }
     return DMM_EXIT_OK;

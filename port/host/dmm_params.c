@@ -6,6 +6,7 @@
 #include "dmm_signal.h"
 
 #include <ctype.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -14,14 +15,29 @@ const char *const dmm_key_name[DMM_KEY_COUNT] = {
     "start_time", "duration", "dt", "ramp_time", "activation_file",
     "integrator", "theta", "beta", "gamma", "velocity_dependence",
     "force_length", "optimum_muscle_length", "origin_node", "insertion_node",
-    "iterations", "jacobian"};
+    "iterations", "jacobian", "sheath_law", "tendon_law", "sheath_toe_strain",
+    "tendon_toe_strain", "passive", "activation_dynamics", "tau_act", "tau_deact",
+    "excitation_file", "motion_file", "load_file"};
 
-static const char *const dmm_integrators[4] = {"wilson", "newmark", "velocity",
-                                               "static"};
+static const char *const dmm_integrators[5] = {"wilson", "newmark", "velocity",
+                                               "static", "bdf2"};
 
 const char *dmm_integrator_name(int integrator)
 {
-    return integrator >= 0 && integrator < 4 ? dmm_integrators[integrator] : "?";
+    return integrator >= 0 && integrator < 5 ? dmm_integrators[integrator] : "?";
+}
+
+/* words[0], words[1], ... joined by ", " into buf. */
+static const char *dmm_params_join(const char *const *words, int n, char *buf, size_t cap)
+{
+    size_t len = 0;
+    int i;
+    buf[0] = '\0';
+    for (i = 0; i < n && len < cap; i++) {
+        int w = snprintf(buf + len, cap - len, "%s%s", i > 0 ? ", " : "", words[i]);
+        len += w > 0 ? (size_t)w : 0u;
+    }
+    return buf;
 }
 
 /* Raw "key = value" strings, before they are parsed. */
@@ -70,13 +86,9 @@ static int dmm_params_assign(dmm_input *in, dmm_raw *raw, char *text,
     val = dmm_trim(eq + 1);
     k = dmm_key_find(key);
     if (k < 0) {
-        dmm_err_set(e, path, line,
-                    "unknown key '%s' (known: e_sheath, e_tendon, sigma_max, vmax, "
-                    "density, activation, start_time, duration, dt, ramp_time, "
-                    "activation_file, integrator, theta, beta, gamma, "
-                    "velocity_dependence, force_length, optimum_muscle_length, "
-                    "origin_node, insertion_node, iterations, jacobian)",
-                    key);
+        char known[600];
+        dmm_err_set(e, path, line, "unknown key '%s' (known: %s)", key,
+                    dmm_params_join(dmm_key_name, DMM_KEY_COUNT, known, sizeof known));
         return -1;
     }
     if (val[0] == '\0') {
@@ -176,11 +188,12 @@ static int dmm_pword(const dmm_pctx *c, int k, const char *const *words, int n,
             return 0;
         }
     }
-    dmm_err_set(c->e, dmm_src(c, k)->path, dmm_src(c, k)->line,
-                "%s '%s' is not one of: %s%s%s%s%s%s%s", dmm_key_name[k],
-                c->raw->value[k], words[0], n > 1 ? ", " : "", n > 1 ? words[1] : "",
-                n > 2 ? ", " : "", n > 2 ? words[2] : "", n > 3 ? ", " : "",
-                n > 3 ? words[3] : "");
+    {
+        char list[200];
+        dmm_err_set(c->e, dmm_src(c, k)->path, dmm_src(c, k)->line,
+                    "%s '%s' is not one of: %s", dmm_key_name[k], c->raw->value[k],
+                    dmm_params_join(words, n, list, sizeof list));
+    }
     return -1;
 }
 
@@ -233,6 +246,43 @@ static int dmm_params_material(const dmm_pctx *c)
     return 0;
 }
 
+/* The laws of SPEC.md section 3 and the activation dynamics of 6a. */
+static int dmm_params_laws(const dmm_pctx *c)
+{
+    static const char *const laws[2] = {"linear", "toe"};
+    static const char *const passive[2] = {"thesis", "tension_only"};
+    static const char *const dyn[2] = {"off", "first_order"};
+    dmm_material *m = &c->in->p.mat;
+    int sl = 0, tl = 0, pv = 0, ad = 0;
+    if (dmm_pword(c, DMM_KEY_SHEATH_LAW, laws, 2, &sl) != 0 ||
+        dmm_pword(c, DMM_KEY_TENDON_LAW, laws, 2, &tl) != 0 ||
+        dmm_pword(c, DMM_KEY_PASSIVE, passive, 2, &pv) != 0 ||
+        dmm_pword(c, DMM_KEY_ACTIVATION_DYNAMICS, dyn, 2, &ad) != 0 ||
+        dmm_pfloat(c, DMM_KEY_SHEATH_TOE_STRAIN, &m->sheath_toe_strain) != 0 ||
+        dmm_pfloat(c, DMM_KEY_TENDON_TOE_STRAIN, &m->tendon_toe_strain) != 0 ||
+        dmm_pfloat(c, DMM_KEY_TAU_ACT, &m->tau_act) != 0 ||
+        dmm_pfloat(c, DMM_KEY_TAU_DEACT, &m->tau_deact) != 0) {
+        return -1;
+    }
+    m->sheath_law = (uint8_t)sl;
+    m->tendon_law = (uint8_t)tl;
+    m->passive = (uint8_t)pv;
+    m->act_dynamics = (uint8_t)ad;
+    if (dmm_prange(c, DMM_KEY_SHEATH_TOE_STRAIN,
+                   m->sheath_toe_strain > 0.0f && m->sheath_toe_strain < 1.0f,
+                   "must be > 0 and < 1") ||
+        dmm_prange(c, DMM_KEY_TENDON_TOE_STRAIN,
+                   m->tendon_toe_strain > 0.0f && m->tendon_toe_strain < 1.0f,
+                   "must be > 0 and < 1") ||
+        dmm_prange(c, DMM_KEY_TAU_ACT, m->tau_act >= 1.0e-5f && m->tau_act <= 100.0f,
+                   "must be from 1e-5 to 100 s") ||
+        dmm_prange(c, DMM_KEY_TAU_DEACT, m->tau_deact >= 1.0e-5f && m->tau_deact <= 100.0f,
+                   "must be from 1e-5 to 100 s")) {
+        return -1;
+    }
+    return 0;
+}
+
 static int dmm_params_nodes(const dmm_pctx *c)
 {
     dmm_material *m = &c->in->p.mat;
@@ -264,7 +314,7 @@ static int dmm_params_solver(const dmm_pctx *c)
         dmm_pfloat(c, DMM_KEY_THETA, &cfg->theta) != 0 ||
         dmm_pfloat(c, DMM_KEY_BETA, &cfg->beta) != 0 ||
         dmm_pfloat(c, DMM_KEY_GAMMA, &cfg->gamma) != 0 ||
-        dmm_pword(c, DMM_KEY_INTEGRATOR, dmm_integrators, 4, &integ) != 0 ||
+        dmm_pword(c, DMM_KEY_INTEGRATOR, dmm_integrators, 5, &integ) != 0 ||
         dmm_pword(c, DMM_KEY_VELOCITY_DEPENDENCE, onoff, 8, &vd) != 0 ||
         dmm_pint(c, DMM_KEY_ITERATIONS, -2147483647L, 2147483647L, &it) != 0) {
         return -1;
@@ -330,26 +380,169 @@ static int dmm_params_schedule(const dmm_pctx *c)
 
 /* The activation file named in PARAMS.DAT (dmm_signal: relative to the
  * model directory, plain text or OpenSim storage, values in [0, 1]). */
-static int dmm_actfile_read(dmm_input *in, const char *name, dmm_err *e)
+/* ------------------------------------------------------------ input files */
+
+/* One input file of PARAMS key `key` (SPEC.md 8): located beside the model,
+ * read with spec into sig, whose resolved path goes to path. */
+static int dmm_inputs_file(dmm_input *in, const dmm_raw *raw, int key,
+                           const dmm_signal_spec *spec, dmm_signal *sig, char *path,
+                           dmm_err *e)
 {
-    static const char *const label[1] = {"activation"};
-    const dmm_param_src *src = &in->p.src[DMM_KEY_ACTIVATION_FILE];
-    const dmm_signal_spec spec = {1u, label, "activation", 0.0f, 1.0f};
-    dmm_signal sig;
-    int rc = -1;
-    sig.t = in->act_t;
-    sig.v = in->act_a;
-    sig.cap = (uint32_t)DMM_READER_MAX_SAMPLES;
-    sig.len = 0u;
-    if (dmm_signal_locate(in->dir, name, dmm_key_name[DMM_KEY_ACTIVATION_FILE], src->path,
-                          src->line, in->p.activation_file, e) == 0) {
-        rc = dmm_signal_read(in->p.activation_file, &spec, &sig, e);
+    const dmm_param_src *src = &in->p.src[key];
+    sig->len = 0u;
+    if (dmm_signal_locate(in->dir, raw->value[key], dmm_key_name[key], src->path,
+                          src->line, path, e) != 0) {
+        return -1;
+    }
+    return dmm_signal_read(path, spec, sig, e);
+}
+
+/* A key that needs another: "key = value: needs ..." at its line. */
+static int dmm_inputs_refuse(const dmm_input *in, int key, const char *why, dmm_err *e)
+{
+    const dmm_param_src *src = &in->p.src[key];
+    dmm_err_set(e, src->path, src->line, "%s: %s", src->text, why);
+    return -1;
+}
+
+/* The activation or excitation file: the activation itself, or with
+ * first-order dynamics the excitation (SPEC.md 6, 6a); never both. */
+static int dmm_inputs_activation(dmm_input *in, const dmm_raw *raw, dmm_err *e)
+{
+    static const char *const act_label[1] = {"activation"};
+    static const char *const exc_label[1] = {"excitation"};
+    const dmm_params *p = &in->p;
+    int act = p->given[DMM_KEY_ACTIVATION_FILE], exc = p->given[DMM_KEY_EXCITATION_FILE];
+    int key = exc ? DMM_KEY_EXCITATION_FILE : DMM_KEY_ACTIVATION_FILE;
+    dmm_signal_spec spec = {1u, exc ? exc_label : act_label, exc ? "excitation" : "activation",
+                            0.0f, 1.0f};
+    dmm_signal sig = {NULL, in->act_t, in->act_a, 0u, 0u, DMM_READER_MAX_SAMPLES, NULL};
+    if (act && exc) {
+        return dmm_inputs_refuse(in, DMM_KEY_EXCITATION_FILE,
+                                 "activation_file is given too: use one of them", e);
+    }
+    if (act && p->mat.act_dynamics == (uint8_t)DMM_ACT_FIRST_ORDER) {
+        return dmm_inputs_refuse(in, DMM_KEY_ACTIVATION_FILE,
+                                 "with activation_dynamics = first_order the file "
+                                 "gives the excitation: name it excitation_file", e);
+    }
+    if (!act && !exc) {
+        return 0;
+    }
+    if (dmm_inputs_file(in, raw, key, &spec, &sig, in->p.activation_file, e) != 0) {
+        return -1;
     }
     in->n_act = sig.len;
     in->p.sched.table_t = in->act_t;
     in->p.sched.table_a = in->act_a;
     in->p.sched.table_len = in->n_act;
-    return rc;
+    return 0;
+}
+
+/* Labels "u<k>x" / "u<k>y" of the driven DOFs or "load<l>" of the loads. */
+static void dmm_inputs_labels(const dmm_input *in, int motion, char (*buf)[16],
+                              const char **label)
+{
+    uint32_t k, n = motion ? in->n_driven : in->n_loads;
+    for (k = 0; k < n; k++) {
+        if (motion) {
+            snprintf(buf[k], 16, "u%u%c", (unsigned)(in->driven[k] / 2u + 1u),
+                     (in->driven[k] & 1u) ? 'y' : 'x');
+        } else {
+            snprintf(buf[k], 16, "load%u", (unsigned)(k + 1u));
+        }
+        label[k] = buf[k];
+    }
+}
+
+/* SPEC.md 6a: a driven DOF starts at rest in the reference geometry, so
+ * its motion at start_time must be 0 (within 1e-6 mm). */
+static int dmm_inputs_motion_start(const dmm_input *in, const dmm_signal *sig,
+                                   const char (*label)[16], dmm_err *e)
+{
+    float t0 = in->p.sched.start_time;
+    uint32_t k, ln = 0, s;
+    for (s = 0; s < sig->len && ln == 0u; s++) {
+        ln = sig->t[s] >= t0 ? in->motion_line[s] : 0u;
+    }
+    if (ln == 0u) {
+        ln = in->motion_line[sig->len - 1u];
+    }
+    for (k = 0; k < sig->cols; k++) {
+        float u0 = dmm_signal_at(sig, k, t0);
+        if (!(fabsf(u0) <= 1.0e-6f)) {
+            dmm_err_set(e, sig->path, ln,
+                        "motion %s is %g mm at start_time = %g s, not 0: the model "
+                        "starts at rest in its reference geometry (SPEC.md 6a)",
+                        label[k], (double)u0, (double)t0);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* motion_file, one column per driven DOF; every driven DOF needs one. */
+static int dmm_inputs_motion(dmm_input *in, const dmm_raw *raw, dmm_err *e)
+{
+    static char buf[DMM_MAX_DOFS][16];
+    static const char *label[DMM_MAX_DOFS];
+    dmm_signal sig = {NULL, in->motion_t, in->motion_v, 0u, 0u, 0u, in->motion_line};
+    dmm_signal_spec spec = {0u, label, "motion", -1.0e6f, 1.0e6f};
+    if (!in->p.given[DMM_KEY_MOTION_FILE]) {
+        if (in->n_driven == 0u) {
+            return 0;
+        }
+        dmm_err_set(e, in->support_path, in->support_line[in->driven[0]],
+                    "node %u direction %u is driven (support value 2) but PARAMS.DAT "
+                    "names no motion_file",
+                    (unsigned)(in->driven[0] / 2u + 1u), (unsigned)(in->driven[0] % 2u + 1u));
+        return -1;
+    }
+    if (in->n_driven == 0u) {
+        return dmm_inputs_refuse(in, DMM_KEY_MOTION_FILE,
+                                 "no DOF is driven (SUPPORT.DAT value 2)", e);
+    }
+    spec.cols = in->n_driven;
+    sig.cap = (uint32_t)DMM_READER_MAX_VALUES / in->n_driven;
+    sig.cap = sig.cap < DMM_READER_MAX_SAMPLES ? sig.cap : DMM_READER_MAX_SAMPLES;
+    dmm_inputs_labels(in, 1, buf, label);
+    if (dmm_inputs_file(in, raw, DMM_KEY_MOTION_FILE, &spec, &sig, in->p.motion_file, e) != 0 ||
+        dmm_inputs_motion_start(in, &sig, (const char(*)[16])buf, e) != 0) {
+        return -1;
+    }
+    in->p.sched.motion.t = in->motion_t;
+    in->p.sched.motion.v = in->motion_v;
+    in->p.sched.motion.len = sig.len;
+    in->p.sched.motion.cols = sig.cols;
+    return 0;
+}
+
+/* load_file, one column per FORCE.DAT line. */
+static int dmm_inputs_loads(dmm_input *in, const dmm_raw *raw, dmm_err *e)
+{
+    static char buf[DMM_MAX_DOFS][16];
+    static const char *label[DMM_MAX_DOFS];
+    dmm_signal sig = {NULL, in->load_t, in->load_v, 0u, 0u, 0u, NULL};
+    dmm_signal_spec spec = {0u, label, "load", -1.0e9f, 1.0e9f};
+    if (!in->p.given[DMM_KEY_LOAD_FILE]) {
+        return 0;
+    }
+    if (in->n_loads == 0u) {
+        return dmm_inputs_refuse(in, DMM_KEY_LOAD_FILE,
+                                 "the model has no loads (no FORCE.DAT lines)", e);
+    }
+    spec.cols = in->n_loads;
+    sig.cap = (uint32_t)DMM_READER_MAX_VALUES / in->n_loads;
+    sig.cap = sig.cap < DMM_READER_MAX_SAMPLES ? sig.cap : DMM_READER_MAX_SAMPLES;
+    dmm_inputs_labels(in, 0, buf, label);
+    if (dmm_inputs_file(in, raw, DMM_KEY_LOAD_FILE, &spec, &sig, in->p.load_file, e) != 0) {
+        return -1;
+    }
+    in->p.sched.loads.t = in->load_t;
+    in->p.sched.loads.v = in->load_v;
+    in->p.sched.loads.len = sig.len;
+    in->p.sched.loads.cols = sig.cols;
+    return 0;
 }
 
 static void dmm_params_defaults(dmm_params *p)
@@ -364,6 +557,8 @@ static void dmm_params_defaults(dmm_params *p)
     p->sched.table_t = NULL;
     p->sched.table_a = NULL;
     p->sched.table_len = 0u;
+    memset(&p->sched.motion, 0, sizeof p->sched.motion);
+    memset(&p->sched.loads, 0, sizeof p->sched.loads);
 }
 
 int dmm_params_read(dmm_input *in, const char *const *sets, int n_sets,
@@ -377,14 +572,15 @@ int dmm_params_read(dmm_input *in, const char *const *sets, int n_sets,
     c.e = e;
     dmm_params_defaults(&in->p);
     if (dmm_params_file(in, &raw, e) != 0 || dmm_params_sets(in, &raw, sets, n_sets, e) != 0 ||
-        dmm_params_material(&c) != 0 || dmm_params_nodes(&c) != 0 ||
-        dmm_params_solver(&c) != 0 || dmm_params_schedule(&c) != 0) {
+        dmm_params_material(&c) != 0 || dmm_params_laws(&c) != 0 ||
+        dmm_params_nodes(&c) != 0 || dmm_params_solver(&c) != 0 ||
+        dmm_params_schedule(&c) != 0) {
         return -1;
     }
-    if (in->p.given[DMM_KEY_ACTIVATION_FILE]) {
-        return dmm_actfile_read(in, raw.value[DMM_KEY_ACTIVATION_FILE], e);
-    }
-    return 0;
+    return dmm_inputs_activation(in, &raw, e) != 0 || dmm_inputs_motion(in, &raw, e) != 0 ||
+                   dmm_inputs_loads(in, &raw, e) != 0
+               ? -1
+               : 0;
 }
 
 int dmm_params_build_error(const dmm_input *in, const dmm_build_report *r,

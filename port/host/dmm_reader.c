@@ -143,6 +143,17 @@ static int dmm_read_dir(const char *field, const char *path, uint32_t line,
     return 0;
 }
 
+static int dmm_read_is_driven(const dmm_input *in, uint32_t q)
+{
+    uint32_t k;
+    for (k = 0; k < in->n_driven; k++) {
+        if (in->driven[k] == q) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 static int dmm_read_support(dmm_input *in, const char *path, uint32_t line,
                             char **f, int n, dmm_err *e)
 {
@@ -155,21 +166,27 @@ static int dmm_read_support(dmm_input *in, const char *path, uint32_t line,
                      2147483647L, &v, e) != 0) {
         return -1;
     }
-    if (v != 0 && v != 1) {
+    if (v != 0 && v != 1 && v != 2) {
         dmm_err_set(e, path, line,
-                    "support value %ld is not 0 (fixed) or 1 (free)", v);
+                    "support value %ld is not 0 (fixed), 1 (free) or 2 (driven)", v);
         return -1;
     }
     q = 2u * node + dir;
-    if (in->support_line[q] != 0u && in->fixed[q] != (uint8_t)(v == 0)) {
+    if (in->support_line[q] != 0u && (v == 2 || dmm_read_is_driven(in, q) ||
+                                      in->fixed[q] != (uint8_t)(v == 0))) {
         dmm_err_set(e, path, line,
-                    "node %u direction %u is also given, differently, on line %u",
+                    "node %u direction %u is also given%s on line %u",
                     (unsigned)node + 1u, (unsigned)dir + 1u,
+                    v == 2 || dmm_read_is_driven(in, q) ? " (a driven DOF once only)"
+                                                        : ", differently,",
                     (unsigned)in->support_line[q]);
         return -1;
     }
-    in->fixed[q] = (uint8_t)(v == 0);
+    in->fixed[q] = (uint8_t)(v != 1); /* a driven DOF is not an unknown */
     in->support_line[q] = line;
+    if (v == 2) {
+        in->driven[in->n_driven++] = (uint16_t)q;
+    }
     return 0;
 }
 
@@ -185,6 +202,14 @@ static int dmm_read_force(dmm_input *in, const char *path, uint32_t line,
         return -1;
     }
     q = 2u * node + dir;
+    if (dmm_read_is_driven(in, q)) {
+        dmm_err_set(e, path, line,
+                    "node %u direction %u is driven (%s line %u): a driven DOF cannot "
+                    "also carry a load (its reaction is the force the driver applies)",
+                    (unsigned)node + 1u, (unsigned)dir + 1u, in->support_path,
+                    (unsigned)in->support_line[q]);
+        return -1;
+    }
     if (in->force_line[q] != 0u) {
         dmm_err_set(e, path, line,
                     "force on node %u direction %u is already given on line %u",
@@ -194,6 +219,7 @@ static int dmm_read_force(dmm_input *in, const char *path, uint32_t line,
     }
     in->force[q] = x;
     in->force_line[q] = line;
+    in->load_dof[in->n_loads++] = (uint16_t)q;
     return 0;
 }
 
@@ -395,6 +421,10 @@ int dmm_read_model(const char *dir, const char *const *sets, int n_sets,
     in->desc.xy = in->xy;
     in->desc.fixed = in->fixed;
     in->desc.force = in->force;
+    in->desc.load_dof = in->load_dof;
+    in->desc.n_loads = in->n_loads;
+    in->desc.driven = in->driven;
+    in->desc.n_driven = in->n_driven;
     in->desc.bar = in->bar;
     in->desc.panel = in->panel;
     in->desc.mat = in->p.mat;

@@ -15,9 +15,13 @@
 #include "dmm_run.h"
 #include "dmm_text.h"
 
-/* Samples of an activation file. */
+/* Samples of an input file in time. */
 #ifndef DMM_READER_MAX_SAMPLES
 #define DMM_READER_MAX_SAMPLES 200000
+#endif
+/* Values of a motion or load file (samples x columns). */
+#ifndef DMM_READER_MAX_VALUES
+#define DMM_READER_MAX_VALUES 2000000
 #endif
 
 /* Where each PARAMS value came from, for range errors. */
@@ -33,7 +37,11 @@ typedef enum {
     DMM_KEY_DT, DMM_KEY_RAMP_TIME, DMM_KEY_ACTIVATION_FILE, DMM_KEY_INTEGRATOR,
     DMM_KEY_THETA, DMM_KEY_BETA, DMM_KEY_GAMMA, DMM_KEY_VELOCITY_DEPENDENCE,
     DMM_KEY_FORCE_LENGTH, DMM_KEY_OPTIMUM_MUSCLE_LENGTH, DMM_KEY_ORIGIN_NODE,
-    DMM_KEY_INSERTION_NODE, DMM_KEY_ITERATIONS, DMM_KEY_JACOBIAN, DMM_KEY_COUNT
+    DMM_KEY_INSERTION_NODE, DMM_KEY_ITERATIONS, DMM_KEY_JACOBIAN,
+    DMM_KEY_SHEATH_LAW, DMM_KEY_TENDON_LAW, DMM_KEY_SHEATH_TOE_STRAIN,
+    DMM_KEY_TENDON_TOE_STRAIN, DMM_KEY_PASSIVE, DMM_KEY_ACTIVATION_DYNAMICS,
+    DMM_KEY_TAU_ACT, DMM_KEY_TAU_DEACT, DMM_KEY_EXCITATION_FILE, DMM_KEY_MOTION_FILE,
+    DMM_KEY_LOAD_FILE, DMM_KEY_COUNT
 } dmm_key;
 
 /* Run parameters: PARAMS.DAT with --set on top. */
@@ -45,7 +53,10 @@ typedef struct {
     uint8_t jacobian;          /* dmm_desc.jacobian: 0 auto, 1 dense, 2 band */
     uint8_t given[DMM_KEY_COUNT];
     dmm_param_src src[DMM_KEY_COUNT];
-    char activation_file[DMM_TEXT_PATH]; /* resolved path, "" if none */
+    char activation_file[DMM_TEXT_PATH]; /* resolved path of the activation
+                                            or excitation file, "" if none */
+    char motion_file[DMM_TEXT_PATH];     /* resolved paths, "" if none */
+    char load_file[DMM_TEXT_PATH];
 } dmm_params;
 
 typedef struct {
@@ -69,10 +80,19 @@ typedef struct {
     uint32_t panel_line[DMM_MAX_PANELS];
     uint32_t support_line[DMM_MAX_DOFS];
     uint32_t force_line[DMM_MAX_DOFS];
+    uint16_t driven[DMM_MAX_DOFS];      /* SUPPORT.DAT value 2, in file order */
+    uint32_t n_driven;
+    uint16_t load_dof[DMM_MAX_DOFS];    /* FORCE.DAT lines' DOFs, in order */
+    uint32_t n_loads;
     dmm_params p;
     float act_t[DMM_READER_MAX_SAMPLES];
     float act_a[DMM_READER_MAX_SAMPLES];
     uint32_t n_act;
+    float motion_t[DMM_READER_MAX_SAMPLES];
+    uint32_t motion_line[DMM_READER_MAX_SAMPLES];
+    float motion_v[DMM_READER_MAX_VALUES];
+    float load_t[DMM_READER_MAX_SAMPLES];
+    float load_v[DMM_READER_MAX_VALUES];
     /* the built model */
     dmm_desc desc;
     dmm_model_store store;

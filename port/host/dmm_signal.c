@@ -362,6 +362,9 @@ static int dmm_sig_row(dmm_sig *c, char *line)
                     c->field[0], (double)o->t[k - 1u]);
         return -1;
     }
+    if (o->line != NULL) {
+        o->line[k] = ln;
+    }
     o->len++;
     return 0;
 }

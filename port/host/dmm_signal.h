@@ -40,6 +40,7 @@ typedef struct {
     float *t;                /* [len] times, strictly increasing (s) */
     float *v;                /* [cols * len]: value column c at v + c * len */
     uint32_t len, cols, cap; /* cap: samples t and v hold (set by the caller) */
+    uint32_t *line;          /* [cap] the file line of each sample, or NULL */
 } dmm_signal;
 
 /* What the file must hold. */

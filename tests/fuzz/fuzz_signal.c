@@ -61,7 +61,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static const char *const ext[4] = {"txt", "sto", "mot", "dat"};
     char path[DMM_TEXT_PATH];
     dmm_signal_spec spec;
-    dmm_signal sig;
+    dmm_signal sig = {0};
     dmm_err e;
     uint32_t c, k;
     uint8_t mode;
