@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Independent double-precision reference of the DMM (dynamic muscle model).
 
-Written from docs SPEC.md alone (sections 1-8), not from the C sources.  It
-reads a thesis-style model directory and writes the CSV of SPEC.md section 8:
+Written from SPEC.md alone (sections 1-8) and the lead's contract for the
+inputs that change in time, not from the C sources.  It reads a thesis-style
+model directory and writes the CSV of SPEC.md section 8:
 
     /usr/bin/python3 tools/ref/dmm_ref.py run MODEL_DIR [-o FILE] [--set key=value]...
 
@@ -10,7 +11,9 @@ Every time step is solved by Newton's method to tight convergence
 (max|R| <= RTOL * force scale, max|V/V0 - 1| <= GTOL); the Jacobian of the
 residual with respect to the displacements is a central finite difference of
 the residual (the multiplier columns, in which the residual is linear, are the
-volume gradients).  The PARAMS key `iterations` (the device's fixed Newton
+volume gradients).  A step that this plain iteration does not solve is solved
+again from the same start with an Armijo backtracking line search on the
+scaled residual.  The PARAMS key `iterations` (the device's fixed Newton
 count) is accepted and ignored: the reference always converges.
 
 Only the standard library and numpy are used.  See docs/reference.md.
@@ -112,17 +115,36 @@ PARAM_DEFAULTS = {
     "velocity_dependence": "on", "force_length": "parabola",
     "optimum_muscle_length": None, "origin_node": None, "insertion_node": None,
     "iterations": None,
+    # SPEC sections 3 and 6a (the contract's ranges and defaults)
+    "sheath_law": "linear", "tendon_law": "linear",
+    "sheath_toe_strain": 0.02, "tendon_toe_strain": 0.02,
+    "passive": "thesis", "activation_dynamics": "off",
+    "tau_act": 0.01, "tau_deact": 0.04,
+    "excitation_file": None, "motion_file": None, "load_file": None,
 }
 FLOAT_KEYS = {"e_sheath", "e_tendon", "sigma_max", "vmax", "density", "activation",
               "start_time", "duration", "dt", "ramp_time", "theta", "beta", "gamma",
-              "optimum_muscle_length"}
+              "optimum_muscle_length", "sheath_toe_strain", "tendon_toe_strain",
+              "tau_act", "tau_deact"}
 INT_KEYS = {"origin_node", "insertion_node", "iterations"}
-WORD_KEYS = {"integrator": ("wilson", "newmark", "velocity", "static"),
+WORD_KEYS = {"integrator": ("wilson", "newmark", "bdf2", "velocity", "static"),
              "velocity_dependence": ("on", "off"),
-             "force_length": ("parabola", "piecewise")}
+             "force_length": ("parabola", "piecewise"),
+             "sheath_law": ("linear", "toe"), "tendon_law": ("linear", "toe"),
+             "passive": ("thesis", "tension_only"),
+             "activation_dynamics": ("off", "first_order")}
+FILE_KEYS = {"activation_file", "excitation_file", "motion_file", "load_file"}
+# open ranges (lo, hi) of the new keys; None: unbounded on that side
+RANGES = {"sheath_toe_strain": (0.0, 1.0), "tendon_toe_strain": (0.0, 1.0),
+          "tau_act": (0.0, None), "tau_deact": (0.0, None)}
+# keys of the "muscle in a limb" round: a model that gives any of them (or uses
+# bdf2 or a driven DOF) gets the round's extra CSV columns, see header()
+NEW_KEYS = {"sheath_law", "tendon_law", "sheath_toe_strain", "tendon_toe_strain",
+            "passive", "activation_dynamics", "tau_act", "tau_deact",
+            "excitation_file", "motion_file", "load_file"}
 
 
-def set_param(params, key, value, where):
+def set_param(params, key, value, where, wheres=None):
     key = key.strip().lower()
     value = value.strip()
     if key not in PARAM_DEFAULTS:
@@ -136,6 +158,12 @@ def set_param(params, key, value, where):
             raise InputError("%s: %s: not a number: %r" % (where, key, value))
         if not math.isfinite(v):
             raise InputError("%s: %s: not finite: %r" % (where, key, value))
+        if key in RANGES:
+            lo, hi = RANGES[key]
+            if (lo is not None and v <= lo) or (hi is not None and v >= hi):
+                raise InputError("%s: %s = %s out of range: must be > %g%s"
+                                 % (where, key, value, lo,
+                                    "" if hi is None else " and < %g" % hi))
         params[key] = v
     elif key in INT_KEYS:
         try:
@@ -154,56 +182,158 @@ def set_param(params, key, value, where):
             raise InputError("%s: %s must be one of %s, not %r"
                              % (where, key, "/".join(WORD_KEYS[key]), value))
         params[key] = w
-    else:  # activation_file
+    else:  # a file name
         params[key] = value
+    if wheres is not None:
+        wheres[key] = where
 
 
 def read_params(dirpath, overrides):
+    """The parameters, and where each one given was set ("PARAMS.DAT:3" or
+    "--set key=value"), for messages about it."""
     params = dict(PARAM_DEFAULTS)
+    wheres = {}
     path = find_file(dirpath, ["PARAMS.DAT"], required=False)
     if path:
         for no, line in read_lines(path):
             if "=" not in line:
                 raise InputError("%s:%d: expected key = value" % (path, no))
             k, v = line.split("=", 1)
-            set_param(params, k, v, "%s:%d" % (path, no))
+            set_param(params, k, v, "%s:%d" % (path, no), wheres)
     for ov in overrides:
         if "=" not in ov:
             raise InputError("--set %s: expected key=value" % ov)
         k, v = ov.split("=", 1)
-        set_param(params, k, v, "--set %s" % ov)
-    return params
+        set_param(params, k, v, "--set %s" % ov, wheres)
+    return params, wheres
 
 
-def read_activation_file(dirpath, name):
+# ---------------------------------------------------------------------------
+# Input series: activation, excitation, motion and load files (SPEC 8, contract)
+# ---------------------------------------------------------------------------
+
+def split_fields(line, path, no):
+    """The fields of a data line: separated by blanks or by one comma (with
+    blanks around it or not).  An empty field (two commas, or a comma at an
+    end) is an error."""
+    parts = line.split(",")
+    toks = []
+    for part in parts:
+        sub = part.split()
+        if not sub:
+            raise InputError("%s:%d: empty field (fields are separated by blanks "
+                             "or one comma)" % (path, no))
+        toks.extend(sub)
+    return toks
+
+
+def resolve_input(dirpath, name, where, key):
     path = os.path.join(dirpath, name)
-    if not os.path.exists(path):
-        path = find_file(os.path.dirname(path) or dirpath, [os.path.basename(name)])
-    ts, As = [], []
-    for no, line in read_lines(path):
-        toks = line.replace(",", " ").split()
-        if len(toks) != 2:
-            raise InputError("%s:%d: expected two numbers `t a`" % (path, no))
+    if os.path.isfile(path):
+        return path
+    d = os.path.dirname(path) or dirpath
+    try:
+        entries = sorted(os.listdir(d))
+    except OSError:
+        entries = []
+    base = os.path.basename(name).lower()
+    for e in entries:
+        if e.lower() == base and os.path.isfile(os.path.join(d, e)):
+            return os.path.join(d, e)
+    raise InputError("%s: %s %r: no such file in %s" % (where, key, name, dirpath))
+
+
+def read_series(path, labels, what):
+    """Reads a time series with len(labels) value columns.
+
+    Plain text: rows `t v1 v2 ...`.  OpenSim storage (.sto/.mot, recognised by
+    a line `endheader`): the header up to it is skipped, then a label line whose
+    first label is `time`; the columns are matched by label (case-insensitive)
+    when every label of `labels` is present, else taken in order when their
+    number is right, else it is an error naming the label line and the first
+    missing label.  Returns (times (n,), values (n, len(labels)), line numbers)."""
+    lines = read_lines(path)
+    need = len(labels)
+    end = None
+    for i, (no, text) in enumerate(lines):
+        if text.strip().lower() == "endheader":
+            end = i
+            break
+    cols = list(range(1, need + 1))
+    width = need + 1
+    if end is not None:
+        rest = lines[end + 1:]
+        if not rest:
+            raise InputError("%s:%d: no label line after endheader" % (path, lines[end][0]))
+        lno, ltext = rest[0]
+        labs = [x for x in ltext.replace(",", " ").split()]
+        if not labs or labs[0].lower() != "time":
+            raise InputError("%s:%d: the first label after endheader must be `time`, not %r"
+                             % (path, lno, labs[0] if labs else ""))
+        low = [x.lower() for x in labs]
+        for x in low:
+            if low.count(x) > 1 and x in [y.lower() for y in labels]:
+                raise InputError("%s:%d: label %r appears twice" % (path, lno, x))
+        missing = [y for y in labels if y.lower() not in low[1:]]
+        if not missing:
+            cols = [low.index(y.lower()) for y in labels]
+        elif len(labs) - 1 == need:
+            cols = list(range(1, need + 1))
+        else:
+            raise InputError("%s:%d: no column labelled %r, and %d data columns where "
+                             "%d %s needed (labels: %s)"
+                             % (path, lno, missing[0], len(labs) - 1, need,
+                                "is" if need == 1 else "are", " ".join(labs)))
+        width = len(labs)
+        data = rest[1:]
+    else:
+        data = lines
+    ts, vals, nos = [], [], []
+    for no, text in data:
+        toks = split_fields(text, path, no)
+        if len(toks) != width:
+            if end is not None:
+                raise InputError("%s:%d: %d columns, the label line has %d"
+                                 % (path, no, len(toks), width))
+            raise InputError("%s:%d: expected %d columns (t %s), found %d"
+                             % (path, no, width, " ".join(labels), len(toks)))
         t = parse_num(toks[0], path, no, "time")
-        a = parse_num(toks[1], path, no, "activation")
+        row = [parse_num(toks[c], path, no, labels[q]) for q, c in enumerate(cols)]
+        if end is not None:   # the ignored columns must still be numbers
+            for c in range(1, width):
+                if c not in cols:
+                    parse_num(toks[c], path, no, "column %d" % (c + 1))
         if ts and t <= ts[-1]:
-            raise InputError("%s:%d: times must increase strictly" % (path, no))
+            raise InputError("%s:%d: times must increase strictly (%s after %.17g)"
+                             % (path, no, toks[0], ts[-1]))
         ts.append(t)
-        As.append(a)
+        vals.append(row)
+        nos.append(no)
     if not ts:
-        raise InputError("%s: no samples" % path)
-    return np.array(ts), np.array(As)
+        raise InputError("%s: no samples (%s)" % (path, what))
+    return np.array(ts), np.array(vals, dtype=float).reshape(len(ts), need), nos
+
+
+def interp_series(series, t):
+    """Linear interpolation at the times t (held constant outside); (len(t), ncols)."""
+    ts, vals = series[0], series[1]
+    return np.stack([np.interp(t, ts, vals[:, c]) for c in range(vals.shape[1])], axis=1)
 
 
 class Model:
     pass
 
 
+def dof_name(dof):
+    return "u%d%s" % (dof // 2 + 1, "xy"[dof % 2])
+
+
 def read_model(dirpath, overrides):
     m = Model()
     m.dir = dirpath
-    p = read_params(dirpath, overrides)
+    p, wheres = read_params(dirpath, overrides)
     m.params = p
+    m.wheres = wheres
 
     # nodes
     path = find_file(dirpath, ["NODES.DAT", "N2.DAT"])
@@ -248,31 +378,58 @@ def read_model(dirpath, overrides):
     m.bD = np.array(bD); m.bt = np.array(bt); m.bh = np.array(bh)
     m.nb = len(bi)
 
-    # supports
+    # supports: 0 fixed, 1 free, 2 driven (SPEC 6a); a DOF may be listed once
     path = find_file(dirpath, ["SUPPORT.DAT"])
     free = np.ones(2 * M, dtype=bool)
+    seen = {}
+    drv, drv_lines = [], []
     for no, toks in read_table(path, 3, "node direction value"):
         k = node_ok(parse_int(toks[0], path, no, "node"), path, no)
         d = parse_int(toks[1], path, no, "direction")
         v = parse_int(toks[2], path, no, "value")
         if d not in (1, 2):
             raise InputError("%s:%d: direction must be 1 (x) or 2 (y)" % (path, no))
-        if v not in (0, 1):
-            raise InputError("%s:%d: value must be 0 (fixed) or 1 (free)" % (path, no))
-        free[2 * k + d - 1] = (v == 1)
+        if v not in (0, 1, 2):
+            raise InputError("%s:%d: value must be 0 (fixed), 1 (free) or 2 (driven)"
+                             % (path, no))
+        dof = 2 * k + d - 1
+        if dof in seen:
+            raise InputError("%s:%d: node %d direction %d is listed twice (first on line %d)"
+                             % (path, no, k + 1, d, seen[dof]))
+        seen[dof] = no
+        free[dof] = (v == 1)
+        if v == 2:
+            drv.append(dof)
+            drv_lines.append(no)
     m.free = free
+    m.drv = np.array(drv, dtype=int)
+    m.drv_lines = drv_lines
+    m.nd = len(drv)
+    m.support_path = path
+    m.fixed = ~free
+    m.fixed[m.drv] = False
 
     # forces (optional; repeated entries add up)
     F = np.zeros(2 * M)
+    loads = []                    # (dof, magnitude) per FORCE.DAT line, in order
     path = find_file(dirpath, ["FORCE.DAT"], required=False)
+    m.force_path = path
     if path:
         for no, toks in read_table(path, 3, "node direction magnitude"):
             k = node_ok(parse_int(toks[0], path, no, "node"), path, no)
             d = parse_int(toks[1], path, no, "direction")
             if d not in (1, 2):
                 raise InputError("%s:%d: direction must be 1 (x) or 2 (y)" % (path, no))
-            F[2 * k + d - 1] += parse_num(toks[2], path, no, "magnitude")
+            dof = 2 * k + d - 1
+            mag = parse_num(toks[2], path, no, "magnitude")
+            if dof in set(drv):
+                raise InputError("%s:%d: node %d direction %d is driven (%s:%d) and "
+                                 "cannot also carry a load"
+                                 % (path, no, k + 1, d, m.support_path, seen[dof]))
+            F[2 * k + d - 1] += mag
+            loads.append((dof, mag))
     m.F = F
+    m.loads = loads
 
     # panels (optional)
     panels = []
@@ -310,14 +467,113 @@ def read_model(dirpath, overrides):
         p["ramp_time"] = 40.0 * p["dt"]
     if p["ramp_time"] < 0:
         raise InputError("ramp_time must not be negative")
-    m.actfile = None
-    if p["activation_file"] is not None:
-        m.actfile = read_activation_file(dirpath, p["activation_file"])
     m.nsteps = int(math.floor((p["duration"] - p["start_time"]) / p["dt"] + 0.5))
     if m.nsteps < 0:
         raise InputError("duration before start_time")
+    m.dyn = p["activation_dynamics"] == "first_order"
+    read_inputs(m, dirpath)
+    m.extended = bool(NEW_KEYS & set(wheres)) or m.nd > 0 or p["integrator"] == "bdf2"
     setup(m)
     return m
+
+
+def read_inputs(m, dirpath):
+    """The time series of SPEC 6a at the step times t_k = start_time + k dt:
+    m.exc (excitation, or None), m.act (activation), m.ud (driven DOFs,
+    (N+1, nd)), m.Fk (load vectors, (N+1, 2M), or None: constant m.F)."""
+    p, wh = m.params, m.wheres
+    dt = p["dt"]
+    t0 = p["start_time"]
+    tk = np.array([t0 + k * dt for k in range(m.nsteps + 1)])
+    m.tk = tk
+    where = lambda key: wh.get(key, "PARAMS.DAT")
+
+    # conflicts between the keys and the model
+    if p["excitation_file"] is not None and p["activation_file"] is not None:
+        raise InputError("%s: excitation_file and activation_file (%s) both given; "
+                         "give one" % (where("excitation_file"), where("activation_file")))
+    if m.dyn and p["activation_file"] is not None:
+        raise InputError("%s: activation_file gives the activation itself; with "
+                         "activation_dynamics = first_order give the excitation in "
+                         "excitation_file" % where("activation_file"))
+    if m.dyn and not 0.0 <= p["activation"] <= 1.0:
+        raise InputError("%s: activation = %g: with activation_dynamics = first_order "
+                         "the ramp's level is an excitation and must be in [0, 1]"
+                         % (where("activation"), p["activation"]))
+    if m.nd and p["motion_file"] is None:
+        raise InputError("%s:%d: node %d direction %d is driven (value 2) but no "
+                         "motion_file is given" % (m.support_path, m.drv_lines[0],
+                                                   m.drv[0] // 2 + 1, m.drv[0] % 2 + 1))
+    if p["motion_file"] is not None and not m.nd:
+        raise InputError("%s: motion_file given but SUPPORT.DAT drives no DOF (value 2)"
+                         % where("motion_file"))
+    if p["load_file"] is not None and not m.loads:
+        raise InputError("%s: load_file given but there are no FORCE.DAT lines"
+                         % where("load_file"))
+
+    # activation / excitation
+    m.actfile = None
+    e_series = None
+    if p["activation_file"] is not None:
+        path = resolve_input(dirpath, p["activation_file"], where("activation_file"),
+                             "activation_file")
+        ts, vals, _ = read_series(path, ["activation"], "activation")
+        m.actfile = (ts, vals[:, 0])
+    if p["excitation_file"] is not None:
+        path = resolve_input(dirpath, p["excitation_file"], where("excitation_file"),
+                             "excitation_file")
+        ts, vals, nos = read_series(path, ["excitation"], "excitation")
+        for q, no in enumerate(nos):
+            if not 0.0 <= vals[q, 0] <= 1.0:
+                raise InputError("%s:%d: excitation %.17g outside [0, 1]"
+                                 % (path, no, vals[q, 0]))
+        e_series = (ts, vals[:, 0])
+    if e_series is not None:
+        e = np.interp(tk, e_series[0], e_series[1])
+    else:
+        e = np.array([ramp_activation(m, k) for k in range(m.nsteps + 1)])
+    if m.dyn:
+        a = np.empty_like(e)
+        a[0] = e[0]                  # the contract: a(start_time) = e(start_time)
+        for k in range(1, len(e)):
+            ek, ak = e[k], a[k - 1]
+            if ek > ak:
+                tau = p["tau_act"] * (0.5 + 1.5 * ak)
+            else:
+                tau = p["tau_deact"] / (0.5 + 1.5 * ak)
+            a[k] = ek + (ak - ek) * math.exp(-dt / tau)
+        m.exc, m.act = e, a
+    else:
+        m.exc, m.act = None, e
+
+    # driven DOFs
+    m.ud = np.zeros((m.nsteps + 1, m.nd))
+    if m.nd:
+        path = resolve_input(dirpath, p["motion_file"], where("motion_file"), "motion_file")
+        labels = [dof_name(d) for d in m.drv]
+        ts, vals, nos = read_series(path, labels, "motion")
+        u0 = interp_series((ts, vals), np.array([t0]))[0]
+        i = int(np.searchsorted(ts, t0, side="left"))
+        i = min(i, len(ts) - 1)
+        for c in range(m.nd):
+            if abs(u0[c]) > 1e-6:
+                raise InputError("%s:%d: motion %s at start_time %g is %.9g mm; it must be "
+                                 "0 (the model starts at rest in its reference geometry)"
+                                 % (path, nos[i], labels[c], t0, u0[c]))
+        m.ud = interp_series((ts, vals), tk)
+
+    # loads in time
+    m.Fk = None
+    if p["load_file"] is not None:
+        path = resolve_input(dirpath, p["load_file"], where("load_file"), "load_file")
+        labels = ["load%d" % (l + 1) for l in range(len(m.loads))]
+        ts, vals, _ = read_series(path, labels, "load")
+        mags = interp_series((ts, vals), tk)
+        Fk = np.zeros((m.nsteps + 1, 2 * m.M))
+        for l, (dof, _) in enumerate(m.loads):
+            Fk[:, dof] += mags[:, l]
+        m.Fk = Fk
+        m.Fmaxload = float(np.abs(vals).max())
 
 
 # ---------------------------------------------------------------------------
@@ -337,6 +593,17 @@ def setup(m):
     m.A = A
     E = np.where(m.bt == 2, p["e_sheath"], p["e_tendon"])
     m.kax = np.where(fib, 0.0, E * A / m.l0)           # sheath / tendon stiffness
+    # toe law (SPEC 3) per bar: its E*A and toe strain, for the bars that use it
+    toe = np.zeros(m.nb, dtype=bool)
+    et = np.zeros(m.nb)
+    for typ, law, key in ((2, "sheath_law", "sheath_toe_strain"),
+                          (3, "tendon_law", "tendon_toe_strain")):
+        if p[law] == "toe":
+            toe |= m.bt == typ
+            et[m.bt == typ] = p[key]
+    m.toe = toe
+    m.toe_EA = E * A
+    m.toe_et = et
     m.lopt = m.l0 / m.lam0                              # fibre optimum length
     m.vmaxb = p["vmax"] * m.lopt
     m.Fmax = p["sigma_max"] * A                          # fibre sigma_max * A
@@ -363,6 +630,7 @@ def setup(m):
     m.Lscale = max(float(ext.max()), float(m.l0.max()))
     fs = [float(m.Fmax[fib].max()) if fib.any() else 0.0,
           float(np.abs(m.F).max()),
+          m.Fmaxload if m.Fk is not None else 0.0,
           float((m.kax * m.l0).max()) * 1e-3]
     m.Fscale = max(max(fs), 1e-12)
     m.sign = 1.0 if m.Lm0 > 0 else -1.0
@@ -380,6 +648,20 @@ def f_passive(lam):
     val = FP_A * np.exp(FP_B * lc) - FP_C
     slope = FP_A * FP_B * math.exp(FP_B * LAM_P)
     return np.where(lam > LAM_P, val + slope * (lam - LAM_P), val)
+
+
+TOE_K = 3.0
+
+
+def toe_law(eps, et):
+    """N / (E A) of the toe law (SPEC 3): 0 for eps <= 0, exponential up to the
+    toe strain et, then linear with slope 1; value and slope continuous at et."""
+    k = TOE_K
+    ek = math.exp(k)
+    x = np.minimum(np.maximum(eps, 0.0), et)
+    toe = et * (np.exp(k * x / et) - 1.0) / (k * ek)
+    lin = et * (ek - 1.0) / (k * ek) + (eps - et)
+    return np.where(eps <= 0.0, 0.0, np.where(eps <= et, toe, lin))
 
 
 def f_length(lam, kind):
@@ -420,11 +702,16 @@ def bar_forces(m, U, Vel, act, fv_on):
     """Axial forces N (B, nb) and unit vectors (B, nb, 2)."""
     l, e, n = bar_state(m, U)
     N = m.kax[None] * e
+    if m.toe.any():
+        t = m.toe
+        N[:, t] = m.toe_EA[t][None] * toe_law(e[:, t] / m.l0[t][None], m.toe_et[t][None])
     if m.fib.any():
         f = m.fib
         lam = l[:, f] / m.lopt[f][None]
         fl = f_length(lam, m.params["force_length"])
         fp = f_passive(lam)
+        if m.params["passive"] == "tension_only":
+            fp = np.maximum(0.0, fp)        # slope 0 where it is clipped
         if fv_on:
             Vn = Vel.reshape(Vel.shape[0], m.M, 2)
             dv = Vn[:, m.bj[f]] - Vn[:, m.bi[f]]
@@ -517,7 +804,9 @@ def panel_geometry(m, U, grad=False):
 # Activation
 # ---------------------------------------------------------------------------
 
-def activation(m, k):
+def ramp_activation(m, k):
+    """The activation (or, with first_order dynamics, the excitation) of step k
+    from the ramp or the activation_file."""
     p = m.params
     if m.actfile is not None:
         t = p["start_time"] + k * p["dt"]
@@ -535,14 +824,19 @@ def activation(m, k):
 # ---------------------------------------------------------------------------
 
 class StepContext:
-    """Affine maps u -> velocity, acceleration (full vectors) for one solve."""
+    """Affine maps u -> velocity, acceleration (full vectors) for one solve, the
+    load vector F at the solve point, and the driven DOFs' velocity there."""
 
-    def __init__(self, m, mode, ut, vt, at, act, fv_on):
+    def __init__(self, m, mode, ut, vt, at, act, fv_on, F=None, vd=None,
+                 uprev=None, vprev=None):
         p = m.params
         dt = p["dt"]
         self.act = act
         self.fv_on = fv_on and mode != "static"
-        self.use_mass = mode in ("wilson", "newmark")
+        self.use_mass = mode in ("wilson", "newmark", "bdf2")
+        self.F = m.F if F is None else F
+        self.drv = m.drv
+        self.vd = vd                      # driven DOFs' velocity s (None: none driven)
         if mode == "wilson":
             th = p["theta"]
             T = th * dt
@@ -555,6 +849,20 @@ class StepContext:
             self.a0 = -self.ca * ut - vt / (be * dt) - (0.5 / be - 1.0) * at
             self.cv = dt * ga * self.ca
             self.v0 = vt + dt * (1.0 - ga) * at + dt * ga * self.a0
+        elif mode == "bdf2":
+            if uprev is None:
+                # first step after the initial state: backward Euler
+                # v = (u - u_t)/dt, a = (v - v_t)/dt
+                self.cv = 1.0 / dt
+                self.v0 = -ut / dt
+                self.ca = self.cv / dt
+                self.a0 = (self.v0 - vt) / dt
+            else:
+                # v = (3u - 4u_t + u_{t-dt})/(2dt), a = (3v - 4v_t + v_{t-dt})/(2dt)
+                self.cv = 1.5 / dt
+                self.v0 = (-4.0 * ut + uprev) / (2.0 * dt)
+                self.ca = 1.5 * self.cv / dt
+                self.a0 = (3.0 * self.v0 - 4.0 * vt + vprev) / (2.0 * dt)
         elif mode == "velocity":
             self.cv, self.ca = 1.0 / dt, 0.0
             self.v0 = -ut / dt
@@ -563,16 +871,23 @@ class StepContext:
             self.cv = self.ca = 0.0
             self.v0 = np.zeros_like(ut)
             self.a0 = np.zeros_like(ut)
+            if vd is not None:
+                self.vd = np.zeros_like(vd)      # static: v = 0 everywhere
 
 
 def residual(m, ctx, U, lam, need_grad=True):
     """R (B, 2M) on all DOFs and g (B, P) for displacement batch U (B, 2M), multipliers
-    lam (P,) in N/mm^2.  Returns also gradV (B, P, 2M)."""
+    lam (P,) in N/mm^2.  Returns also gradV (B, P, 2M).  A driven DOF's entries of U
+    are its prescribed value; its velocity is ctx.vd and its acceleration 0."""
     Vel = ctx.cv * U + ctx.v0[None]
+    if ctx.vd is not None:
+        Vel[:, ctx.drv] = ctx.vd[None]
     N, n = bar_forces(m, U, Vel, ctx.act, ctx.fv_on)
-    R = internal_force(m, N, n) - m.F[None]
+    R = internal_force(m, N, n) - ctx.F[None]
     if ctx.use_mass:
         Acc = ctx.ca * U + ctx.a0[None]
+        if ctx.vd is not None:
+            Acc[:, ctx.drv] = 0.0
         R = R + m.mass[None] * Acc
     V, _, gV = panel_geometry(m, U, grad=True)
     if m.P:
@@ -640,9 +955,126 @@ def solve_step(m, ctx, u_guess, lam_guess, log=None):
                        % (MAX_IT, ", ".join("%.3g/%.3g" % hh for hh in hist[-8:])))
 
 
+LS_MAX_IT = 200      # iteration cap of the line-search Newton
+LS_C = 1e-4          # Armijo constant
+LS_MIN = 1e-12       # smallest step length tried
+LS_MEMORY = 10       # non-monotone: compare with the largest of the last 10 merits
+
+
+def fd_jacobian(m, ctx, u, lam, gV, h):
+    """[dR/du_f, dR/dlam; V0 dg/du_f, 0] with central differences in u."""
+    nf, P, fi = m.nf, m.P, m.freeidx
+    Ub = np.repeat(u[None], 2 * nf, axis=0)
+    Ub[np.arange(nf), fi] += h
+    Ub[nf + np.arange(nf), fi] -= h
+    Rb, gb, _ = residual(m, ctx, Ub, lam)
+    J = np.zeros((nf + P, nf + P))
+    J[:nf, :nf] = ((Rb[:nf] - Rb[nf:]) / (2 * h))[:, fi].T
+    if P:
+        J[nf:, :nf] = ((gb[:nf] - gb[nf:]) / (2 * h)).T * m.V0[:, None]
+        J[:nf, nf:] = gV[0][:, fi].T
+    return J
+
+
+def solve_step_ls(m, ctx, u_guess, lam_guess, log=None):
+    """Newton's method globalised by an Armijo backtracking line search on the
+    merit phi = |r|^2 / 2 of the scaled residual r = [R_free / F_scale; g].
+    The Newton direction dz solves J dz = -[R; V0 g]; for the exact J it is a
+    descent direction of phi with phi'(0) = -2 phi.  A step length alpha is
+    accepted when phi(alpha) <= phi_ref - 2 c alpha phi(0), where phi_ref is the
+    largest merit of the last LS_MEMORY iterates (the non-monotone rule of
+    Grippo, Lampariello and Lucidi, 1986: a monotone rule crawls along the
+    curved valley of a soft structure's first step in steps of 1/300);
+    otherwise alpha is cut (by the minimiser of the quadratic through phi(0),
+    phi'(0) and phi(alpha), kept within [alpha/10, alpha/2]).  Converged as
+    solve_step, and then one full Newton step more to reach round-off."""
+    nf, P = m.nf, m.P
+    fi = m.freeidx
+    tolR = RTOL * m.Fscale
+    h = FD_REL * m.Lscale
+    u = u_guess.copy()
+    lam = lam_guess.copy()
+
+    def merit(u, lam):
+        R, g, gV = residual(m, ctx, u[None], lam)
+        rn = float(np.abs(R[0, fi]).max()) if nf else 0.0
+        gn = float(np.abs(g[0]).max()) if P else 0.0
+        r = np.concatenate([R[0, fi] / m.Fscale, g[0]])
+        phi = 0.5 * float(r @ r)
+        return R, g, gV, rn, gn, phi
+
+    R, g, gV, rn, gn, phi = merit(u, lam)
+    phis = [phi]
+    hist = []
+    polished = False
+    best = None
+    cuts = 0
+    for it in range(LS_MAX_IT + 1):
+        hist.append((rn, gn))
+        ok = rn <= tolR and gn <= GTOL
+        if ok:
+            if polished or it == LS_MAX_IT:
+                return u, lam, rn, gn, hist
+            polished = True
+            best = (u, lam, rn, gn, list(hist))
+        elif polished:
+            return best
+        if it == LS_MAX_IT or not np.isfinite(phi):
+            break
+        J = fd_jacobian(m, ctx, u, lam, gV, h)
+        rhs = -np.concatenate([R[0, fi], g[0] * m.V0])
+        try:
+            dz = np.linalg.solve(J, rhs)
+        except np.linalg.LinAlgError:
+            raise RuntimeError("singular Jacobian (is the structure a mechanism?)")
+        if polished:                  # the polishing step is a full Newton step
+            un = u.copy(); un[fi] += dz[:nf]
+            ln = lam + dz[nf:]
+            R, g, gV, rn, gn, phi = merit(un, ln)
+            u, lam = un, ln
+            continue
+        alpha = 1.0
+        tried = None
+        phi_ref = max(phis[-LS_MEMORY:])
+        while True:
+            un = u.copy(); un[fi] += alpha * dz[:nf]
+            ln = lam + alpha * dz[nf:]
+            Rn, gn_, gVn, rnn, gnn, phin = merit(un, ln)
+            if np.isfinite(phin) and (tried is None or phin < tried[5]):
+                tried = (Rn, gn_, gVn, rnn, gnn, phin, un, ln)
+            if np.isfinite(phin) and phin <= phi_ref - 2.0 * LS_C * alpha * phi:
+                tried = (Rn, gn_, gVn, rnn, gnn, phin, un, ln)
+                break
+            if alpha < LS_MIN:
+                break
+            cuts += 1
+            if np.isfinite(phin):
+                den = phin - phi + 2.0 * alpha * phi
+                a_q = alpha * alpha * phi / den if den > 0 else 0.5 * alpha
+                alpha = min(0.5 * alpha, max(0.1 * alpha, a_q))
+            else:
+                alpha *= 0.1
+        if tried is None or not tried[5] < phi_ref:
+            # no decrease along dz (a kink of a law or a poor FD column): stop
+            break
+        R, g, gV, rn, gn, phi, u, lam = tried
+        phis.append(phi)
+        if log:
+            log.write("    ls it %d alpha %.3g phi %.3e\n" % (it, alpha, phi))
+    raise RuntimeError("line-search Newton did not converge (%d iterations, %d cuts): "
+                       "history %s" % (len(hist) - 1, cuts,
+                                       ", ".join("%.3g/%.3g" % hh for hh in hist[-8:])))
+
+
 # ---------------------------------------------------------------------------
 # Output
 # ---------------------------------------------------------------------------
+
+def tendon_bar(m):
+    """The tendon bar (type 3) ending at the insertion node, when exactly one does."""
+    t = np.nonzero((m.bt == 3) & ((m.bi == m.ins) | (m.bj == m.ins)))[0]
+    return int(t[0]) if len(t) == 1 else None
+
 
 def header(m):
     cols = ["t", "activation", "muscle_length", "muscle_force"]
@@ -652,10 +1084,22 @@ def header(m):
         cols += ["alpha%d" % q, "lambda%d" % q, "volume%d" % q]
     cols += ["force%d" % b for b in range(1, m.nb + 1)]
     cols += ["residual", "constraint"]
+    if m.extended:
+        # the contract's columns, in its order
+        if m.dyn:
+            cols += ["excitation"]
+        cols += ["reaction%d%s" % (d // 2 + 1, "xy"[d % 2]) for d in m.drv]
+        if m.fib.any():
+            cols += ["fibre_length", "fibre_velocity",
+                     "fibre_length_norm", "fibre_velocity_norm"]
+        if tendon_bar(m) is not None:
+            cols += ["tendon_force", "tendon_length", "tendon_strain"]
+        cols += ["length%d" % b for b in range(1, m.nb + 1)]
+        cols += ["velocity%d" % b for b in range(1, m.nb + 1)]
     return cols
 
 
-def output_row(m, t, act, u, v, lam, fv_on, rn, gn):
+def output_row(m, t, act, u, v, lam, fv_on, rn, gn, k=0):
     N, n = bar_forces(m, u[None], v[None], act, fv_on)
     fint = internal_force(m, N, n)[0]
     V, sb, gV = panel_geometry(m, u[None], grad=True)
@@ -670,45 +1114,98 @@ def output_row(m, t, act, u, v, lam, fv_on, rn, gn):
         vals += [math.degrees(math.asin(s)), lam[q], V[0, q] / m.V0[q]]
     vals += list(N[0])
     vals += [rn, gn]
+    if m.extended:
+        if m.dyn:
+            vals += [m.exc[k]]
+        F = m.F if m.Fk is None else m.Fk[k]
+        vals += list(fint[m.drv] - F[m.drv])          # reactions
+        l, e, nb = bar_state(m, u[None])
+        l, e, nb = l[0], e[0], nb[0]
+        vn = v.reshape(m.M, 2)
+        rate = (nb * (vn[m.bj] - vn[m.bi])).sum(axis=1)
+        f = m.fib
+        if f.any():
+            vals += [float(l[f].mean()), float(rate[f].mean()),
+                     float((l[f] / m.lopt[f]).mean()),
+                     float((rate[f] / m.vmaxb[f]).mean())]
+        tb = tendon_bar(m)
+        if tb is not None:
+            vals += [N[0, tb], l[tb], e[tb] / m.l0[tb]]
+        vals += list(l) + list(rate)
     return vals
 
 
-def run(m, out, log=None):
+def solve(m, ctx, u, lam, log, force_ls):
+    """A step's solution: plain Newton first (solve_step), and when it fails the
+    line-search Newton from the same start.  Returns also which one solved it."""
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        if not force_ls:
+            try:
+                return solve_step(m, ctx, u, lam, log) + (False,)
+            except RuntimeError as exc:
+                first = str(exc)
+                if log:
+                    log.write("  plain Newton failed (%s); line search\n" % first)
+        else:
+            first = None
+        try:
+            return solve_step_ls(m, ctx, u, lam, log) + (True,)
+        except RuntimeError as exc:
+            raise RuntimeError("%s%s" % (exc, "" if first is None else
+                                         "; plain Newton: " + first))
+
+
+def run(m, out, log=None, force_ls=False):
     p = m.params
     mode = p["integrator"]
     fv_on = p["velocity_dependence"] == "on" and mode != "static"
     dt = p["dt"]
     ndof = 2 * m.M
     u = np.zeros(ndof); v = np.zeros(ndof); acc = np.zeros(ndof)
+    uprev = vprev = None                  # bdf2's state at t - dt
     lam = np.zeros(m.P)
+    drv = m.drv
     out.write(",".join(header(m)) + "\n")
 
     def emit(vals):
         # (+ 0.0 turns a negative zero into 0)
         out.write(",".join("%.12g" % (float(x) + 0.0) for x in vals) + "\n")
 
-    a_prev = activation(m, 0)
-    emit(output_row(m, p["start_time"], a_prev, u, v, lam, fv_on, 0.0, 0.0))
-    stats = {"iters": [], "hist": [], "gcommit": []}
-    fixed = ~m.free
+    a_prev = m.act[0]
+    emit(output_row(m, p["start_time"], a_prev, u, v, lam, fv_on, 0.0, 0.0, 0))
+    stats = {"iters": [], "hist": [], "gcommit": [], "ls": 0, "warned": None}
+    fixed = m.fixed
+    ratio = p["theta"] if mode == "wilson" else 1.0   # tau / dt of the solve point
     for k in range(1, m.nsteps + 1):
-        a_new = activation(m, k)
-        t_new = p["start_time"] + k * dt
+        a_new = m.act[k]
+        t_new = m.tk[k]
         if mode == "wilson":
             act = a_prev + p["theta"] * (a_new - a_prev)
         else:
             act = a_new
-        ctx = StepContext(m, mode, u, v, acc, act, fv_on)
-        us, lam, rn, gn, hist = solve_step(m, ctx, u, lam, log)
+        F = None
+        if m.Fk is not None:
+            F = m.Fk[k] if ratio == 1.0 else m.Fk[k - 1] + ratio * (m.Fk[k] - m.Fk[k - 1])
+        vd = None
+        ug = u
+        if m.nd:
+            s = (m.ud[k] - m.ud[k - 1]) / dt
+            vd = s
+            ug = u.copy()
+            ug[drv] = m.ud[k] if ratio == 1.0 else m.ud[k - 1] + ratio * (m.ud[k] - m.ud[k - 1])
+        ctx = StepContext(m, mode, u, v, acc, act, fv_on, F=F, vd=vd,
+                          uprev=uprev, vprev=vprev)
+        us, lam, rn, gn, hist, used_ls = solve(m, ctx, ug, lam, log, force_ls)
         stats["iters"].append(len(hist) - 1)
         stats["hist"].append(hist)
+        stats["ls"] += used_ls
         if mode == "wilson":
             th = p["theta"]
             a_th = ctx.ca * us + ctx.a0
             a_n = acc + (a_th - acc) / th
             u_n = u + dt * v + dt * dt / 6.0 * (a_n + 2.0 * acc)
             v_n = v + 0.5 * dt * (a_n + acc)
-        elif mode == "newmark":
+        elif mode in ("newmark", "bdf2"):
             a_n = ctx.ca * us + ctx.a0
             v_n = ctx.cv * us + ctx.v0
             u_n = us
@@ -721,16 +1218,27 @@ def run(m, out, log=None):
             v_n = np.zeros(ndof)
             a_n = np.zeros(ndof)
         u_n[fixed] = 0.0; v_n[fixed] = 0.0; a_n[fixed] = 0.0
+        if m.nd:
+            u_n[drv] = m.ud[k]
+            v_n[drv] = ctx.vd
+            a_n[drv] = 0.0
+        if mode == "bdf2":
+            uprev, vprev = u, v
         u, v, acc = u_n, v_n, a_n
-        row = output_row(m, t_new, a_new, u, v, lam, fv_on, rn, gn)
+        row = output_row(m, t_new, a_new, u, v, lam, fv_on, rn, gn, k)
         if m.P:
             V, _, _ = panel_geometry(m, u[None])
-            stats["gcommit"].append(float(np.abs(V[0] / m.V0 - 1.0).max()))
+            gc = float(np.abs(V[0] / m.V0 - 1.0).max())
+            stats["gcommit"].append(gc)
+            if gc > 1e-3 and stats["warned"] is None:
+                stats["warned"] = t_new
+                sys.stderr.write("dmm_ref: %s: committed |V/V0 - 1| = %.3g exceeds 1e-3, "
+                                 "first at t = %.9g\n" % (m.dir, gc, t_new))
         emit(row)
         if log:
-            log.write("step %d t=%.4g act=%.4g iters=%d |R|=%.3g |g|=%.3g  hist=%s\n"
-                      % (k, t_new, act, len(hist) - 1, rn, gn,
-                         " ".join("%.1e/%.1e" % hh for hh in hist)))
+            log.write("step %d t=%.4g act=%.4g iters=%d%s |R|=%.3g |g|=%.3g  hist=%s\n"
+                      % (k, t_new, act, len(hist) - 1, " (line search)" if used_ls else "",
+                         rn, gn, " ".join("%.1e/%.1e" % hh for hh in hist)))
         a_prev = a_new
     return stats
 
@@ -748,9 +1256,16 @@ def main(argv=None):
                    help="per-step Newton history on stderr")
     r.add_argument("--stats", action="store_true",
                    help="summary (iterations, committed volume error) on stderr")
+    r.add_argument("--line-search", action="store_true",
+                   help="solve every step with the line-search Newton (a check: the "
+                        "result must agree with the default to round-off)")
+    r.add_argument("--all-columns", action="store_true",
+                   help="write the extra columns of the contract also for a model "
+                        "that uses none of its features")
     args = ap.parse_args(argv)
     try:
         m = read_model(args.model_dir, args.sets)
+        m.extended = m.extended or args.all_columns
     except InputError as exc:
         sys.stderr.write("dmm_ref: %s\n" % exc)
         return 2
@@ -761,7 +1276,7 @@ def main(argv=None):
             fd, tmp = tempfile.mkstemp(prefix=".dmm_ref.", dir=d)
             try:
                 with os.fdopen(fd, "w", newline="\n") as fh:
-                    stats = run(m, fh, log)
+                    stats = run(m, fh, log, args.line_search)
                 umask = os.umask(0)
                 os.umask(umask)
                 os.chmod(tmp, 0o666 & ~umask)
@@ -770,17 +1285,18 @@ def main(argv=None):
                 os.unlink(tmp)
                 raise
         else:
-            stats = run(m, sys.stdout, log)
+            stats = run(m, sys.stdout, log, args.line_search)
     except RuntimeError as exc:
         sys.stderr.write("dmm_ref: %s: %s\n" % (args.model_dir, exc))
         return 3
     if args.stats:
         it = stats["iters"]
         sys.stderr.write("dmm_ref: %s: %d steps, %d unknowns, Newton iterations "
-                         "min/mean/max %d/%.2f/%d, max committed |V/V0-1| %.3g\n"
+                         "min/mean/max %d/%.2f/%d, %d step(s) by line search, "
+                         "max committed |V/V0-1| %.3g\n"
                          % (args.model_dir, len(it), m.nf + m.P,
                             min(it) if it else 0, (sum(it) / len(it)) if it else 0,
-                            max(it) if it else 0,
+                            max(it) if it else 0, stats["ls"],
                             max(stats["gcommit"]) if stats["gcommit"] else 0.0))
     return 0
 
