@@ -304,9 +304,10 @@ def read_series(path, labels, what):
                 if c not in cols:
                     parse_num(toks[c], path, no, "column %d" % (c + 1))
         if ts and t <= ts[-1]:
-            raise InputError("%s:%d: times must increase strictly (%s after %.17g)"
-                             % (path, no, toks[0], ts[-1]))
+            raise InputError("%s:%d: times must increase strictly (%s after %s)"
+                             % (path, no, toks[0], toks_prev))
         ts.append(t)
+        toks_prev = toks[0]
         vals.append(row)
         nos.append(no)
     if not ts:
@@ -525,8 +526,8 @@ def read_inputs(m, dirpath):
         ts, vals, nos = read_series(path, ["excitation"], "excitation")
         for q, no in enumerate(nos):
             if not 0.0 <= vals[q, 0] <= 1.0:
-                raise InputError("%s:%d: excitation %.17g outside [0, 1]"
-                                 % (path, no, vals[q, 0]))
+                raise InputError("%s:%d: excitation %r outside [0, 1]"
+                                 % (path, no, float(vals[q, 0])))
         e_series = (ts, vals[:, 0])
     if e_series is not None:
         e = np.interp(tk, e_series[0], e_series[1])
