@@ -216,11 +216,12 @@ def rows(n):
 def check(ok, what):
     print("%s %s" % ("ok" if ok else "FAIL", what))
 for n, k in (("trap2-drive-bdf2-toe", 7), ("trap2-drive-velocity", 7),
-             ("trap2-drive-wilson", 7), ("trap3-drive-xy-newmark", 9)):
+             ("trap2-drive-wilson", 7), ("trap3-drive-xy-newmark", 9),
+             ("appb-drive-bdf2", 4)):
     r = rows(n)
     check(all(float(x["reaction%dx" % k]) == float(x["muscle_force"]) for x in r),
           "%s: reaction%dx = muscle_force in every row" % (n, k))
-for n in ("trap2-drive-bdf2-toe", "trap2-mot-both-ends"):
+for n in ("trap2-drive-bdf2-toe", "trap2-mot-both-ends", "appb-drive-bdf2"):
     r = rows(n)
     vols = [c for c in r[0] if c.startswith("volume")]
     check(max(abs(float(x[c]) - 1) for x in r for c in vols) < 1e-12,

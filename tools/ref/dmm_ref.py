@@ -473,7 +473,8 @@ def read_model(dirpath, overrides):
         raise InputError("duration before start_time")
     m.dyn = p["activation_dynamics"] == "first_order"
     read_inputs(m, dirpath)
-    m.extended = bool(NEW_KEYS & set(wheres)) or m.nd > 0 or p["integrator"] == "bdf2"
+    m.new_features = bool(NEW_KEYS & set(wheres)) or m.nd > 0 or p["integrator"] == "bdf2"
+    m.extended = m.new_features          # (--all-columns sets it for any model)
     setup(m)
     return m
 
@@ -1136,19 +1137,20 @@ def output_row(m, t, act, u, v, lam, fv_on, rn, gn, k=0):
     return vals
 
 
-def solve(m, ctx, u, lam, log, force_ls):
-    """A step's solution: plain Newton first (solve_step), and when it fails the
-    line-search Newton from the same start.  Returns also which one solved it."""
+def solve(m, ctx, u, lam, log, line_search):
+    """A step's solution.  With line_search, the line-search Newton
+    (solve_step_ls).  Otherwise plain Newton (solve_step), and the line-search
+    Newton from the same start when plain Newton fails.  Returns also whether
+    the line search solved it."""
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-        if not force_ls:
+        first = None
+        if not line_search:
             try:
                 return solve_step(m, ctx, u, lam, log) + (False,)
             except RuntimeError as exc:
                 first = str(exc)
                 if log:
                     log.write("  plain Newton failed (%s); line search\n" % first)
-        else:
-            first = None
         try:
             return solve_step_ls(m, ctx, u, lam, log) + (True,)
         except RuntimeError as exc:
@@ -1156,7 +1158,12 @@ def solve(m, ctx, u, lam, log, force_ls):
                                          "; plain Newton: " + first))
 
 
-def run(m, out, log=None, force_ls=False):
+def run(m, out, log=None, solver="auto"):
+    """Runs the model, writing the CSV to out.  solver: "line-search" solves
+    every step with the line-search Newton; "plain" with plain Newton (the
+    line search only where it fails); "auto" is line-search for a model that
+    uses the round's features (m.new_features: driven DOFs, bdf2, new keys)
+    and plain for the others, whose golden files plain Newton made."""
     p = m.params
     mode = p["integrator"]
     fv_on = p["velocity_dependence"] == "on" and mode != "static"
@@ -1176,6 +1183,9 @@ def run(m, out, log=None, force_ls=False):
     emit(output_row(m, p["start_time"], a_prev, u, v, lam, fv_on, 0.0, 0.0, 0))
     stats = {"iters": [], "hist": [], "gcommit": [], "ls": 0, "warned": None}
     fixed = m.fixed
+    if solver == "auto":
+        solver = "line-search" if m.new_features else "plain"
+    line_search = solver == "line-search"
     ratio = p["theta"] if mode == "wilson" else 1.0   # tau / dt of the solve point
     for k in range(1, m.nsteps + 1):
         a_new = m.act[k]
@@ -1196,7 +1206,7 @@ def run(m, out, log=None, force_ls=False):
             ug[drv] = m.ud[k] if ratio == 1.0 else m.ud[k - 1] + ratio * (m.ud[k] - m.ud[k - 1])
         ctx = StepContext(m, mode, u, v, acc, act, fv_on, F=F, vd=vd,
                           uprev=uprev, vprev=vprev)
-        us, lam, rn, gn, hist, used_ls = solve(m, ctx, ug, lam, log, force_ls)
+        us, lam, rn, gn, hist, used_ls = solve(m, ctx, ug, lam, log, line_search)
         stats["iters"].append(len(hist) - 1)
         stats["hist"].append(hist)
         stats["ls"] += used_ls
@@ -1257,9 +1267,11 @@ def main(argv=None):
                    help="per-step Newton history on stderr")
     r.add_argument("--stats", action="store_true",
                    help="summary (iterations, committed volume error) on stderr")
-    r.add_argument("--line-search", action="store_true",
-                   help="solve every step with the line-search Newton (a check: the "
-                        "result must agree with the default to round-off)")
+    r.add_argument("--solver", choices=("auto", "plain", "line-search"), default="auto",
+                   help="Newton globalisation: line-search (every step), plain (plain "
+                        "Newton, the line search where it fails) or auto (default: "
+                        "line-search for models that use driven DOFs, bdf2 or the new "
+                        "keys, plain for the others)")
     r.add_argument("--all-columns", action="store_true",
                    help="write the extra columns of the contract also for a model "
                         "that uses none of its features")
@@ -1277,7 +1289,7 @@ def main(argv=None):
             fd, tmp = tempfile.mkstemp(prefix=".dmm_ref.", dir=d)
             try:
                 with os.fdopen(fd, "w", newline="\n") as fh:
-                    stats = run(m, fh, log, args.line_search)
+                    stats = run(m, fh, log, args.solver)
                 umask = os.umask(0)
                 os.umask(umask)
                 os.chmod(tmp, 0o666 & ~umask)
@@ -1286,14 +1298,14 @@ def main(argv=None):
                 os.unlink(tmp)
                 raise
         else:
-            stats = run(m, sys.stdout, log, args.line_search)
+            stats = run(m, sys.stdout, log, args.solver)
     except RuntimeError as exc:
         sys.stderr.write("dmm_ref: %s: %s\n" % (args.model_dir, exc))
         return 3
     if args.stats:
         it = stats["iters"]
         sys.stderr.write("dmm_ref: %s: %d steps, %d unknowns, Newton iterations "
-                         "min/mean/max %d/%.2f/%d, %d step(s) by line search, "
+                         "min/mean/max %d/%.2f/%d, %d step(s) by the line search, "
                          "max committed |V/V0-1| %.3g\n"
                          % (args.model_dir, len(it), m.nf + m.P,
                             min(it) if it else 0, (sum(it) / len(it)) if it else 0,
