@@ -104,7 +104,7 @@ refuse sto-label "motion\.mot:11: no column labelled 'u1x', and 3 data columns w
 
 model sto-time trap2-mot-both-ends
 sed 's/^time/t/' "$MODELS/trap2-mot-both-ends/motion.mot" >"$TMP/sto-time/motion.mot"
-refuse sto-time 'motion\.mot:11: the first label after endheader must be `time`'
+refuse sto-time 'motion\.mot:11: the first label after endheader must be .time.'
 
 model sto-row trap2-mot-both-ends
 printf '0.25\t30.0\t0.7\r\n' >>"$TMP/sto-row/motion.mot"

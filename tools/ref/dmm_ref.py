@@ -289,6 +289,7 @@ def read_series(path, labels, what):
     else:
         data = lines
     ts, vals, nos = [], [], []
+    toks_prev = None
     for no, text in data:
         toks = split_fields(text, path, no)
         if len(toks) != width:

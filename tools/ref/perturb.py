@@ -15,7 +15,6 @@ single precision cannot be compared with the reference at 1e-4 on it.  The
 
 import argparse
 import io
-import math
 import os
 import sys
 
