@@ -127,8 +127,8 @@ refuse neg-depth 'CONNECT\.DAT:3: bar 3: diameter .* must be positive'
 # ------------------------------------------------------ supports, forces
 m=$(model support-dir); printf '1 1 0\n1 3 0\n4 1 0\n4 2 0\n' >"$m/SUPPORT.DAT"
 refuse support-dir 'SUPPORT\.DAT:2: direction 3 is not 1 \(x\) or 2 \(y\)'
-m=$(model support-value); printf '1 1 0\n1 2 2\n4 1 0\n4 2 0\n' >"$m/SUPPORT.DAT"
-refuse support-value 'SUPPORT\.DAT:2: support value 2 is not 0 \(fixed\) or 1 \(free\)'
+m=$(model support-value); printf '1 1 0\n1 2 3\n4 1 0\n4 2 0\n' >"$m/SUPPORT.DAT"
+refuse support-value 'SUPPORT\.DAT:2: support value 3 is not 0 \(fixed\), 1 \(free\) or 2 \(driven\)'
 m=$(model support-conflict); printf '1 1 0\n1 2 0\n4 1 0\n4 2 0\n1 1 1\n' >"$m/SUPPORT.DAT"
 refuse support-conflict 'SUPPORT\.DAT:5: node 1 direction 1 is also given, differently, on line 1'
 m=$(model force-dir); printf '3 0 5\n' >"$m/FORCE.DAT"
@@ -231,7 +231,7 @@ refuse static-mechanism 'SUPPORT\.DAT: the structure is a mechanism: node [0-9] 
 # the header is refused (status 2, file:line and the problem, nothing on
 # stdout, no figure), not read as zeros or as a shorter series.
 "$DMM" run "$BASE" -o "$TMP/good.csv" 2>/dev/null
-head -c 300 "$TMP/good.csv" >"$TMP/cut.csv"
+{ head -n 2 "$TMP/good.csv"; sed -n 3p "$TMP/good.csv" | cut -d, -f1-10; } >"$TMP/cut.csv"
 awk -F, 'NR == 5 { $4 = "12x" } { print }' OFS=, "$TMP/good.csv" >"$TMP/word.csv"
 awk -F, 'NR == 6 { $4 = "" } { print }' OFS=, "$TMP/good.csv" >"$TMP/hole.csv"
 awk 'NR == 7 { print "" } { print }' "$TMP/good.csv" >"$TMP/gap.csv"
@@ -250,7 +250,7 @@ reject_result() {
         judge $? "$cmd refuses $1" "$2" "$TMP/fig.svg"
     done
 }
-reject_result cut.csv 'cut\.csv:3: 10 fields, but the header has 21'
+reject_result cut.csv 'cut\.csv:3: 10 fields, but the header has 33'
 reject_result word.csv "word\.csv:5: column 'muscle_force': '12x' is not a finite number"
 reject_result hole.csv "hole\.csv:6: column 'muscle_force': '' is not a finite number"
 reject_result gap.csv 'gap\.csv:7: blank line among the rows'

@@ -80,7 +80,7 @@ ok $? "without -o the CSV goes to stdout, identical"
 cmp -s "$TMP/ref.csv" "$TMP/dash.csv"
 ok $? "-o - writes to stdout"
 
-head -1 "$TMP/ref.csv" | grep -q '^t,activation,muscle_length,muscle_force,u1x,u1y,u2x,u2y,u3x,u3y,u4x,u4y,alpha1,lambda1,volume1,force1,force2,force3,force4,residual,constraint$'
+head -1 "$TMP/ref.csv" | grep -q '^t,activation,muscle_length,muscle_force,u1x,u1y,u2x,u2y,u3x,u3y,u4x,u4y,alpha1,lambda1,volume1,force1,force2,force3,force4,residual,constraint,fibre_length,fibre_velocity,fibre_length_norm,fibre_velocity_norm,length1,velocity1,length2,velocity2,length3,velocity3,length4,velocity4$'
 ok $? "CSV header names the SPEC.md columns in order"
 [ "$(wc -l <"$TMP/ref.csv")" -eq 42 ]
 ok $? "41 rows: the initial state and 40 steps"
@@ -88,7 +88,7 @@ ok $? "41 rows: the initial state and 40 steps"
 "$DMM" run "$BASE" --format sto -o "$TMP/r.sto" 2>"$TMP/err"
 rc=$?
 grep -q '^endheader$' "$TMP/r.sto" && grep -q '^nRows=41$' "$TMP/r.sto" &&
-    grep -q '^nColumns=21$' "$TMP/r.sto" && grep -q '^inDegrees=yes$' "$TMP/r.sto" &&
+    grep -q '^nColumns=33$' "$TMP/r.sto" && grep -q '^inDegrees=yes$' "$TMP/r.sto" &&
     grep -q "^time	activation	muscle_length" "$TMP/r.sto"
 r2=$?
 sed '1,/^endheader$/d' "$TMP/r.sto" | tail -n +2 | tr '\t' ',' >"$TMP/sto.body"

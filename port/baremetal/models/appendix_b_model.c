@@ -15,6 +15,18 @@ static const int16_t appendix_b_unk[8] = {
 static const float appendix_b_mass[4] = {
     8.99507711e-07f, 8.99507711e-07f, 8.99507654e-07f, 8.99507654e-07f};
 
+/* inputs.load[k] is the magnitude of load k (N) */
+static const dmm_load appendix_b_load[8] = {
+    {.dof = 0, .magnitude = 0.0f}, /* 0: node 1 x */
+    {.dof = 1, .magnitude = 0.0f}, /* 1: node 1 y */
+    {.dof = 2, .magnitude = 0.0f}, /* 2: node 2 x */
+    {.dof = 3, .magnitude = 0.0f}, /* 3: node 2 y */
+    {.dof = 4, .magnitude = 0.0f}, /* 4: node 3 x */
+    {.dof = 5, .magnitude = 0.0f}, /* 5: node 3 y */
+    {.dof = 6, .magnitude = 0.0f}, /* 6: node 4 x */
+    {.dof = 7, .magnitude = 0.0f}, /* 7: node 4 y */
+};
+
 static const dmm_bar appendix_b_bar[4] = {
     {.node = {0, 1}, .unk = {-1, -1, 3, 4}, .type = 1, .law = 0,
      .d0 = {10.6859999f, 3.28800011f}, .len0 = 11.1804085f, .stiff = 63.3470726f,
@@ -65,7 +77,7 @@ const dmm_model appendix_b_model = {
     .unk = appendix_b_unk,
     .driven = 0,
     .mass = appendix_b_mass,
-    .load = 0,
+    .load = appendix_b_load,
     .bar = appendix_b_bar,
     .panel = appendix_b_panel,
 };

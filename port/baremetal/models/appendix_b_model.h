@@ -23,7 +23,7 @@ extern "C" {
 #define APPENDIX_B_N_PANELS 1u
 #define APPENDIX_B_N_UNKNOWNS 5u
 #define APPENDIX_B_N_DRIVEN 0u
-#define APPENDIX_B_N_LOADS 0u
+#define APPENDIX_B_N_LOADS 8u
 #define APPENDIX_B_JAC_LEN 25u
 #define APPENDIX_B_ITERATIONS 3u
 #define APPENDIX_B_STEPS 40u
@@ -31,7 +31,7 @@ extern "C" {
  * dmm_index_len() of this model give it:
  *   float appendix_b_state[APPENDIX_B_STATE_LEN], appendix_b_work[APPENDIX_B_WORK_LEN];
  *   uint16_t appendix_b_index[APPENDIX_B_INDEX_LEN]; */
-#define APPENDIX_B_STATE_LEN 142u
+#define APPENDIX_B_STATE_LEN 150u
 #define APPENDIX_B_WORK_LEN 51u
 #define APPENDIX_B_INDEX_LEN 25u
 
