@@ -100,15 +100,19 @@ static inline float dmm_law_passive_of(uint8_t variant, float lambda, float *der
 
 /* The toe law of a sheath or tendon in units of its E A / l0: the force
  * over stiff for elongation e, with toe elongation toe = e_t l0:
- *   0                                   e <= 0
- *   toe (exp(3 e / toe) - 1) / (3 e^3)  0 < e <= toe
+ *   0                                   e < 0
+ *   toe (exp(3 e / toe) - 1) / (3 e^3)  0 <= e <= toe
  *   (e - toe) + toe (e^3 - 1) / (3 e^3) e > toe
- * and its slope (1 at the toe, so value and slope are continuous). */
+ * and its slope (1 at the toe, so value and slope are continuous).  At
+ * e = 0 exactly (a tendon at its slack length: every model at rest) the
+ * slope is the toe's, 1 / e^3, not the compression side's 0: the same
+ * value, and a free node between a fibre and a slack tendon then has a
+ * stiffness, so Newton's first Jacobian from rest is not singular. */
 static inline float dmm_law_toe(float e, float toe, float *deriv)
 {
     const float inv = 1.0f / (3.0f * DMM_LAW_TOE_E3);
     float x;
-    if (!(e > 0.0f)) {
+    if (!(e >= 0.0f)) {
         *deriv = 0.0f;
         return 0.0f;
     }
