@@ -10,6 +10,7 @@
 #include "dmm_lu.h"
 #include "dmm_math.h"
 #include "dmm_outputs.h"
+#include "dmm_step.h"
 
 #define DMM_DEFAULT_STEP 0.1f /* times the mean bar length */
 #define DMM_DEFAULT_TOL_R 1.0e-5f /* times the model's force scale */
@@ -86,7 +87,7 @@ static float dmm_mean_bar_length(const dmm_model *m)
 }
 
 /* The constants of the settings and the model. */
-static void dmm_instance_constants(dmm_instance *s)
+void dmm_instance_constants(dmm_instance *s)
 {
     const dmm_settings *c = &s->cfg;
     dmm_lu_shape sh = dmm_asm_model_shape(s->model, 0);

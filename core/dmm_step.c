@@ -146,6 +146,70 @@ dmm_status dmm_step_with(dmm_instance *s, const dmm_inputs *in, dmm_newton_fn fn
     return dmm_step_end(s, in, act, o, &n);
 }
 
+#define DMM_EQUILIBRIUM_PARTS 10u
+
+/* Static, converging steps of a huge dt: no velocity, and activation
+ * dynamics that land on the excitation (exp(-dt / tau) = 0). */
+static dmm_settings dmm_equilibrium_settings(const dmm_settings *c)
+{
+    dmm_settings k = *c;
+    k.integrator = (uint8_t)DMM_STATIC;
+    k.iterations = 0u;
+    k.dt = 1.0e6f;
+    return k;
+}
+
+static dmm_status dmm_equilibrium_solve(dmm_instance *s, const dmm_inputs *in)
+{
+    uint32_t j;
+    dmm_status st = DMM_OK;
+    for (j = 1; j <= DMM_EQUILIBRIUM_PARTS && st == DMM_OK; j++) {
+        dmm_inputs part = *in;
+        part.excitation = in->excitation * ((float)j / (float)DMM_EQUILIBRIUM_PARTS);
+        if (j == DMM_EQUILIBRIUM_PARTS) {
+            part.excitation = in->excitation; /* exactly */
+        }
+        st = dmm_step_inputs(s, &part);
+    }
+    return st;
+}
+
+dmm_status dmm_reset_equilibrium(dmm_instance *s, const dmm_inputs *in)
+{
+    dmm_inputs rest;
+    dmm_settings keep;
+    dmm_status st;
+    uint32_t k;
+    if (s == 0 || s->model == 0 || !dmm_inputs_valid(s->model, in)) {
+        return DMM_ERR_ARGUMENT;
+    }
+    rest = *in;
+    rest.excitation = 0.0f;
+    rest.drive = 0; /* at rest in the reference geometry */
+    st = dmm_reset_inputs(s, &rest);
+    if (st != DMM_OK) {
+        return st;
+    }
+    keep = s->cfg;
+    s->cfg = dmm_equilibrium_settings(&keep);
+    dmm_instance_constants(s);
+    st = dmm_equilibrium_solve(s, in);
+    s->cfg = keep;
+    dmm_instance_constants(s);
+    if (st != DMM_OK) {
+        (void)dmm_reset_inputs(s, &rest);
+        return DMM_ERR_STEP_FAILED;
+    }
+    for (k = 0; k < 2u * s->model->n_nodes; k++) {
+        s->up[k] = s->u[k]; /* at rest: v = a = 0 from the static steps */
+        s->vp[k] = 0.0f;
+    }
+    s->t = 0.0f;
+    s->info.steps = 0u; /* so that bdf2 starts with backward Euler */
+    s->info.failed_steps = 0u;
+    return DMM_OK;
+}
+
 dmm_status dmm_probe_mechanism(dmm_instance *s)
 {
     dmm_outcome o;

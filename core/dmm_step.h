@@ -16,6 +16,10 @@
  * point. */
 float dmm_step_start(dmm_instance *s, const dmm_inputs *in, float act_next);
 
+/* The constants an instance derives from its settings and model
+ * (dmm_instance.c): after a change of inst->cfg. */
+void dmm_instance_constants(dmm_instance *s);
+
 /* Whether a step whose Newton iteration ended with outcome o is committed
  * (SPEC.md s. 7; dmm_step.c says the rule). */
 int dmm_step_commit_allowed(const dmm_instance *s, dmm_outcome o);

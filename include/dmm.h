@@ -378,6 +378,16 @@ dmm_status dmm_reset_inputs(dmm_instance *inst, const dmm_inputs *in);
  * (activation outside [0, 1]); nothing done. */
 dmm_status dmm_step_inputs(dmm_instance *inst, const dmm_inputs *in);
 
+/* At t = 0 in the static equilibrium of the inputs in (activation,
+ * driven displacements, loads), at rest (v = a = 0): solved to
+ * convergence (static steps ramping the activation up in 10 parts, the
+ * drives and loads applied from the first), so that a muscle can start
+ * active or at another length without a transient.  Costs far more than a
+ * step: call it at start-up, not in a control period.  DMM_OK; or
+ * DMM_ERR_STEP_FAILED (no equilibrium found: the instance is left at rest
+ * as dmm_reset_inputs leaves it), DMM_ERR_ARGUMENT. */
+dmm_status dmm_reset_equilibrium(dmm_instance *inst, const dmm_inputs *in);
+
 /* dmm_step_inputs with the activation only (every other input held). */
 dmm_status dmm_step(dmm_instance *inst, float activation);
 

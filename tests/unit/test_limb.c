@@ -391,6 +391,63 @@ static void test_activation_dynamics(void **state)
     assert_close(dmm_inputs_activation(&fx.inst, 1.0f), 1.0, 1e-6, 0.0);
 }
 
+/* ------------------------------------ (g) starting in an equilibrium */
+
+/* Appendix B started at a = 0.6 is in its static equilibrium: a static
+ * run to 0.6 ends at the same state, and the first steps of every
+ * integrator at a held 0.6 stay there (no transient from rest). */
+static void test_reset_equilibrium(void **state)
+{
+    static const uint8_t integs[3] = {DMM_BDF2, DMM_WILSON, DMM_VELOCITY};
+    dmm_settings cfg = dmm_settings_default(0.001f);
+    dmm_inputs in = {0.6f, NULL, NULL};
+    double f_static, u_static;
+    int k, i;
+    (void)state;
+    dmm_test_appendix_b(&fx.store, &fx.model);
+    cfg.integrator = DMM_STATIC;
+    dmm_test_init(&fx.inst, &fx.model, &cfg, &fx.mem);
+    for (k = 1; k <= 30; k++) {
+        assert_int_equal(dmm_step(&fx.inst, 0.6f * (float)(k < 20 ? k : 20) / 20.0f), DMM_OK);
+    }
+    f_static = (double)fx.inst.out.muscle_force;
+    u_static = (double)fx.inst.u[0];
+    assert_true(f_static > 40.0);
+    for (i = 0; i < 3; i++) {
+        cfg.integrator = integs[i];
+        cfg.iterations = 3;
+        dmm_test_init(&fx.inst, &fx.model, &cfg, &fx.mem);
+        assert_int_equal(dmm_reset_equilibrium(&fx.inst, &in), DMM_OK);
+        assert_true(fx.inst.t == 0.0f && fx.inst.info.steps == 0u);
+        assert_true(fx.inst.activation == 0.6f && fx.inst.v[0] == 0.0f);
+        assert_close(fx.inst.out.muscle_force, f_static, 0.0, 1e-5);
+        assert_close(fx.inst.u[0], u_static, 1e-6, 1e-5);
+        for (k = 1; k <= 50; k++) {
+            assert_int_equal(dmm_step(&fx.inst, 0.6f), DMM_OK);
+            assert_close(fx.inst.out.muscle_force, f_static, 0.0, 1e-4);
+        }
+    }
+}
+
+/* The driven pair started with its end driven to 0.02 mm. */
+static void test_reset_equilibrium_driven(void **state)
+{
+    dmm_settings cfg = dmm_settings_default(0.001f);
+    float ud = 0.02f;
+    dmm_inputs in = {0.0f, &ud, NULL};
+    (void)state;
+    cfg.integrator = DMM_BDF2;
+    cfg.iterations = 2;
+    build_driven_pair();
+    dmm_test_init(&fx.inst, &fx.model, &cfg, &fx.mem);
+    assert_int_equal(dmm_reset_equilibrium(&fx.inst, &in), DMM_OK);
+    assert_true(fx.inst.u[4] == ud && fx.inst.drive[0] == ud);
+    assert_close(fx.inst.u[2], 0.01, 1e-7, 1e-5);
+    assert_close(fx.inst.out.reaction[0], 0.5 * SPR_K * 0.02, 1e-5, 1e-5);
+    assert_int_equal(dmm_step_inputs(&fx.inst, &in), DMM_OK);
+    assert_close(fx.inst.v[2], 0.0, 1e-6, 0.0); /* held: no motion */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -403,6 +460,8 @@ int main(void)
         cmocka_unit_test(test_load_at_solve_point),
         cmocka_unit_test(test_toe_tendon_static),
         cmocka_unit_test(test_activation_dynamics),
+        cmocka_unit_test(test_reset_equilibrium),
+        cmocka_unit_test(test_reset_equilibrium_driven),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
