@@ -111,7 +111,14 @@ static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n
         s->info.iterations = (uint16_t)(k + 1u);
     }
     o = dmm_asm_eval(s, act, 0, n);
-    return o == DMM_ASM_OK ? dmm_newton_classify(s, n) : o;
+    if (o != DMM_ASM_OK) {
+        return o;
+    }
+    if (n->residual > DMM_DIVERGE_RESIDUAL * s->model->force_scale ||
+        n->constraint > DMM_DIVERGE_CONSTRAINT) {
+        return DMM_DIVERGED; /* running away: refused, the state held */
+    }
+    return dmm_newton_classify(s, n);
 }
 
 /* The size of an iterate's error: the residual in units of the model's

@@ -13,8 +13,9 @@
  * is nonzero (the device's schedule: the same work every step), else
  * safeguarded updates to convergence.  act: the activation at the solve
  * point.  Leaves the norms of the final iterate in *n and returns
- * DMM_CONVERGED, DMM_INACCURATE, DMM_NOT_CONVERGED or why the iterate
- * could not be evaluated (DMM_SINGULAR, DMM_NONFINITE, DMM_COLLAPSED). */
+ * DMM_CONVERGED, DMM_INACCURATE, DMM_NOT_CONVERGED, DMM_DIVERGED (a fixed
+ * count beyond the divergence bound) or why the iterate could not be
+ * evaluated (DMM_SINGULAR, DMM_NONFINITE, DMM_COLLAPSED). */
 dmm_outcome dmm_newton(dmm_instance *inst, float act, dmm_asm_norms *n);
 
 /* Factors the assembled Jacobian in place; DMM_SINGULAR sets

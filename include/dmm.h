@@ -60,8 +60,11 @@ typedef enum {
                             converging Newton */
     DMM_SINGULAR,        /* a Jacobian pivot failed the scaled test */
     DMM_NONFINITE,       /* a NaN or Inf appeared in an iterate */
-    DMM_COLLAPSED        /* a bar length, panel edge or panel sine reached
+    DMM_COLLAPSED,       /* a bar length, panel edge or panel sine reached
                             zero (or the pinnation angle 90 degrees) */
+    DMM_DIVERGED         /* a fixed count ended beyond the divergence bound
+                            (DMM_DIVERGE_RESIDUAL, DMM_DIVERGE_CONSTRAINT):
+                            not committed */
 } dmm_outcome;
 
 /* ------------------------------------------------------------------ */
@@ -101,6 +104,17 @@ typedef enum {
 /* Layout version of dmm_model and its element structs: generated model
  * tables check it and refuse to compile against another. */
 #define DMM_MODEL_FORMAT 3
+
+/* The divergence bound of the real-time iteration (SPEC.md s. 7): after
+ * its fixed count a step is refused when its residual exceeds this many
+ * times the model's force scale (the largest fibre force or 1 % strain of
+ * a tendon), or a panel's volume is off by more than this fraction.
+ * Neither is reached by an iterate that the next steps bring back (the
+ * worst measured on the benchmark inputs: 1.9 force scales and 0.12 of
+ * volume, a random activation every tick; docs/model.md), and both are
+ * by a run that runs away. */
+#define DMM_DIVERGE_RESIDUAL 10.0f
+#define DMM_DIVERGE_CONSTRAINT 0.5f
 
 /* Unknown index of a DOF that is not an unknown (supported or driven). */
 #define DMM_FIXED (-1)

@@ -65,6 +65,9 @@ typedef struct {
 #define DMM_FAULT_NONFINITE 0x0010u     /* an iterate was NaN or Inf */
 #define DMM_FAULT_COLLAPSED 0x0020u     /* a bar or panel collapsed, or a
                                            pinnation angle reached 0 or 90 */
+#define DMM_FAULT_DIVERGED 0x0100u       /* beyond the divergence bound after
+                                           the fixed iterations: not
+                                           committed */
 #define DMM_FAULT_HELD 0x0040u          /* outputs are the last good tick's */
 #define DMM_FAULT_LATCHED 0x0080u       /* outputs are the safe values until
                                            dmm_tick_reset() */

@@ -115,10 +115,10 @@ static void dmm_tick_latch(dmm_tick *t)
 
 static uint16_t dmm_tick_outcome_fault(uint8_t outcome)
 {
-    static const uint16_t bits[6] = {0u, DMM_FAULT_INACCURATE, DMM_FAULT_NOT_CONVERGED,
+    static const uint16_t bits[7] = {0u, DMM_FAULT_INACCURATE, DMM_FAULT_NOT_CONVERGED,
                                      DMM_FAULT_SINGULAR, DMM_FAULT_NONFINITE,
-                                     DMM_FAULT_COLLAPSED};
-    return outcome < 6u ? bits[outcome] : DMM_FAULT_NONFINITE;
+                                     DMM_FAULT_COLLAPSED, DMM_FAULT_DIVERGED};
+    return outcome < 7u ? bits[outcome] : DMM_FAULT_NONFINITE;
 }
 
 /* Books a failed tick; latches after fault_after in a row. */

@@ -90,8 +90,8 @@ const char *dmm_cli_outcome_name(int outcome)
 {
     static const char *const names[] = {"converged", "inaccurate", "not converged",
                                         "singular Jacobian", "non-finite value",
-                                        "collapsed bar or panel"};
-    return outcome >= 0 && outcome <= 5 ? names[outcome] : "unknown outcome";
+                                        "collapsed bar or panel", "diverged"};
+    return outcome >= 0 && outcome <= 6 ? names[outcome] : "unknown outcome";
 }
 
 int dmm_cli_probe(const dmm_input *in, dmm_instance *inst)

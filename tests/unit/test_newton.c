@@ -387,6 +387,28 @@ static void test_not_converged_commit_rule(void **state)
     assert_int_equal(in->info.failed_steps, 1);
 }
 
+/* A fixed count that ends beyond the divergence bound (here: the state
+ * knocked off its volume by more than half, and updates limited to
+ * nothing, as a run that runs away) is refused, and the state held. */
+static void test_diverged_is_refused(void **state)
+{
+    dmm_instance *in = &fx.inst;
+    float u3;
+    (void)state;
+    replay(DMM_VELOCITY);
+    in->u[3] += 4.0f; /* node 2 up, node 3 down: the panel's height x 2.2 */
+    in->u[5] -= 4.0f;
+    u3 = in->u[3];
+    in->cfg.iterations = 2;
+    in->max_step = 1.0e-9f;
+    assert_int_equal(dmm_step(in, NEXT_ACT), DMM_ERR_STEP_FAILED);
+    assert_int_equal(in->info.outcome, DMM_DIVERGED);
+    assert_true(in->info.constraint > DMM_DIVERGE_CONSTRAINT);
+    assert_true(in->u[3] == u3);
+    assert_int_equal(in->info.steps, HISTORY);
+    assert_int_equal(in->info.failed_steps, 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -400,6 +422,7 @@ int main(void)
         cmocka_unit_test(test_converge_mode),
         cmocka_unit_test(test_info_after_step),
         cmocka_unit_test(test_not_converged_commit_rule),
+        cmocka_unit_test(test_diverged_is_refused),
         cmocka_unit_test(test_time_is_steps_times_dt),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
