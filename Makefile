@@ -208,3 +208,4 @@ clean:
 -include port/baremetal/firmware.mk
 -include examples/figures.mk
 -include tools/bench/bench.mk
+-include port/lib.mk

@@ -1,0 +1,85 @@
+#!/bin/sh
+# The library for other toolchains (port/lib.mk, docs/porting.md): make lib
+# for the host and for the Cortex-M4F, make install into a temporary
+# prefix, a CMake build of tests/cmake/example against DMM both ways
+# (add_subdirectory and find_package of the installed package) whose
+# force equals the CLI's, and the example's C++ unit linked for the M4F.
+# Prints TAP.  usage: test_lib.sh BUILD_DIR
+set -u
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+# shellcheck source=tests/tap.sh
+. "$ROOT/tests/tap.sh"
+cd "$ROOT" || exit 1
+B="$TMP/build"
+
+make -s --no-print-directory lib BUILD="$B" TARGET=host >"$TMP/lib-host.log" 2>&1 &&
+    ar t "$B/lib/host/libdmm.a" | grep -q '^dmm_step.o$' &&
+    ar t "$B/lib/host/libdmm.a" | grep -q '^dmm_tick.o$' &&
+    ! ar t "$B/lib/host/libdmm.a" | grep -q 'dmm_build.o\|dmm_csv.o'
+ok $? "make lib TARGET=host: libdmm.a holds the core and the tick API, not the builder or stdio code"
+[ $? -eq 0 ] || sed 's/^/# /' "$TMP/lib-host.log" | tail -5
+
+need arm-none-eabi-gcc
+if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
+    make -s --no-print-directory lib BUILD="$B" TARGET=cortex-m4f >"$TMP/lib-m4.log" 2>&1 &&
+        arm-none-eabi-objdump -a "$B/lib/cortex-m4f/libdmm.a" | grep -q 'file format elf32-littlearm' &&
+        arm-none-eabi-readelf -A "$B/lib/cortex-m4f/obj/core/dmm_step.o" | grep -q 'Tag_FP_arch: VFPv4-D16'
+    ok $? "make lib TARGET=cortex-m4f: an Arm archive with hard-float FPv4 objects"
+    [ $? -eq 0 ] || sed 's/^/# /' "$TMP/lib-m4.log" | tail -5
+fi
+make -s --no-print-directory lib BUILD="$B" TARGET=pdp11 >"$TMP/bad.log" 2>&1
+[ $? -ne 0 ] && grep -q "TARGET=pdp11 is not one of" "$TMP/bad.log"
+ok $? "make lib refuses an unknown TARGET by name"
+
+P="$TMP/prefix"
+make -s --no-print-directory install BUILD="$B" TARGET=host PREFIX="$P" >"$TMP/install.log" 2>&1 &&
+    [ -f "$P/lib/libdmm.a" ] && [ -f "$P/lib/libdmmbuild.a" ] && [ -f "$P/include/dmm/dmm_tick.h" ] &&
+    [ -f "$P/lib/cmake/dmm/dmmConfig.cmake" ] &&
+    grep -q "^Cflags: -I\${includedir}$" "$P/lib/pkgconfig/dmm.pc" &&
+    grep -q "^includedir=\${prefix}/include/dmm$" "$P/lib/pkgconfig/dmm.pc"
+ok $? "make install PREFIX=...: headers, libraries, dmm.pc and the CMake package"
+[ $? -eq 0 ] || sed 's/^/# /' "$TMP/install.log" | tail -5
+
+# A program against the installed library by its pkg-config flags alone.
+inc=$(sed -n 's/^includedir=\${prefix}/'"$(echo "$P" | sed 's/[\/&]/\\&/g')"'/p' "$P/lib/pkgconfig/dmm.pc")
+gcc -std=c99 -I"$inc" -Iport/baremetal/models tests/cmake/example/main.c \
+    port/baremetal/models/appendix_b_model.c -x c++ tests/cmake/example/muscle.cpp -x none \
+    -L"$P/lib" -ldmm -lm -lstdc++ -o "$TMP/pc-example" 2>"$TMP/pc.log" && "$TMP/pc-example" >"$TMP/pc.out"
+ok $? "a program built with dmm.pc's flags links and runs"
+
+# The CLI's force at the same ticks: the reference value.
+build=$1
+"$build/dmm" run examples/appendix-b --set iterations=3 -o "$TMP/cli.csv" 2>/dev/null
+want=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "muscle_force") c = i }
+    END { printf "%.9g", $c }' "$TMP/cli.csv")
+
+need cmake
+if command -v cmake >/dev/null 2>&1; then
+    for use in subdirectory package; do
+        cmake -S tests/cmake/example -B "$TMP/cm-$use" -DDMM_SOURCE_DIR="$ROOT" -DDMM_USE=$use \
+            -DCMAKE_PREFIX_PATH="$P" >"$TMP/cm-$use.log" 2>&1 &&
+            cmake --build "$TMP/cm-$use" >>"$TMP/cm-$use.log" 2>&1 &&
+            "$TMP/cm-$use/example" >"$TMP/cm-$use.out"
+        rc=$?
+        got=$(sed -n 's/^muscle_force //p' "$TMP/cm-$use.out" 2>/dev/null)
+        [ $rc -eq 0 ] && [ -n "$want" ] && [ "$got" = "$want" ]
+        ok $? "CMake example by $use (C and C++ units): force $got N, the CLI's $want N (the same float)"
+        [ $rc -eq 0 ] || sed 's/^/# /' "$TMP/cm-$use.log" | tail -8
+    done
+fi
+
+if command -v arm-none-eabi-g++ >/dev/null 2>&1; then
+    arm-none-eabi-g++ -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -O2 \
+        -fno-exceptions -fno-rtti -Iinclude -Iport/baremetal/models \
+        -c tests/cmake/example/muscle.cpp -o "$TMP/muscle-m4.o" 2>"$TMP/cxx.log" &&
+        arm-none-eabi-gcc -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 -O2 \
+            -ffp-contract=off -Iinclude -Iport/baremetal/models --specs=nosys.specs \
+            tests/cmake/example/main.c port/baremetal/models/appendix_b_model.c \
+            "$TMP/muscle-m4.o" "$B/lib/cortex-m4f/libdmm.a" -lm -o "$TMP/example-m4.elf" \
+            2>>"$TMP/cxx.log"
+    ok $? "the C++ unit compiled by arm-none-eabi-g++ links with the M4F library"
+    [ $? -eq 0 ] || sed 's/^/# /' "$TMP/cxx.log" | tail -5
+fi
+finish
