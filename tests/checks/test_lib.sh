@@ -82,4 +82,19 @@ if command -v arm-none-eabi-g++ >/dev/null 2>&1; then
     ok $? "the C++ unit compiled by arm-none-eabi-g++ links with the M4F library"
     [ $? -eq 0 ] || sed 's/^/# /' "$TMP/cxx.log" | tail -5
 fi
+if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
+    printf '%s\n' '#include "dmm_cycles.h"' '#include "dmm_tick.h"' \
+        'uint32_t time_tick(dmm_tick *t, float a);' \
+        'uint32_t time_tick(dmm_tick *t, float a)' \
+        '{ uint32_t c0; (void)dmm_cycles_start(); c0 = dmm_cycles_now();' \
+        '  (void)dmm_tick_step(t, a); return dmm_cycles_now() - c0; }' >"$TMP/cyc.c"
+    for cpu in "cortex-m4 -mfloat-abi=hard -mfpu=fpv4-sp-d16" "cortex-m7 -mfloat-abi=hard -mfpu=fpv5-sp-d16" \
+               "cortex-m33 -mfloat-abi=hard -mfpu=fpv5-sp-d16" "cortex-m3"; do
+        # shellcheck disable=SC2086
+        arm-none-eabi-gcc -mcpu=$cpu -mthumb -std=c99 -Wall -Wextra -Wconversion -Werror \
+            -Iinclude -Iport/baremetal -c "$TMP/cyc.c" -o "$TMP/cyc.o" 2>>"$TMP/cyc.log" || break
+    done
+    ok $? "port/baremetal/dmm_cycles.h (DWT cycle counter) compiles for Cortex-M3, M4F, M7, M33"
+    [ $? -eq 0 ] || sed 's/^/# /' "$TMP/cyc.log" | tail -5
+fi
 finish
