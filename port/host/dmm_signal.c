@@ -57,6 +57,27 @@ static uint32_t dmm_sig_split(char *line, char **field)
     }
 }
 
+/* Whether a row has an empty field: a comma with only blanks between it
+ * and the start of the row, the comma before it, or the end of the row
+ * ("0.1,, 0.2", "0, 1,").  dmm_sig_split would close it up, and the
+ * values after it would move into the wrong columns. */
+static int dmm_sig_hole(const char *line)
+{
+    const char *p = line;
+    int filled = 0; /* a field since the start or the last comma */
+    for (; *p != '\0'; p++) {
+        if (*p == ',') {
+            if (!filled) {
+                return 1;
+            }
+            filled = 0;
+        } else if (!dmm_sig_sep(*p)) {
+            filled = 1;
+        }
+    }
+    return strchr(line, ',') != NULL && !filled;
+}
+
 static int dmm_sig_icmp(const char *a, const char *b)
 {
     while (*a != '\0' && tolower((unsigned char)*a) == tolower((unsigned char)*b)) {
@@ -321,9 +342,11 @@ static int dmm_sig_row(dmm_sig *c, char *line)
     dmm_signal *o = c->out;
     const char *path = c->text.path;
     uint32_t ln = c->text.line, n, k = o->len, col;
+    int hole;
     if (dmm_sig_length(c, line) != 0) {
         return -1;
     }
+    hole = dmm_sig_hole(line);
     n = dmm_sig_split(line, c->field);
     if (n != c->width) {
         if (c->labels != 0u) {
@@ -336,6 +359,13 @@ static int dmm_sig_row(dmm_sig *c, char *line)
             dmm_err_set(c->e, path, ln, "expected %u fields (%s), found %u",
                         (unsigned)c->width, form, (unsigned)n);
         }
+        return -1;
+    }
+    if (hole) {
+        dmm_err_set(c->e, path, ln,
+                    "empty field: two commas with nothing between them, or a comma "
+                    "at the start or end of the row (fields are separated by blanks "
+                    "or one comma)");
         return -1;
     }
     if (k >= o->cap) {

@@ -228,6 +228,16 @@ static void test_plain_refusals(void **state)
     refuse("l.txt", "  \r\n", &loads, ": no samples (lines 'time and 3 load values')");
     /* a line of separators only */
     refuse("a.txt", ",,\n", activation(), ":1: expected 2 fields (time activation), found 0");
+    /* an empty field, which closed up would move the values after it into
+     * the wrong columns */
+#define HOLE ": empty field: two commas with nothing between them, or a comma at the " \
+             "start or end of the row (fields are separated by blanks or one comma)"
+    refuse("m.txt", "0, 0, 0, 0\n0.1,, 0.2, 0, 0\n", motion(), ":2" HOLE);
+    refuse("m.txt", "0, 0, 0, 0,\n", motion(), ":1" HOLE);
+    refuse("m.txt", " , 0, 0, 0, 0\n", motion(), ":1" HOLE);
+    refuse("m.txt", "0 ,\t, 0 0 0\n", motion(), ":1" HOLE);
+#undef HOLE
+    accept("m.txt", "0 , 0,0 ,\t0\n", motion());
 }
 
 static void test_capacity(void **state)
