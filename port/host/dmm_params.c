@@ -274,10 +274,8 @@ static int dmm_params_laws(const dmm_pctx *c)
         dmm_prange(c, DMM_KEY_TENDON_TOE_STRAIN,
                    m->tendon_toe_strain > 0.0f && m->tendon_toe_strain < 1.0f,
                    "must be > 0 and < 1") ||
-        dmm_prange(c, DMM_KEY_TAU_ACT, m->tau_act >= 1.0e-5f && m->tau_act <= 100.0f,
-                   "must be from 1e-5 to 100 s") ||
-        dmm_prange(c, DMM_KEY_TAU_DEACT, m->tau_deact >= 1.0e-5f && m->tau_deact <= 100.0f,
-                   "must be from 1e-5 to 100 s")) {
+        dmm_prange(c, DMM_KEY_TAU_ACT, m->tau_act > 0.0f, "must be > 0 (s)") ||
+        dmm_prange(c, DMM_KEY_TAU_DEACT, m->tau_deact > 0.0f, "must be > 0 (s)")) {
         return -1;
     }
     return 0;
