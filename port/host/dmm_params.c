@@ -416,8 +416,16 @@ static int dmm_inputs_activation(dmm_input *in, const dmm_raw *raw, dmm_err *e)
                             0.0f, 1.0f};
     dmm_signal sig = {NULL, in->act_t, in->act_a, 0u, 0u, DMM_READER_MAX_SAMPLES, NULL};
     if (act && exc) {
-        return dmm_inputs_refuse(in, DMM_KEY_EXCITATION_FILE,
-                                 "activation_file is given too: use one of them", e);
+        const dmm_param_src *a = &p->src[DMM_KEY_ACTIVATION_FILE];
+        char why[DMM_TEXT_PATH + 96];
+        if (a->line != 0u) {
+            snprintf(why, sizeof why, "activation_file is given too (%s:%u): give one of them",
+                     a->path, (unsigned)a->line);
+        } else {
+            snprintf(why, sizeof why, "activation_file is given too (%s): give one of them",
+                     a->path);
+        }
+        return dmm_inputs_refuse(in, DMM_KEY_EXCITATION_FILE, why, e);
     }
     if (act && p->mat.act_dynamics == (uint8_t)DMM_ACT_FIRST_ORDER) {
         return dmm_inputs_refuse(in, DMM_KEY_ACTIVATION_FILE,
