@@ -172,14 +172,18 @@ static int dmm_read_support(dmm_input *in, const char *path, uint32_t line,
         return -1;
     }
     q = 2u * node + dir;
-    if (in->support_line[q] != 0u && (v == 2 || dmm_read_is_driven(in, q) ||
-                                      in->fixed[q] != (uint8_t)(v == 0))) {
+    if (in->support_line[q] != 0u && (v == 2 || dmm_read_is_driven(in, q))) {
+        /* its motion_file column is its place among the driven DOFs */
         dmm_err_set(e, path, line,
-                    "node %u direction %u is also given%s on line %u",
+                    "node %u direction %u is listed twice (first on line %u): a driven "
+                    "DOF (value 2) may be listed only once",
                     (unsigned)node + 1u, (unsigned)dir + 1u,
-                    v == 2 || dmm_read_is_driven(in, q) ? " (a driven DOF once only)"
-                                                        : ", differently,",
                     (unsigned)in->support_line[q]);
+        return -1;
+    }
+    if (in->support_line[q] != 0u && in->fixed[q] != (uint8_t)(v == 0)) {
+        dmm_err_set(e, path, line, "node %u direction %u is also given, differently, on line %u",
+                    (unsigned)node + 1u, (unsigned)dir + 1u, (unsigned)in->support_line[q]);
         return -1;
     }
     in->fixed[q] = (uint8_t)(v != 1); /* a driven DOF is not an unknown */
