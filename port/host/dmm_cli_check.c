@@ -2,6 +2,7 @@
  * dmm_cli_check.c - `dmm check`: validate a model and say what it is.
  */
 #include <stdio.h>
+#include <string.h>
 
 #include "dmm_cli.h"
 
@@ -72,6 +73,61 @@ static void dmm_check_loads(const dmm_model *m)
     printf("\n");
 }
 
+/* The last component of a path, for "SUPPORT.DAT:3". */
+static const char *dmm_check_base(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    return slash != NULL ? slash + 1 : path;
+}
+
+/* The driven DOFs in SUPPORT.DAT order, which is the order of the
+ * motion_file's columns and of the tick API's drive[] (SPEC.md 6a). */
+static void dmm_check_driven(const dmm_input *in)
+{
+    unsigned k;
+    if (in->n_driven == 0u) {
+        return;
+    }
+    printf("driven      %u DOF%s, the motion_file columns in SUPPORT.DAT order:\n",
+           (unsigned)in->n_driven, in->n_driven == 1u ? "" : "s");
+    for (k = 0; k < in->n_driven; k++) {
+        unsigned q = in->driven[k];
+        char label[16];
+        snprintf(label, sizeof label, "u%u%c", q / 2u + 1u, (q & 1u) ? 'y' : 'x');
+        printf("  %-9s node %u direction %u (%c), %s:%u\n", label, q / 2u + 1u,
+               q % 2u + 1u, (q & 1u) ? 'y' : 'x', dmm_check_base(in->support_path),
+               (unsigned)in->support_line[q]);
+    }
+}
+
+/* Every FORCE.DAT line in file order, which is the order of the
+ * load_file's columns and of the tick API's load[]. */
+static void dmm_check_load_list(const dmm_input *in)
+{
+    unsigned k;
+    if (in->n_loads == 0u) {
+        return;
+    }
+    printf("load list   %u load%s, the load_file columns in FORCE.DAT order:\n",
+           (unsigned)in->n_loads, in->n_loads == 1u ? "" : "s");
+    for (k = 0; k < in->n_loads; k++) {
+        unsigned q = in->load_dof[k];
+        char label[16];
+        snprintf(label, sizeof label, "load%u", k + 1u);
+        printf("  %-9s node %u direction %u (%c), %s:%u, ", label, q / 2u + 1u,
+               q % 2u + 1u, (q & 1u) ? 'y' : 'x', dmm_check_base(in->force_path),
+               (unsigned)in->force_line[q]);
+        if (in->p.sched.loads.len > 0u) {
+            printf("in time from load_file");
+        } else {
+            printf("%g N", (double)in->force[q]);
+        }
+        printf("%s\n", in->model.unk[q] < 0 ? " (on a fixed DOF: carried by its support, "
+                                              "not applied)"
+                                            : "");
+    }
+}
+
 static void dmm_check_geometry(const dmm_input *in, const dmm_instance *s)
 {
     const dmm_model *m = &in->model;
@@ -108,21 +164,91 @@ static void dmm_check_run(const dmm_input *in, const dmm_instance *s)
     printf(", velocity dependence %s, force-length %s\n",
            s->use_fv ? "on" : "off",
            in->model.force_length == (uint8_t)DMM_FL_PIECEWISE ? "piecewise" : "parabola");
-    printf("time        %g to %g s, dt %g s, %u steps; ", (double)p->sched.start_time,
+    printf("time        %g to %g s, dt %g s, %u steps\n", (double)p->sched.start_time,
            (double)p->sched.duration, (double)p->sched.dt, (unsigned)p->steps);
-    if (p->sched.table_len > 0u) {
-        printf("activation from %s (%u samples)\n", p->activation_file,
-               (unsigned)p->sched.table_len);
-    } else {
-        printf("activation ramp to %g over %g s\n", (double)p->sched.activation,
-               (double)p->sched.ramp_time);
-    }
     if (p->cfg.iterations != 0u) {
         printf("newton      %u iterations per step (fixed)\n", (unsigned)p->cfg.iterations);
     } else {
         printf("newton      to convergence: max |R| <= %.3g N, max |V/V0-1| <= %.3g, "
                "at most 100 iterations\n",
                (double)s->tol_r, (double)s->tol_g);
+    }
+}
+
+/* "PATH: 6 samples, 0 to 0.2 s" and, when the file starts after the run
+ * or ends before it, that its first or last sample is held there. */
+static void dmm_check_span(const char *path, const float *t, uint32_t len,
+                           const dmm_schedule *sc)
+{
+    int before, after;
+    printf("%s: %u sample%s, %g to %g s", path, (unsigned)len, len == 1u ? "" : "s",
+           (double)t[0], (double)t[len - 1u]);
+    before = t[0] > sc->start_time;
+    after = t[len - 1u] < sc->duration;
+    if (before) {
+        printf(" (first sample held from the start at %g s", (double)sc->start_time);
+    }
+    if (after) {
+        printf("%slast sample held to the end at %g s", before ? "; " : " (",
+               (double)sc->duration);
+    }
+    if (before || after) {
+        printf(")");
+    }
+}
+
+/* The laws of SPEC.md 3, the activation (or excitation) and its dynamics
+ * (6, 6a), and the input files in time with their columns. */
+static void dmm_check_inputs(const dmm_input *in)
+{
+    static const char *const law[2] = {"linear", "toe"};
+    const dmm_params *p = &in->p;
+    const dmm_material *m = &p->mat;
+    const dmm_schedule *sc = &p->sched;
+    int dyn = m->act_dynamics == (uint8_t)DMM_ACT_FIRST_ORDER;
+    int exc = p->given[DMM_KEY_EXCITATION_FILE];
+    uint32_t k;
+    printf("laws        sheath %s", law[m->sheath_law & 1u]);
+    if (m->sheath_law == (uint8_t)DMM_LAW_TOE) {
+        printf(" (toe strain %g)", (double)m->sheath_toe_strain);
+    }
+    printf(", tendon %s", law[m->tendon_law & 1u]);
+    if (m->tendon_law == (uint8_t)DMM_LAW_TOE) {
+        printf(" (toe strain %g)", (double)m->tendon_toe_strain);
+    }
+    printf(", passive %s\n",
+           m->passive == (uint8_t)DMM_PASSIVE_TENSION_ONLY ? "tension_only" : "thesis");
+    printf("activation  ");
+    if (sc->table_len > 0u) {
+        printf("%s ", exc ? "excitation_file" : "activation_file");
+        dmm_check_span(p->activation_file, sc->table_t, sc->table_len, sc);
+    } else {
+        printf("%sramp to %g over %g s", dyn ? "excitation " : "", (double)sc->activation,
+               (double)sc->ramp_time);
+    }
+    if (dyn) {
+        printf("; activation_dynamics first_order, tau_act %g s, tau_deact %g s\n",
+               (double)m->tau_act, (double)m->tau_deact);
+    } else {
+        printf("; activation_dynamics off (the activation is the excitation)\n");
+    }
+    if (sc->motion.len > 0u) {
+        printf("motion_file ");
+        dmm_check_span(p->motion_file, sc->motion.t, sc->motion.len, sc);
+        printf(", columns");
+        for (k = 0; k < in->n_driven; k++) {
+            printf(" u%u%c", in->driven[k] / 2u + 1u, (in->driven[k] & 1u) ? 'y' : 'x');
+        }
+        printf(" (mm)\n");
+    }
+    if (sc->loads.len > 0u) {
+        printf("load_file   ");
+        dmm_check_span(p->load_file, sc->loads.t, sc->loads.len, sc);
+        printf(", columns");
+        for (k = 0; k < in->n_loads; k++) {
+            printf(" load%u", (unsigned)k + 1u);
+        }
+        printf(" (N)\n");
     }
 }
 
@@ -167,8 +293,11 @@ int dmm_cli_check(int argc, char **argv)
     }
     dmm_check_counts(in);
     dmm_check_loads(&in->model);
+    dmm_check_driven(in);
+    dmm_check_load_list(in);
     dmm_check_geometry(in, &s);
     dmm_check_run(in, &s);
+    dmm_check_inputs(in);
     dmm_check_capacity(&in->model);
     printf("first step  Jacobian regular: not a mechanism\nok\n");
     return DMM_EXIT_OK;
