@@ -4,8 +4,9 @@
  *
  * Two forms, told apart by the content (docs/file-formats.md, "Input files
  * in time"):
- *   - plain text: rows `t v1 v2 ...`, fields separated by blanks or a comma,
- *     `#` comments, blank lines skipped;
+ *   - plain text: rows `t v1 v2 ...`, fields separated by blanks or one
+ *     comma (an empty field, as in "0.1,,0.2", is refused), `#` comments,
+ *     blank lines skipped;
  *   - OpenSim storage (.sto / .mot): header lines up to a line `endheader`,
  *     then a label line whose first label is `time`, then rows with one
  *     field per label.  The wanted columns are found by label when every
