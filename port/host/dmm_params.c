@@ -274,10 +274,8 @@ static int dmm_params_laws(const dmm_pctx *c)
         dmm_prange(c, DMM_KEY_TENDON_TOE_STRAIN,
                    m->tendon_toe_strain > 0.0f && m->tendon_toe_strain < 1.0f,
                    "must be > 0 and < 1") ||
-        dmm_prange(c, DMM_KEY_TAU_ACT, m->tau_act >= 1.0e-5f && m->tau_act <= 100.0f,
-                   "must be from 1e-5 to 100 s") ||
-        dmm_prange(c, DMM_KEY_TAU_DEACT, m->tau_deact >= 1.0e-5f && m->tau_deact <= 100.0f,
-                   "must be from 1e-5 to 100 s")) {
+        dmm_prange(c, DMM_KEY_TAU_ACT, m->tau_act > 0.0f, "must be > 0 (s)") ||
+        dmm_prange(c, DMM_KEY_TAU_DEACT, m->tau_deact > 0.0f, "must be > 0 (s)")) {
         return -1;
     }
     return 0;
@@ -418,8 +416,16 @@ static int dmm_inputs_activation(dmm_input *in, const dmm_raw *raw, dmm_err *e)
                             0.0f, 1.0f};
     dmm_signal sig = {NULL, in->act_t, in->act_a, 0u, 0u, DMM_READER_MAX_SAMPLES, NULL};
     if (act && exc) {
-        return dmm_inputs_refuse(in, DMM_KEY_EXCITATION_FILE,
-                                 "activation_file is given too: use one of them", e);
+        const dmm_param_src *a = &p->src[DMM_KEY_ACTIVATION_FILE];
+        char why[DMM_TEXT_PATH + 96];
+        if (a->line != 0u) {
+            snprintf(why, sizeof why, "activation_file is given too (%s:%u): give one of them",
+                     a->path, (unsigned)a->line);
+        } else {
+            snprintf(why, sizeof why, "activation_file is given too (%s): give one of them",
+                     a->path);
+        }
+        return dmm_inputs_refuse(in, DMM_KEY_EXCITATION_FILE, why, e);
     }
     if (act && p->mat.act_dynamics == (uint8_t)DMM_ACT_FIRST_ORDER) {
         return dmm_inputs_refuse(in, DMM_KEY_ACTIVATION_FILE,
