@@ -4,61 +4,10 @@
 # problem, nothing on stdout and no output file.  Prints TAP.
 # usage: test_bad_input.sh BUILD_DIR
 set -u
-DMM="$1/dmm"
-BASE="$(dirname "$0")/../../examples/appendix-b"
-TMP=$(mktemp -d)
-trap 'rm -rf "$TMP"' EXIT
 # shellcheck source=tests/tap.sh
 . "$(dirname "$0")/../tap.sh"
-
-# fresh copy of the appendix-B model in $TMP/$1, without PARAMS.DAT's run
-# length (short runs keep the suite fast)
-model() {
-    rm -rf "${TMP:?}/$1"
-    mkdir -p "$TMP/$1"
-    cp "$BASE"/* "$TMP/$1/"
-    printf 'dt = 0.025\nduration = 0.1\n' >"$TMP/$1/PARAMS.DAT"
-    echo "$TMP/$1"
-}
-
-# judge RC LABEL PATTERN FILE: a refusal (the command just run, which
-# exited RC with its streams in $TMP/stdout and $TMP/stderr) must exit 2,
-# say PATTERN (an extended regex) on stderr, print nothing on stdout, and
-# leave FILE, the output it was asked for, unwritten, temporary included.
-judge() {
-    n=$((n + 1))
-    why=""
-    [ "$1" -eq 2 ] || why="exit status $1, expected 2"
-    grep -Eq -- "$3" "$TMP/stderr" || why="$why; stderr does not match /$3/"
-    [ -s "$TMP/stdout" ] && why="$why; stdout not empty"
-    [ -e "$4" ] && why="$why; output file written"
-    ls "$4".tmp* >/dev/null 2>&1 && why="$why; temporary file left"
-    if [ -z "$why" ]; then
-        echo "ok $n - $2"
-    else
-        echo "not ok $n - $2: $why"
-        sed 's/^/# stderr: /' "$TMP/stderr"
-        fails=$((fails + 1))
-    fi
-}
-
-# refuse NAME PATTERN [extra dmm args...]: the model in $TMP/NAME must be
-# refused with a message matching the extended regex PATTERN.
-refuse() {
-    name=$1
-    pattern=$2
-    shift 2
-    for cmd in run check; do
-        out="$TMP/$name.out.csv"
-        rm -f "$out"
-        if [ "$cmd" = run ]; then
-            "$DMM" run "$TMP/$name" -o "$out" "$@" >"$TMP/stdout" 2>"$TMP/stderr"
-        else
-            "$DMM" check "$TMP/$name" "$@" >"$TMP/stdout" 2>"$TMP/stderr"
-        fi
-        judge $? "$cmd refuses $name" "$pattern" "$out"
-    done
-}
+# shellcheck source=tests/cli/refuse.sh
+. "$(dirname "$0")/refuse.sh"
 
 # ---------------------------------------------------------------- files
 m=$(model no-nodes); rm "$m/N2.DAT"
