@@ -7,6 +7,7 @@
 #include <ctype.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 const char *const dmm_key_name[DMM_KEY_COUNT] = {
     "e_sheath", "e_tendon", "sigma_max", "vmax", "density", "activation",
@@ -337,16 +338,14 @@ static int dmm_actfile_locate(dmm_input *in, const char *name, char *path,
     const dmm_param_src *src = &in->p.src[DMM_KEY_ACTIVATION_FILE];
     char dir[DMM_TEXT_PATH];
     const char *base;
-    FILE *f;
+    struct stat st;
     if (name[0] == '/') {
         snprintf(path, DMM_TEXT_PATH, "%s", name);
     } else {
         snprintf(path, DMM_TEXT_PATH, "%s/%s", in->dir, name);
     }
-    f = fopen(path, "rb");
-    if (f != NULL) {
-        fclose(f);
-        return 0;
+    if (stat(path, &st) == 0) {
+        return 0; /* there; dmm_text_open refuses it if it is not a file */
     }
     base = strrchr(path, '/');
     snprintf(dir, sizeof dir, "%.*s", (int)(base - path), path);

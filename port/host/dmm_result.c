@@ -4,15 +4,29 @@
  */
 #include "dmm_result.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/types.h>
 
-/* Cuts the line end (LF or CRLF). */
-static void dmm_result_chomp(char *s)
+#include "dmm_in.h"
+
+/* The next line of r->f, without its line end (LF or CRLF): its length,
+ * 0 at the end of the file, -1 after a message when it holds a NUL byte
+ * (the rest of the line would be silently dropped). */
+static long dmm_result_getline(dmm_result *r)
 {
-    s[strcspn(s, "\r\n")] = '\0';
+    ssize_t n = getline(&r->line, &r->cap, r->f);
+    if (n <= 0) {
+        return 0;
+    }
+    if (strlen(r->line) != (size_t)n) {
+        fprintf(stderr, "dmm %s: %s:%ld: not a text file (contains a NUL byte)\n", r->cmd,
+                r->path, r->lineno + 1);
+        return -1;
+    }
+    r->line[strcspn(r->line, "\r\n")] = '\0';
+    return (long)n;
 }
 
 /* Fields of a comma-separated line. */
@@ -58,21 +72,25 @@ void dmm_result_close(dmm_result *r)
 
 int dmm_result_open(dmm_result *r, const char *path, const char *cmd)
 {
+    char why[256];
+    long got;
     memset(r, 0, sizeof *r);
     r->path = path;
     r->cmd = cmd;
-    r->f = fopen(path, "r");
+    r->f = dmm_in_open(path, why, sizeof why);
     if (r->f == NULL) {
-        fprintf(stderr, "dmm %s: %s: cannot open: %s\n", cmd, path, strerror(errno));
+        fprintf(stderr, "dmm %s: %s: %s\n", cmd, path, why);
         return -1;
     }
-    if (getline(&r->line, &r->cap, r->f) <= 0) {
-        fprintf(stderr, "dmm %s: %s: empty (no header row)\n", cmd, path);
+    got = dmm_result_getline(r);
+    if (got <= 0) {
+        if (got == 0) {
+            fprintf(stderr, "dmm %s: %s: empty (no header row)\n", cmd, path);
+        }
         dmm_result_close(r);
         return -1;
     }
     r->lineno = 1;
-    dmm_result_chomp(r->line);
     /* a UTF-8 byte order mark, as a spreadsheet saving "CSV UTF-8" writes */
     r->header = strdup(strncmp(r->line, "\xEF\xBB\xBF", 3) == 0 ? r->line + 3 : r->line);
     if (r->header != NULL) {
@@ -134,11 +152,11 @@ int dmm_result_next(dmm_result *r)
 {
     long blank = 0; /* the first blank line seen, if any */
     for (;;) {
-        if (getline(&r->line, &r->cap, r->f) <= 0) {
-            return 0; /* blank lines at the end are allowed */
+        long got = dmm_result_getline(r);
+        if (got <= 0) {
+            return (int)got; /* blank lines at the end are allowed */
         }
         r->lineno++;
-        dmm_result_chomp(r->line);
         if (r->line[0] != '\0') {
             break;
         }

@@ -12,6 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dmm_in.h"
+
 #define DMM_TEXT_MAX_SIZE (64u * 1024u * 1024u)
 
 void dmm_err_set(dmm_err *e, const char *path, uint32_t line, const char *fmt,
@@ -87,30 +89,20 @@ int dmm_text_find(const char *dir, const char *name, char *out, size_t cap,
     return 1;
 }
 
-int dmm_text_open(dmm_text *t, const char *path, dmm_err *e)
+/* The whole of f into a NUL-terminated buffer (at most 64 MiB). */
+static char *dmm_text_slurp(FILE *f, size_t *size, const char *path, dmm_err *e)
 {
-    FILE *f = fopen(path, "rb");
     size_t cap = 65536, n = 0;
-    char *buf;
-    char *eof;
-    memset(t, 0, sizeof *t);
-    snprintf(t->path, sizeof t->path, "%s", path);
-    if (f == NULL) {
-        dmm_err_set(e, path, 0, "cannot open: %s", strerror(errno));
-        return -1;
-    }
-    buf = malloc(cap + 1);
+    char *buf = malloc(cap + 1);
     while (buf != NULL) {
-        size_t got = fread(buf + n, 1, cap - n, f);
-        n += got;
+        n += fread(buf + n, 1, cap - n, f);
         if (n < cap) {
             break;
         }
         if (cap >= DMM_TEXT_MAX_SIZE) {
-            fclose(f);
             free(buf);
             dmm_err_set(e, path, 0, "file is larger than 64 MiB");
-            return -1;
+            return NULL;
         }
         cap *= 2;
         {
@@ -122,13 +114,34 @@ int dmm_text_open(dmm_text *t, const char *path, dmm_err *e)
         }
     }
     if (buf == NULL || ferror(f)) {
-        fclose(f);
         free(buf);
         dmm_err_set(e, path, 0, "cannot read: %s", strerror(errno));
+        return NULL;
+    }
+    buf[n] = '\0';
+    *size = n;
+    return buf;
+}
+
+int dmm_text_open(dmm_text *t, const char *path, dmm_err *e)
+{
+    char why[256];
+    FILE *f;
+    size_t n = 0;
+    char *buf;
+    char *eof;
+    memset(t, 0, sizeof *t);
+    snprintf(t->path, sizeof t->path, "%s", path);
+    f = dmm_in_open(path, why, sizeof why);
+    if (f == NULL) {
+        dmm_err_set(e, path, 0, "%s", why);
         return -1;
     }
+    buf = dmm_text_slurp(f, &n, path, e);
     fclose(f);
-    buf[n] = '\0';
+    if (buf == NULL) {
+        return -1;
+    }
     eof = memchr(buf, 0x1A, n); /* DOS end-of-file: the rest is not data */
     if (eof != NULL) {
         *eof = '\0';

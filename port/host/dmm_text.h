@@ -39,8 +39,8 @@ typedef struct {
 int dmm_text_find(const char *dir, const char *name, char *out, size_t cap,
                   dmm_err *e);
 
-/* Reads a file (at most 64 MiB); stops at a DOS end-of-file byte 0x1A.
- * Returns 0 or -1 with *e set. */
+/* Reads a file (at most 64 MiB): a regular file only (dmm_in.h); stops at
+ * a DOS end-of-file byte 0x1A.  Returns 0 or -1 with *e set. */
 int dmm_text_open(dmm_text *t, const char *path, dmm_err *e);
 void dmm_text_close(dmm_text *t);
 

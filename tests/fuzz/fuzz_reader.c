@@ -18,6 +18,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "dmm_in.h"
 #include "dmm_reader.h"
 
 static const char *const fuzz_names[7] = {"N2.DAT",    "CONNECT.DAT", "SUPPORT.DAT",
@@ -118,6 +119,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (; k < 7; k++) {
         fuzz_write(k, NULL, 0);
     }
+    dmm_in_forget(); /* one run per input: the inputs of the last are not ours */
     if (dmm_read_model(fuzz_dir, NULL, 0, &fuzz_in, &e) == 0) {
         fuzz_run();
     } else if (strlen(e.msg) == 0) {
