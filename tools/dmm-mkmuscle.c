@@ -37,7 +37,10 @@
  *
  * The model is written to a temporary directory beside MODEL_DIR, read
  * back and checked by the same reader and mechanism check as `dmm check`,
- * and only then renamed into place; on any error nothing is written.
+ * and only then renamed into place; on any error, or a signal (dmm_out.h),
+ * nothing is written.  MODEL_DIR must be absent or a directory (not a
+ * symbolic link) of regular *.DAT files only; the new one keeps its mode
+ * (or gets a new directory's, 0777 less the umask).
  */
 #include <errno.h>
 #include <math.h>
@@ -45,11 +48,14 @@
 #include <stdlib.h>
 #include <string.h>
 #include <dirent.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include "dmm_cli.h"
 #include "dmm_config.h"
+#include "dmm_in.h"
+#include "dmm_out.h"
 
 #define MK_PI 3.14159265358979323846
 #define MK_MAX_PANELS ((DMM_MAX_NODES - 3) / 2 < DMM_MAX_PANELS ? (DMM_MAX_NODES - 3) / 2 : DMM_MAX_PANELS)
@@ -259,6 +265,7 @@ static void mk_remember(const char *opt, const char *val)
     }
 }
 
+/* The options: 0, 1 when --help was printed, -1 after an error message. */
 static int mk_parse(int argc, char **argv)
 {
     int i;
@@ -268,7 +275,7 @@ static int mk_parse(int argc, char **argv)
         const char *val, *eq = strchr(argv[i], '=');
         if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
             mk_usage(stdout);
-            exit(0);
+            return 1; /* done; standard output is checked on the way out */
         }
         if (strncmp(argv[i], "--", 2) == 0 && eq != NULL && strncmp(argv[i], "--set=", 6) != 0) {
             snprintf(opt, sizeof opt, "%.*s", (int)(eq - argv[i]), argv[i]);
@@ -501,14 +508,38 @@ static void mk_build(void)
 
 /* ------------------------------------------------------------ writing */
 
+/* The temporaries a signal must remove (dmm_out.h): the directory and
+ * every file created in it. */
+static int mk_slot[8];
+static int mk_n_slots;
+
+static int mk_track(const char *path, int dir)
+{
+    int slot = mk_n_slots < 8 ? dmm_out_track(path, dir) : -1;
+    if (slot >= 0) {
+        mk_slot[mk_n_slots++] = slot;
+    }
+    return slot;
+}
+
+static void mk_untrack_all(void)
+{
+    while (mk_n_slots > 0) {
+        dmm_out_untrack(mk_slot[--mk_n_slots]);
+    }
+}
+
 static FILE *mk_open(const char *dir, const char *name, const char *what)
 {
     char path[DMM_TEXT_PATH + 64];
-    FILE *f;
+    FILE *f = NULL;
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    f = fopen(path, "w");
+    if (mk_track(path, 0) >= 0) {
+        f = fopen(path, "w"); /* in a directory of our own: a new file */
+    }
     if (f == NULL) {
-        fprintf(stderr, "dmm-mkmuscle: %s: cannot create: %s\n", path, strerror(errno));
+        fprintf(stderr, "dmm-mkmuscle: %s: cannot create: %s\n", path,
+                mk_n_slots == 8 ? "too many files" : strerror(errno));
         return NULL;
     }
     fprintf(f, "# %s, written by dmm-mkmuscle%s\n", what, mk_o.args);
@@ -517,9 +548,8 @@ static FILE *mk_open(const char *dir, const char *name, const char *what)
 
 static int mk_close(FILE *f, const char *dir, const char *name)
 {
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad) {
-        fprintf(stderr, "dmm-mkmuscle: %s/%s: cannot write\n", dir, name);
+    if (dmm_out_close_file(f) != 0) {
+        fprintf(stderr, "dmm-mkmuscle: %s/%s: cannot write: %s\n", dir, name, strerror(errno));
         return -1;
     }
     return 0;
@@ -632,8 +662,20 @@ static int mk_verify(const char *dir)
     return 0;
 }
 
-/* Removes a directory holding only model files (*.DAT); 0 if it held only
- * those (or is gone), -1 if it holds anything else (then it is kept). */
+/* Whether the entry name of dir is a model file: a regular file (not a
+ * link, not a directory) named *.DAT. */
+static int mk_is_model_file(const char *dir, const char *name, char *path, size_t cap)
+{
+    struct stat st;
+    size_t n = strlen(name);
+    snprintf(path, cap, "%s/%s", dir, name);
+    return n >= 5 && dmm_text_ieq(name + n - 4, ".DAT") && lstat(path, &st) == 0 &&
+           S_ISREG(st.st_mode);
+}
+
+/* Removes a directory holding only model files (regular *.DAT files); 0 if
+ * it held only those (or is gone), -1 if it holds anything else or cannot
+ * be read (then it is kept; with dry_run nothing is removed). */
 static int mk_remove_model_dir(const char *dir, int dry_run)
 {
     DIR *d = opendir(dir);
@@ -643,20 +685,16 @@ static int mk_remove_model_dir(const char *dir, int dry_run)
     if (d == NULL) {
         return errno == ENOENT ? 0 : -1;
     }
-    while ((ent = readdir(d)) != NULL) {
-        size_t n = strlen(ent->d_name);
+    while ((errno = 0, ent = readdir(d)) != NULL) {
         if (strcmp(ent->d_name, ".") == 0 || strcmp(ent->d_name, "..") == 0) {
             continue;
         }
-        if (n < 5 || !dmm_text_ieq(ent->d_name + n - 4, ".DAT")) {
-            bad = 1;
-            continue;
-        }
-        snprintf(path, sizeof path, "%s/%s", dir, ent->d_name);
-        if (!dry_run && remove(path) != 0) {
+        if (!mk_is_model_file(dir, ent->d_name, path, sizeof path) ||
+            (!dry_run && remove(path) != 0)) {
             bad = 1;
         }
     }
+    bad |= errno != 0;
     closedir(d);
     if (!dry_run && !bad && rmdir(dir) != 0) {
         bad = 1;
@@ -664,46 +702,96 @@ static int mk_remove_model_dir(const char *dir, int dry_run)
     return bad ? -1 : 0;
 }
 
-/* tmp (complete, checked) becomes out; an old model there is replaced. */
+/* -o DIR: absent, or a real directory (not a symbolic link: replacing
+ * the link would empty the directory it points to) holding only model
+ * files.  *mode: the mode the model directory gets (the old one's, or a
+ * new directory's).  0, or -1 after a message. */
+static int mk_target(const char *out, mode_t *mode)
+{
+    struct stat st;
+    *mode = dmm_out_new_mode(1);
+    if (strcmp(out, "-") == 0 || out[0] == '\0') {
+        fprintf(stderr, "dmm-mkmuscle: -o '%s': a model is a directory: give its path\n", out);
+        return -1;
+    }
+    if (lstat(out, &st) != 0) {
+        if (errno == ENOENT) {
+            return 0;
+        }
+        fprintf(stderr, "dmm-mkmuscle: %s: %s\n", out, strerror(errno));
+        return -1;
+    }
+    if (!S_ISDIR(st.st_mode) || mk_remove_model_dir(out, 1) != 0) {
+        fprintf(stderr, "dmm-mkmuscle: %s exists and is %s, not a model directory (only "
+                        "regular *.DAT files); not replaced\n", out,
+                S_ISDIR(st.st_mode) ? "a directory with other entries" : dmm_in_kind(st.st_mode));
+        return -1;
+    }
+    *mode = (mode_t)(st.st_mode & 0777u);
+    return 0;
+}
+
+/* tmp (complete, checked) becomes out; an old model there is replaced.
+ * No signal in between: the old model is never lost half way. */
 static int mk_replace(const char *tmp, const char *out)
 {
     char old[DMM_TEXT_PATH + 16];
     struct stat st;
-    if (stat(out, &st) != 0) {
-        return rename(tmp, out) == 0 ? 0 : -1;
-    }
-    if (!S_ISDIR(st.st_mode) || mk_remove_model_dir(out, 1) != 0) {
-        fprintf(stderr, "dmm-mkmuscle: %s exists and is not a model directory "
-                        "(only *.DAT files); not replaced\n", out);
+    sigset_t saved;
+    mode_t mode;
+    int rc = 0;
+    if (mk_target(out, &mode) != 0) { /* it may have changed meanwhile */
         return -2;
     }
     snprintf(old, sizeof old, "%s.old", tmp);
-    if (rename(out, old) != 0) {
-        return -1;
-    }
-    if (rename(tmp, out) != 0) {
+    dmm_out_block(&saved);
+    if (lstat(out, &st) != 0) {
+        rc = rename(tmp, out) == 0 ? 0 : -1;
+    } else if (rename(out, old) != 0) {
+        rc = -1;
+    } else if (rename(tmp, out) != 0) {
         rename(old, out);
-        return -1;
+        rc = -1;
+    } else if (mk_remove_model_dir(old, 0) != 0) {
+        fprintf(stderr, "dmm-mkmuscle: the previous model could not be removed: it is in %s\n",
+                old);
     }
-    mk_remove_model_dir(old, 0);
-    return 0;
+    if (rc == 0) {
+        mk_untrack_all(); /* the temporaries are the model now */
+    }
+    dmm_out_unblock(&saved);
+    return rc;
 }
 
 static int mk_write(void)
 {
     char tmp[DMM_TEXT_PATH];
-    int rc;
+    sigset_t saved;
+    mode_t mode;
+    int rc, slot = -1;
     if (strlen(mk_o.out) + 16 >= sizeof tmp) {
         fprintf(stderr, "dmm-mkmuscle: %s: path too long\n", mk_o.out);
+        return -1;
+    }
+    if (mk_target(mk_o.out, &mode) != 0) {
         return -1;
     }
     snprintf(tmp, sizeof tmp, "%s.tmp.XXXXXX", mk_o.out);
     while (strlen(tmp) > 0 && tmp[strlen(tmp) - 1] == '/') {
         tmp[strlen(tmp) - 1] = '\0';
     }
-    if (mkdtemp(tmp) == NULL) {
+    dmm_out_block(&saved);
+    if (mkdtemp(tmp) != NULL) {
+        slot = mk_track(tmp, 1);
+    }
+    dmm_out_unblock(&saved);
+    if (slot < 0 || chmod(tmp, mode) != 0) { /* mkdtemp gives 0700 */
         fprintf(stderr, "dmm-mkmuscle: %s: cannot create a directory beside it: %s\n",
                 mk_o.out, strerror(errno));
+        if (slot >= 0) {
+            rmdir(tmp);
+            mk_untrack_all();
+        }
         return -1;
     }
     rc = mk_write_geometry(tmp);
@@ -716,14 +804,16 @@ static int mk_write(void)
     }
     if (rc != 0) {
         mk_remove_model_dir(tmp, 0);
+        mk_untrack_all();
     }
     return rc == 0 ? 0 : -1;
 }
 
-int main(int argc, char **argv)
+static int mk_main(int argc, char **argv)
 {
-    if (mk_parse(argc, argv) != 0) {
-        return DMM_EXIT_INPUT;
+    int rc = mk_parse(argc, argv);
+    if (rc != 0) {
+        return rc > 0 ? DMM_EXIT_OK : DMM_EXIT_INPUT;
     }
     if ((mk_check_shape() | mk_check_ends()) != 0) {
         return DMM_EXIT_INPUT;
@@ -735,4 +825,10 @@ int main(int argc, char **argv)
     printf("%s: %d nodes, %d bars, %d panels; fibre length %.6g mm, pennation %.6g deg\n",
            mk_o.out, mk_m.n_nodes, mk_m.n_bars, mk_m.n_panels, mk_o.fibre_len, mk_o.pennation);
     return DMM_EXIT_OK;
+}
+
+int main(int argc, char **argv)
+{
+    dmm_out_std_init();
+    return dmm_out_std_done("dmm-mkmuscle", mk_main(argc, argv));
 }

@@ -7,8 +7,10 @@
  *   dmmgen MODEL_DIR --name NAME -o DIR [--set key=value]...
  *
  * The output depends only on the input files (a banner gives the tool
- * version and a hash of them, no timestamp) and is written to temporary
- * files renamed at the end: a failed run leaves nothing behind.
+ * version and a hash of them, no timestamp) and is written as dmm_out.h
+ * says: to temporary files renamed together at the end (the .h and the .c
+ * appear together or not at all, and a failed run leaves nothing behind),
+ * each target a regular file or absent.
  */
 #include <ctype.h>
 #include <errno.h>
@@ -16,8 +18,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include "dmm_out.h"
 #include "dmm_reader.h"
 #include "dmm_tick.h"
 
@@ -272,31 +276,25 @@ static void gen_source(gen_out *o, const dmm_input *in, const char *model_name,
     gen_run(o, &in->p);
 }
 
-/* Writes one file through a temporary; returns 0 or -1. */
-static int gen_write(const char *dir, const char *name, const char *ext,
+/* Writes NAME_model.EXT of dir to out, a temporary (dmm_out.h) committed
+ * with its pair; returns 0 or -1. */
+static int gen_write(dmm_out *out, const char *dir, const char *name, const char *ext,
                      const char *up, const dmm_input *in, const char *model_name,
-                     uint64_t hash, char *tmp, size_t cap)
+                     uint64_t hash)
 {
+    char path[DMM_OUT_PATH];
     gen_out o;
-    int fd;
-    snprintf(tmp, cap, "%s/%s_model.%s.tmp.XXXXXX", dir, name, ext);
-    fd = mkstemp(tmp);
-    o.f = fd >= 0 ? fdopen(fd, "w") : NULL;
-    if (o.f == NULL) {
-        fprintf(stderr, "dmmgen: %s: cannot create: %s\n", tmp, strerror(errno));
-        tmp[0] = '\0';
+    snprintf(path, sizeof path, "%s/%s_model.%s", dir, name, ext);
+    if (dmm_out_open(out, "dmmgen", path) != 0) {
         return -1;
     }
+    o.f = out->f;
     o.name = name;
     snprintf(o.up, sizeof o.up, "%s", up);
     if (ext[0] == 'h') {
         gen_header(&o, in, model_name, hash);
     } else {
         gen_source(&o, in, model_name, hash);
-    }
-    if (ferror(o.f) || fclose(o.f) != 0) {
-        fprintf(stderr, "dmmgen: %s: write error\n", tmp);
-        return -1;
     }
     return 0;
 }
@@ -326,11 +324,26 @@ static int gen_usage(void)
     return 2;
 }
 
-int main(int argc, char **argv)
+/* -o DIR: an existing directory (a symbolic link to one is followed: the
+ * files written in it obey dmm_out.h's rule). */
+static int gen_out_dir(const char *out)
+{
+    struct stat st;
+    if (strcmp(out, "-") == 0 || stat(out, &st) != 0 || !S_ISDIR(st.st_mode)) {
+        fprintf(stderr, "dmmgen: -o %s: %s\n", out,
+                strcmp(out, "-") == 0 ? "the tables are two files: give a directory"
+                : errno == ENOENT     ? "no such directory"
+                                      : "not a directory");
+        return -1;
+    }
+    return 0;
+}
+
+static int gen_main(int argc, char **argv)
 {
     const char *sets[64], *dir = NULL, *name = NULL, *out = NULL, *base;
-    char up[64], tmp_h[DMM_TEXT_PATH + 64], tmp_c[DMM_TEXT_PATH + 64];
-    char dst_h[DMM_TEXT_PATH + 64], dst_c[DMM_TEXT_PATH + 64];
+    char up[64];
+    dmm_out pair[2];
     int n_sets = 0, i;
     uint64_t hash;
     dmm_err e;
@@ -354,23 +367,25 @@ int main(int argc, char **argv)
         fprintf(stderr, "dmmgen: %s\n", e.msg);
         return 2;
     }
+    if (gen_out_dir(out) != 0) {
+        return 2;
+    }
     base = strrchr(dir, '/');
     base = base != NULL && base[1] != '\0' ? base + 1 : dir;
     hash = gen_hash(&gen_in);
-    tmp_c[0] = '\0';
-    if (gen_write(out, name, "h", up, &gen_in, base, hash, tmp_h, sizeof tmp_h) != 0 ||
-        gen_write(out, name, "c", up, &gen_in, base, hash, tmp_c, sizeof tmp_c) != 0) {
-        if (tmp_h[0] != '\0') remove(tmp_h);
-        if (tmp_c[0] != '\0') remove(tmp_c);
+    memset(pair, 0, sizeof pair);
+    pair[0].slot = pair[1].slot = -1;
+    /* both files, or neither: one commit renames the pair (dmm_out.h) */
+    if (gen_write(&pair[0], out, name, "h", up, &gen_in, base, hash) != 0 ||
+        gen_write(&pair[1], out, name, "c", up, &gen_in, base, hash) != 0) {
+        dmm_out_discard(pair, 2);
         return 2;
     }
-    snprintf(dst_h, sizeof dst_h, "%s/%s_model.h", out, name);
-    snprintf(dst_c, sizeof dst_c, "%s/%s_model.c", out, name);
-    if (rename(tmp_h, dst_h) != 0 || rename(tmp_c, dst_c) != 0) {
-        fprintf(stderr, "dmmgen: %s: cannot rename into place: %s\n", out, strerror(errno));
-        remove(tmp_h);
-        remove(tmp_c);
-        return 2;
-    }
-    return 0;
+    return dmm_out_commit(pair, 2, "dmmgen") == 0 ? 0 : 2;
+}
+
+int main(int argc, char **argv)
+{
+    dmm_out_std_init();
+    return dmm_out_std_done("dmmgen", gen_main(argc, argv));
 }

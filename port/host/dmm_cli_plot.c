@@ -13,19 +13,19 @@
  * at the final row (or the row nearest --time) of a result, as figures
  * 8.1-8.3: bars by type, panels shaded, supports marked, equal scales.
  *
- * The figure goes to a temporary file beside FILE and is renamed when it
- * is complete; every error names the file and the problem.
+ * The figure is written as dmm_out.h says (a temporary file beside FILE,
+ * renamed when it is complete; FILE a regular file and not one of the
+ * result files or model files read); every error names the file and the
+ * problem.
  */
-#include <errno.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "dmm_cli.h"
+#include "dmm_out.h"
 #include "dmm_result.h"
 
 #define PLOT_MAX_SERIES 12
@@ -59,12 +59,6 @@ typedef struct {
     double x0, x1, y0, y1;    /* data range */
     double px0, px1, py0, py1; /* pixel box (py0 is the top) */
 } plot_axes;
-
-typedef struct {
-    FILE *f;
-    char tmp[DMM_TEXT_PATH + 32];
-    const char *dest;
-} plot_out;
 
 static dmm_input plot_in;
 
@@ -241,47 +235,6 @@ static int plot_read_series(plot_series *s, const char *name)
 }
 
 /* ----------------------------------------------------------- SVG output */
-
-static int plot_open(plot_out *o, const char *dest)
-{
-    int fd;
-    o->dest = dest;
-    snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", dest);
-    fd = mkstemp(o->tmp);
-    if (fd >= 0) {
-        mode_t mask = umask(022);
-        umask(mask);
-        fchmod(fd, (mode_t)(0666 & ~mask)); /* as fopen would: mkstemp gives 0600 */
-    }
-    o->f = fd >= 0 ? fdopen(fd, "w") : NULL;
-    if (o->f == NULL) {
-        fprintf(stderr, "dmm plot: %s: cannot create the figure: %s\n", dest, strerror(errno));
-        if (fd >= 0) {
-            close(fd);
-            remove(o->tmp);
-        }
-        return -1;
-    }
-    return 0;
-}
-
-static int plot_close(plot_out *o, int ok)
-{
-    int bad = !ok || ferror(o->f);
-    bad |= fclose(o->f) != 0;
-    if (!bad && rename(o->tmp, o->dest) != 0) {
-        bad = 1;
-    }
-    if (bad) {
-        if (ok) {
-            fprintf(stderr, "dmm plot: %s: cannot write the figure: %s\n", o->dest,
-                    strerror(errno));
-        }
-        remove(o->tmp);
-        return DMM_EXIT_INPUT;
-    }
-    return DMM_EXIT_OK;
-}
 
 /* Text with XML's five special characters escaped. */
 static void plot_text(FILE *f, const char *s)
@@ -574,13 +527,13 @@ static int plot_series_axes(const plot_opts *o, const plot_series *s, int n, plo
 static int plot_series_draw(const plot_opts *o, const plot_series *s, int n)
 {
     plot_axes a;
-    plot_out out;
+    dmm_out out;
     double xstep, ystep;
     char ylabel[160], title[200];
     int k;
     plot_default_ylabel(o->column, ylabel, sizeof ylabel);
     snprintf(title, sizeof title, "%s against time", o->column);
-    if (plot_series_axes(o, s, n, &a, &xstep, &ystep) != 0 || plot_open(&out, o->out) != 0) {
+    if (plot_series_axes(o, s, n, &a, &xstep, &ystep) != 0 || dmm_out_open(&out, "dmm plot", o->out) != 0) {
         return DMM_EXIT_INPUT;
     }
     plot_begin(out.f, PLOT_W, PLOT_H, o->title ? o->title : title);
@@ -594,7 +547,7 @@ static int plot_series_draw(const plot_opts *o, const plot_series *s, int n)
     }
     plot_legend(out.f, &a, s, n);
     fputs("</svg>\n", out.f);
-    return plot_close(&out, 1);
+    return dmm_out_commit(&out, 1, "dmm plot") == 0 ? DMM_EXIT_OK : DMM_EXIT_INPUT;
 }
 
 static int plot_series_cmd(plot_opts *o)
@@ -837,7 +790,7 @@ static void plot_config_legend(FILE *f, double y)
 static int plot_config_draw(const plot_opts *o, const dmm_input *in, const plot_state *st)
 {
     plot_axes a;
-    plot_out out;
+    dmm_out out;
     double height, step, mag = o->magnify;
     char title[DMM_TEXT_PATH + 128], mtext[64] = "";
     uint32_t k;
@@ -847,7 +800,7 @@ static int plot_config_draw(const plot_opts *o, const dmm_input *in, const plot_
     }
     snprintf(title, sizeof title, "Initial and final configuration: %s (t = %g s%s)", in->dir,
              st->t, mtext);
-    if (plot_open(&out, o->out) != 0) {
+    if (dmm_out_open(&out, "dmm plot", o->out) != 0) {
         return DMM_EXIT_INPUT;
     }
     plot_begin(out.f, PLOT_W, height, o->title ? o->title : title);
@@ -863,7 +816,7 @@ static int plot_config_draw(const plot_opts *o, const dmm_input *in, const plot_
     }
     plot_config_legend(out.f, height - 34);
     fputs("</svg>\n", out.f);
-    return plot_close(&out, 1);
+    return dmm_out_commit(&out, 1, "dmm plot") == 0 ? DMM_EXIT_OK : DMM_EXIT_INPUT;
 }
 
 static int plot_config_cmd(const plot_opts *o)

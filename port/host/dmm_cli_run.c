@@ -1,32 +1,31 @@
 /*
  * dmm_cli_run.c - `dmm run`: simulate a model and write its result table.
  *
- * The table is written to a temporary file next to the destination and
- * renamed when the whole run has succeeded (for stdout, it is copied out at
- * the end): a failed run leaves no file and prints nothing on stdout.
+ * The table is written as dmm_out.h says: to a temporary file next to the
+ * destination, renamed when the whole run has succeeded (for stdout, copied
+ * out at the end): a failed run leaves no file and prints nothing on
+ * stdout, and the destination must be a regular file that is not an input.
  */
-#include <errno.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #include "dmm_cli.h"
 #include "dmm_csv.h"
+#include "dmm_out.h"
 
 typedef struct {
     const char *dest;   /* NULL or "-": stdout */
     int sto;            /* OpenSim storage format */
     int quiet;          /* no progress */
-    char tmp[DMM_TEXT_PATH + 32];
-    FILE *f;
+    dmm_out out;
 } dmm_run_out;
 
 static dmm_input dmm_run_in;
 
 static void dmm_run_put(void *ctx, const char *s, size_t n)
 {
-    fwrite(s, 1, n, (FILE *)ctx);
+    fwrite(s, 1, n, (FILE *)ctx); /* errors: the stream's, checked at commit */
 }
 
 static int dmm_run_options(char **rest, int n, dmm_run_out *o)
@@ -52,73 +51,6 @@ static int dmm_run_options(char **rest, int n, dmm_run_out *o)
             fprintf(stderr, "dmm run: unknown or incomplete option '%s'\n", rest[i]);
             return DMM_EXIT_INPUT;
         }
-    }
-    return DMM_EXIT_OK;
-}
-
-static int dmm_run_to_stdout(const dmm_run_out *o)
-{
-    return o->dest == NULL || strcmp(o->dest, "-") == 0;
-}
-
-static int dmm_run_open(dmm_run_out *o)
-{
-    if (dmm_run_to_stdout(o)) {
-        o->f = tmpfile();
-    } else {
-        int fd;
-        snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", o->dest);
-        fd = mkstemp(o->tmp);
-        o->f = fd >= 0 ? fdopen(fd, "w+") : NULL;
-    }
-    if (o->f == NULL) {
-        fprintf(stderr, "dmm run: %s: cannot create the output file: %s\n",
-                dmm_run_to_stdout(o) ? "(temporary file)" : o->dest, strerror(errno));
-        return DMM_EXIT_INPUT;
-    }
-    return DMM_EXIT_OK;
-}
-
-static void dmm_run_discard(dmm_run_out *o)
-{
-    if (o->f != NULL) {
-        fclose(o->f);
-        o->f = NULL;
-    }
-    if (o->tmp[0] != '\0') {
-        remove(o->tmp);
-    }
-}
-
-static int dmm_run_finish(dmm_run_out *o)
-{
-    int bad = fflush(o->f) != 0 || ferror(o->f);
-    if (!bad && dmm_run_to_stdout(o)) {
-        char buf[65536];
-        size_t n;
-        rewind(o->f);
-        while ((n = fread(buf, 1, sizeof buf, o->f)) > 0) {
-            if (fwrite(buf, 1, n, stdout) != n) {
-                bad = 1;
-                break;
-            }
-        }
-        bad = bad || fflush(stdout) != 0;
-    }
-    if (fclose(o->f) != 0) {
-        bad = 1;
-    }
-    o->f = NULL;
-    if (!bad && !dmm_run_to_stdout(o) && rename(o->tmp, o->dest) != 0) {
-        bad = 1;
-    }
-    if (bad) {
-        fprintf(stderr, "dmm run: %s: cannot write the output: %s\n",
-                dmm_run_to_stdout(o) ? "stdout" : o->dest, strerror(errno));
-        if (o->tmp[0] != '\0') {
-            remove(o->tmp);
-        }
-        return DMM_EXIT_INPUT;
     }
     return DMM_EXIT_OK;
 }
@@ -205,21 +137,21 @@ int dmm_cli_run(int argc, char **argv)
     if (rc == DMM_EXIT_OK) {
         rc = dmm_cli_probe(in, &s);
     }
-    if (rc != DMM_EXIT_OK || dmm_run_open(&o) != DMM_EXIT_OK) {
+    if (rc != DMM_EXIT_OK || dmm_out_open(&o.out, "dmm run", o.dest) != 0) {
         return rc != DMM_EXIT_OK ? rc : DMM_EXIT_INPUT;
     }
     w.put = dmm_run_put;
-    w.ctx = o.f;
+    w.ctx = o.out.f;
     w.sep = o.sto ? '\t' : ',';
     w.time = o.sto ? "time" : "t";
     if (o.sto) {
-        dmm_run_sto_header(o.f, in);
+        dmm_run_sto_header(o.out.f, in);
     }
     dmm_csv_header(&w, &in->model);
     rc = dmm_run_steps_write(in, &s, &w, &o);
     if (rc != DMM_EXIT_OK) {
-        dmm_run_discard(&o);
+        dmm_out_discard(&o.out, 1);
         return rc;
     }
-    return dmm_run_finish(&o);
+    return dmm_out_commit(&o.out, 1, "dmm run") == 0 ? DMM_EXIT_OK : DMM_EXIT_INPUT;
 }

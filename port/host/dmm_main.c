@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "dmm_cli.h"
+#include "dmm_out.h"
 
 static void dmm_usage(FILE *f)
 {
@@ -26,7 +27,7 @@ static void dmm_usage(FILE *f)
           f);
 }
 
-int main(int argc, char **argv)
+static int dmm_command(int argc, char **argv)
 {
     if (argc < 2) {
         dmm_usage(stderr);
@@ -52,4 +53,12 @@ int main(int argc, char **argv)
     fprintf(stderr, "dmm: unknown command '%s'\n", argv[1]);
     dmm_usage(stderr);
     return DMM_EXIT_INPUT;
+}
+
+/* What a command printed on standard output counts: a full disk or a
+ * closed stdout is an error, not a success (dmm_out.h). */
+int main(int argc, char **argv)
+{
+    dmm_out_std_init();
+    return dmm_out_std_done("dmm", dmm_command(argc, argv));
 }
