@@ -55,9 +55,14 @@ static int dmm_run_options(char **rest, int n, dmm_run_out *o)
     return DMM_EXIT_OK;
 }
 
+/* The header's first line is the model directory, which may hold any byte
+ * but '/' and NUL: sanitised, so that a newline in it cannot add header
+ * lines (an "endheader" of its own). */
 static void dmm_run_sto_header(FILE *f, const dmm_input *in)
 {
-    fprintf(f, "%s\nversion=1\nnRows=%u\nnColumns=%u\ninDegrees=yes\n", in->dir,
+    char dir[DMM_TEXT_PATH];
+    dmm_out_sanitize(in->dir, dir, sizeof dir);
+    fprintf(f, "%s\nversion=1\nnRows=%u\nnColumns=%u\ninDegrees=yes\n", dir,
             (unsigned)in->p.steps + 1u, dmm_csv_columns(&in->model));
     fprintf(f, "# DMM dynamic muscle model: units mm, N, s; alpha in degrees,\n"
                "# lambda in N/mm^2, volume = V/V0.\nendheader\n");

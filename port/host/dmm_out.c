@@ -393,3 +393,23 @@ void dmm_out_discard(dmm_out *o, int n)
         o[k].slot = -1;
     }
 }
+
+/* ------------------------------------------------------------------ text */
+
+void dmm_out_sanitize(const char *s, char *buf, size_t cap)
+{
+    size_t n = 0;
+    if (cap == 0) {
+        return;
+    }
+    for (; *s != '\0' && n + 1 < cap; s++) {
+        unsigned char c = (unsigned char)*s;
+        int delim = n > 0 && ((c == '/' && buf[n - 1] == '*') || (c == '*' && buf[n - 1] == '/'));
+        char out = '_';
+        if (c >= 0x20 && c < 0x7F && !delim) {
+            out = (char)c;
+        }
+        buf[n++] = out;
+    }
+    buf[n] = '\0';
+}

@@ -90,4 +90,9 @@ void dmm_out_std_init(void);
  * output: ..." when that fails and rc was 0.  Call last in main. */
 int dmm_out_std_done(const char *prog, int rc);
 
+/* s with every byte that is not printable ASCII, and a '/' or '*' that
+ * would make a C comment delimiter with its neighbour, replaced by '_':
+ * text that can go into a C comment or a header line. */
+void dmm_out_sanitize(const char *s, char *buf, size_t cap);
+
 #endif /* DMM_OUT_H */
