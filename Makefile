@@ -129,7 +129,8 @@ $(BUILD)/checks/soak: tests/checks/soak.c $(LIBHOST) $(LIBCORE)
 	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) $^ $(LDLIBS) -o $@
 
 FUZZ_SRC := tests/fuzz/fuzz_reader.c $(CORE_SRC) port/host/dmm_text.c \
-            port/host/dmm_reader.c port/host/dmm_params.c port/host/dmm_in.c
+            port/host/dmm_reader.c port/host/dmm_params.c port/host/dmm_in.c \
+            port/host/dmm_diag.c
 $(BUILD)/fuzz/fuzz_reader: $(FUZZ_SRC) $(wildcard include/*.h core/*.h port/host/*.h)
 	@mkdir -p $(dir $@)
 	@$(if $(V),,echo "  CLANG   $@")

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "dmm_cli.h"
+#include "dmm_diag.h"
 
 #define DMM_CLI_MAX_SETS 64
 
@@ -61,8 +62,16 @@ int dmm_cli_instance(const dmm_input *in, dmm_instance *inst)
         st = dmm_reset(inst, dmm_run_activation(&in->p.sched, 0));
     }
     if (st != DMM_OK) {
-        fprintf(stderr, "dmm: %s: the model cannot be set up (status %d)\n", in->dir,
-                (int)st);
+        dmm_err e;
+        if (st == DMM_ERR_MODEL) { /* the reader checked the model: its first evaluation */
+            dmm_diag_initial(in, "its outputs at rest are not finite", &e);
+        } else {
+            dmm_err_set(&e, in->params_path[0] != '\0' ? in->params_path : in->dir, 0,
+                        "the core refuses the solver configuration or the model's size "
+                        "(dmm_init status %d)",
+                        (int)st);
+        }
+        fprintf(stderr, "dmm: %s\n", e.msg);
         return DMM_EXIT_INPUT;
     }
     return DMM_EXIT_OK;
@@ -111,8 +120,9 @@ int dmm_cli_probe(const dmm_input *in, dmm_instance *inst)
                     in->panel_path, what);
         }
     } else {
-        fprintf(stderr, "dmm: %s: the initial state cannot be evaluated: %s\n",
-                in->dir, dmm_cli_outcome_name(inst->info.outcome));
+        dmm_err e;
+        dmm_diag_initial(in, dmm_cli_outcome_name(inst->info.outcome), &e);
+        fprintf(stderr, "dmm: %s\n", e.msg);
     }
     return DMM_EXIT_INPUT;
 }

@@ -5,6 +5,7 @@
 #include "dmm_params.h"
 
 #include <ctype.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -15,6 +16,12 @@ const char *const dmm_key_name[DMM_KEY_COUNT] = {
     "integrator", "theta", "beta", "gamma", "velocity_dependence",
     "force_length", "optimum_muscle_length", "origin_node", "insertion_node",
     "iterations", "jacobian"};
+
+/* Bounds of what the builder can turn into finite single-precision
+ * constants (docs/file-formats.md). */
+#define DMM_PARAMS_VMAX_MIN 1.0e-3f
+#define DMM_PARAMS_LAMBDA0_MIN 1.0e-3
+#define DMM_PARAMS_LAMBDA0_MAX 1.0e3
 
 static const char *const dmm_integrators[4] = {"wilson", "newmark", "velocity",
                                                "static"};
@@ -222,7 +229,8 @@ static int dmm_params_material(const dmm_pctx *c)
     if (dmm_prange(c, DMM_KEY_E_SHEATH, m->e_sheath > 0.0f, "must be > 0") ||
         dmm_prange(c, DMM_KEY_E_TENDON, m->e_tendon > 0.0f, "must be > 0") ||
         dmm_prange(c, DMM_KEY_SIGMA_MAX, m->sigma_max >= 0.0f, "must be >= 0") ||
-        dmm_prange(c, DMM_KEY_VMAX, m->vmax > 0.0f, "must be > 0") ||
+        dmm_prange(c, DMM_KEY_VMAX, m->vmax >= DMM_PARAMS_VMAX_MIN,
+                   "must be >= 0.001 (optimum fibre lengths per second)") ||
         dmm_prange(c, DMM_KEY_DENSITY, m->density >= 0.0f, "must be >= 0") ||
         dmm_prange(c, DMM_KEY_OPTIMUM_MUSCLE_LENGTH,
                    !c->in->p.given[DMM_KEY_OPTIMUM_MUSCLE_LENGTH] ||
@@ -231,6 +239,29 @@ static int dmm_params_material(const dmm_pctx *c)
         return -1;
     }
     return 0;
+}
+
+/* lambda0 = |L_m0| / optimum_muscle_length must be a plausible ratio: the
+ * builder divides a bar's length by it, and by the product vmax l_opt, so
+ * a denormal optimum length (1e-45) or a huge one would divide by zero in
+ * single precision. */
+static int dmm_params_lambda0(const dmm_pctx *c)
+{
+    const dmm_material *m = &c->in->p.mat;
+    const float *xy = c->in->xy;
+    double lm0 = fabs((double)xy[2 * m->insertion] - (double)xy[2 * m->origin]);
+    double lambda0 = lm0 / (double)m->optimum_muscle_length;
+    char rule[200];
+    if (!c->in->p.given[DMM_KEY_OPTIMUM_MUSCLE_LENGTH] || lm0 == 0.0) {
+        return 0; /* the ratio is 1; a muscle without length is the builder's error */
+    }
+    snprintf(rule, sizeof rule,
+             "must be within 1/1000 and 1000 times the muscle's reference length "
+             "|x_insertion - x_origin| = %g mm",
+             lm0);
+    return dmm_prange(c, DMM_KEY_OPTIMUM_MUSCLE_LENGTH,
+                      lambda0 >= DMM_PARAMS_LAMBDA0_MIN && lambda0 <= DMM_PARAMS_LAMBDA0_MAX,
+                      rule);
 }
 
 static int dmm_params_nodes(const dmm_pctx *c)
@@ -250,7 +281,7 @@ static int dmm_params_nodes(const dmm_pctx *c)
     }
     m->origin = (int32_t)(o - 1);
     m->insertion = (int32_t)(s - 1);
-    return 0;
+    return dmm_params_lambda0(c);
 }
 
 static int dmm_params_solver(const dmm_pctx *c)
@@ -458,7 +489,25 @@ int dmm_params_build_error(const dmm_input *in, const dmm_build_report *r,
                     "origin_node / insertion_node in PARAMS.DAT)",
                     r->other + 1, r->item + 1);
     } else {
-        dmm_err_set(e, in->dir, 0, "%s (item %d)", r->what, r->item + 1);
+        /* what the reader's own checks refuse first: named by its file anyway */
+        const char *path = in->params_path[0] != '\0' ? in->params_path : in->dir;
+        uint32_t line = 0;
+        if (r->error == DMM_BUILD_BAR_NODE || r->error == DMM_BUILD_BAR_TYPE) {
+            path = in->connect_path;
+            line = in->bar_line[r->item];
+        } else if (r->error == DMM_BUILD_TOO_MANY_BARS) {
+            path = in->connect_path;
+        } else if (r->error == DMM_BUILD_BAD_COORDINATE) {
+            path = in->nodes_path;
+            line = in->node_line[r->item];
+        } else if (r->error == DMM_BUILD_TOO_MANY_NODES) {
+            path = in->nodes_path;
+        } else if (r->error == DMM_BUILD_TOO_MANY_PANELS) {
+            path = in->panel_path;
+        } else if (r->error == DMM_BUILD_BAD_FORCE) {
+            path = in->force_path;
+        }
+        dmm_err_set(e, path, line, "%s (item %d)", r->what, r->item + 1);
     }
     return -1;
 }

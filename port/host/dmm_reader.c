@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "dmm_diag.h"
 #include "dmm_params.h"
 
 /* One data file: opens it, and hands each line's fields to a handler. */
@@ -402,5 +403,5 @@ int dmm_read_model(const char *dir, const char *const *sets, int n_sets,
     if (dmm_build(&in->desc, &in->store, &in->model, &r) != DMM_BUILD_OK) {
         return dmm_read_build_error(in, &r, e);
     }
-    return 0;
+    return dmm_diag_model(in, e);
 }

@@ -89,6 +89,34 @@ int dmm_text_find(const char *dir, const char *name, char *out, size_t cap,
     return 1;
 }
 
+/* SPEC.md section 8 allows a trailing DOS end-of-file byte: after the
+ * first 0x1A only more of them, blanks and line ends may follow (CP/M pads
+ * the last record with them).  Data after it would be silently lost: an
+ * error on the line of the byte. */
+static int dmm_text_dos_eof(char *buf, size_t *n, const char *path, dmm_err *e)
+{
+    char *eof = memchr(buf, 0x1A, *n);
+    const char *p;
+    uint32_t line = 1;
+    if (eof == NULL) {
+        return 0;
+    }
+    for (p = eof; p < buf + *n; p++) {
+        if (*p != 0x1A && *p != ' ' && *p != '\t' && *p != '\r' && *p != '\n') {
+            for (p = buf; p < eof; p++) {
+                line += *p == '\n';
+            }
+            dmm_err_set(e, path, line,
+                        "a DOS end-of-file byte (0x1A) with data after it (only blanks and "
+                        "line ends may follow it)");
+            return -1;
+        }
+    }
+    *eof = '\0';
+    *n = (size_t)(eof - buf);
+    return 0;
+}
+
 /* The whole of f into a NUL-terminated buffer (at most 64 MiB). */
 static char *dmm_text_slurp(FILE *f, size_t *size, const char *path, dmm_err *e)
 {
@@ -129,7 +157,6 @@ int dmm_text_open(dmm_text *t, const char *path, dmm_err *e)
     FILE *f;
     size_t n = 0;
     char *buf;
-    char *eof;
     memset(t, 0, sizeof *t);
     snprintf(t->path, sizeof t->path, "%s", path);
     f = dmm_in_open(path, why, sizeof why);
@@ -139,13 +166,9 @@ int dmm_text_open(dmm_text *t, const char *path, dmm_err *e)
     }
     buf = dmm_text_slurp(f, &n, path, e);
     fclose(f);
-    if (buf == NULL) {
+    if (buf == NULL || dmm_text_dos_eof(buf, &n, path, e) != 0) {
+        free(buf);
         return -1;
-    }
-    eof = memchr(buf, 0x1A, n); /* DOS end-of-file: the rest is not data */
-    if (eof != NULL) {
-        *eof = '\0';
-        n = (size_t)(eof - buf);
     }
     if (memchr(buf, '\0', n) != NULL) {
         free(buf);
@@ -265,22 +288,49 @@ int dmm_text_float(const char *field, const char *what, const char *path,
     return 0;
 }
 
+/* A whole number as written: [+-]digits, optionally a point and zeros
+ * ("3", "-2", "3.0", "3.").  0, -1 when it is not written so, -2 when it
+ * does not fit a long. */
+static int dmm_text_whole(const char *s, long *out)
+{
+    const char *p = s + (*s == '+' || *s == '-');
+    char *end = NULL;
+    if (!isdigit((unsigned char)*p)) {
+        return -1;
+    }
+    errno = 0;
+    *out = strtol(s, &end, 10);
+    if (*end == '.') {
+        end++;
+        while (*end == '0') {
+            end++;
+        }
+    }
+    if (*end != '\0') {
+        return -1;
+    }
+    return errno == ERANGE ? -2 : 0;
+}
+
 int dmm_text_int(const char *field, const char *what, const char *path,
                  uint32_t line, long lo, long hi, long *out, dmm_err *e)
 {
+    long v = 0;
     float x;
-    if (dmm_text_float(field, what, path, line, &x, e) != 0) {
+    int rc = dmm_text_whole(field, &v);
+    if (rc == -1) {
+        /* "abc", "nan": as for any number; "2.5", "2.00000001", "1e-50",
+         * "1e1": a number, but not a whole one written as one */
+        if (dmm_text_float(field, what, path, line, &x, e) == 0) {
+            dmm_err_set(e, path, line, "%s '%s' is not a whole number", what, field);
+        }
         return -1;
     }
-    if (x != floorf(x)) {
-        dmm_err_set(e, path, line, "%s '%s' is not a whole number", what, field);
-        return -1;
-    }
-    if (x < (float)lo || x > (float)hi) {
+    if (rc == -2 || v < lo || v > hi) {
         dmm_err_set(e, path, line, "%s %s is outside %ld..%ld", what, field, lo,
                     hi);
         return -1;
     }
-    *out = (long)x;
+    *out = v;
     return 0;
 }

@@ -39,8 +39,9 @@ typedef struct {
 int dmm_text_find(const char *dir, const char *name, char *out, size_t cap,
                   dmm_err *e);
 
-/* Reads a file (at most 64 MiB): a regular file only (dmm_in.h); stops at
- * a DOS end-of-file byte 0x1A.  Returns 0 or -1 with *e set. */
+/* Reads a file (at most 64 MiB): a regular file only (dmm_in.h), which
+ * may end in a DOS end-of-file byte 0x1A (then only more of them, blanks
+ * and line ends may follow).  Returns 0 or -1 with *e set. */
 int dmm_text_open(dmm_text *t, const char *path, dmm_err *e);
 void dmm_text_close(dmm_text *t);
 
@@ -56,7 +57,9 @@ int dmm_text_fields(char *line, int commas, char *field[DMM_TEXT_MAX_FIELDS]);
  * set to "<path>:<line>: <what> '<field>' is not a number" and the like. */
 int dmm_text_float(const char *field, const char *what, const char *path,
                    uint32_t line, float *out, dmm_err *e);
-/* A whole number in [lo, hi] (written "3" or "3.0"). */
+/* A whole number in [lo, hi], written as one: digits with an optional
+ * sign, and optionally a point followed by zeros only ("3", "3.0").  Not
+ * "2.00000001" (it would be rounded), "1e-50" or "1e1" (exponents). */
 int dmm_text_int(const char *field, const char *what, const char *path,
                  uint32_t line, long lo, long hi, long *out, dmm_err *e);
 

@@ -39,6 +39,12 @@ for f in "$m"/*; do
 done
 same crlf "CRLF line ends and a trailing DOS EOF byte give the same result"
 
+m=$(copy padded-eof)
+for f in "$m"/*; do
+    printf '\032\n\032\032  \r\n' >>"$f"
+done
+same padded-eof "a DOS EOF byte followed by line ends, blanks and more of them (CP/M padding) gives the same result"
+
 m=$(copy bom)
 for f in "$m"/*; do
     printf '\357\273\277' >"$f.x" && cat "$f" >>"$f.x" && mv "$f.x" "$f"
@@ -68,6 +74,10 @@ m=$(copy comments)
 printf '# type: 1 fibre, 2 sheath\n1.0 2 1.42e1 1 14.2\n1 3 0.1 2.0 14.20\n2 4 1e-1 2 14.2\n3 4 14.2 1 142e-1\n' >"$m/CONNECT.DAT"
 printf 'INTEGRATOR = Wilson  # the default\nDt=0.025\nduration = 1.0\n\n  activation=1\n' >"$m/PARAMS.DAT"
 same comments "comments, blank lines, spacing, spellings of numbers and key case give the same result"
+
+m=$(copy whole)
+printf '1. 2. 14.2 1. 14.2\n1 3 .1 +2 14.2\n2 4 .1 2.00 14.2\n3 4 14.2 1 14.2\n' >"$m/CONNECT.DAT"
+same whole "whole numbers written 1., +2 and 2.00 give the same result"
 
 m=$(copy noforce)
 rm "$m/FORCE.DAT"
