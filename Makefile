@@ -30,9 +30,12 @@ SANFLAGS := $(if $(SAN),$(SANITIZE))
 CPPFLAGS := -Iinclude -Icore -Iport/common -Iport/baremetal \
             -Iport/baremetal/models -Iport/host
 CFLAGS := $(OPT) $(WARN) $(WERROR) $(SANFLAGS)
-# Host tools and tests may use POSIX (directories, rename, isatty).
+# Host tools and tests may use POSIX (directories, rename, isatty), with
+# 64-bit file offsets and inode numbers on 32-bit hosts too (without them
+# readdir fails with EOVERFLOW on a file system with 64-bit inodes).
 # snprintf truncates long paths safely; the host code does not need the warning.
-HOST_CFLAGS := $(CFLAGS) -D_POSIX_C_SOURCE=200809L -Wno-format-truncation
+HOST_CFLAGS := $(CFLAGS) -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64 \
+               -Wno-format-truncation
 LDLIBS := -lm
 
 CORE_SRC := $(wildcard core/*.c)
@@ -135,7 +138,7 @@ $(BUILD)/fuzz/fuzz_reader: $(FUZZ_SRC) $(wildcard include/*.h core/*.h port/host
 	@mkdir -p $(dir $@)
 	@$(if $(V),,echo "  CLANG   $@")
 	$(Q)clang -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-	    $(CPPFLAGS) -D_POSIX_C_SOURCE=200809L $(FUZZ_SRC) -lm -o $@
+	    $(CPPFLAGS) -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64 $(FUZZ_SRC) -lm -o $@
 
 fuzz: $(BUILD)/fuzz/fuzz_reader
 	$(BUILD)/fuzz/fuzz_reader tests/fuzz/corpus -max_len=8192 -max_total_time=$${FUZZ_TIME:-600}

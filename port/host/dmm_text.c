@@ -69,7 +69,7 @@ int dmm_text_find(const char *dir, const char *name, char *out, size_t cap,
                     strerror(errno));
         return -1;
     }
-    while ((ent = readdir(d)) != NULL) {
+    while ((errno = 0, ent = readdir(d)) != NULL) {
         if (dmm_text_ieq(ent->d_name, name)) {
             if (count > 0) {
                 dmm_err_set(e, dir, 0, "both '%s' and '%s' exist; keep one",
@@ -80,6 +80,11 @@ int dmm_text_find(const char *dir, const char *name, char *out, size_t cap,
             snprintf(found, sizeof found, "%s", ent->d_name);
             count++;
         }
+    }
+    if (errno != 0) { /* not "missing": a 32-bit build without large files gets EOVERFLOW */
+        dmm_err_set(e, dir, 0, "cannot read the model directory: %s", strerror(errno));
+        closedir(d);
+        return -1;
     }
     closedir(d);
     if (count == 0) {
