@@ -121,27 +121,41 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(TEST_UTIL) $(LIBHOST) $(LIBCORE)
 test-bins: $(UNIT_BIN) $(XFAIL_BIN) $(BUILD)/dmm tools
 
 # Suites that run once, in the normal configuration only: static analysis,
-# valgrind, the fuzzer (it has ASan and UBSan of its own) and the soak.
+# valgrind, the fuzzers (they have ASan and UBSan of their own) and the soak.
 CHECK_SUITES := $(wildcard tests/checks/test_*.sh)
 ONCE_SUITES := $(if $(SAN),,$(CHECK_SUITES))
-ONCE_BINS := $(if $(SAN),,$(BUILD)/checks/soak $(BUILD)/fuzz/fuzz_reader)
 
 $(BUILD)/checks/soak: tests/checks/soak.c $(LIBHOST) $(LIBCORE)
 	@mkdir -p $(dir $@)
 	@$(if $(V),,echo "  LD      $@")
 	$(Q)$(CC) $(CPPFLAGS) $(CFLAGS) $^ $(LDLIBS) -o $@
 
-FUZZ_SRC := tests/fuzz/fuzz_reader.c $(CORE_SRC) port/host/dmm_text.c \
-            port/host/dmm_reader.c port/host/dmm_params.c port/host/dmm_in.c \
-            port/host/dmm_diag.c
-$(BUILD)/fuzz/fuzz_reader: $(FUZZ_SRC) $(wildcard include/*.h core/*.h port/host/*.h)
+# libFuzzer harnesses (tests/fuzz/fuzz_*.c), clang with ASan and UBSan:
+# the model reader, PARAMS.DAT, the activation file, the result CSVs of
+# dmm table and dmm plot.  Their objects are built once for all of them.
+FUZZ_TARGETS := reader params activation result
+FUZZ_BIN := $(patsubst %,$(BUILD)/fuzz/fuzz_%,$(FUZZ_TARGETS))
+FUZZ_SRC := $(CORE_SRC) $(filter-out port/host/dmm_main.c,$(wildcard port/host/*.c)) \
+            $(wildcard port/common/*.c) tests/fuzz/fuzz_util.c
+FUZZ_OBJ := $(patsubst %.c,$(BUILD)/fuzz/obj/%.o,$(FUZZ_SRC))
+FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
+$(BUILD)/fuzz/obj/%.o: %.c $(wildcard include/*.h core/*.h port/*/*.h tests/fuzz/*.h)
 	@mkdir -p $(dir $@)
-	@$(if $(V),,echo "  CLANG   $@")
-	$(Q)clang -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
-	    $(CPPFLAGS) -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64 $(FUZZ_SRC) -lm -o $@
+	@$(if $(V),,echo "  CLANG   $<")
+	$(Q)clang -g -O1 -fsanitize=fuzzer-no-link $(FUZZ_SAN) $(CPPFLAGS) -Itests/fuzz \
+	    -D_POSIX_C_SOURCE=200809L -D_FILE_OFFSET_BITS=64 -c $< -o $@
+$(BUILD)/fuzz/fuzz_%: $(BUILD)/fuzz/obj/tests/fuzz/fuzz_%.o $(FUZZ_OBJ)
+	@$(if $(V),,echo "  LD      $@")
+	$(Q)clang -fsanitize=fuzzer $(FUZZ_SAN) $^ -lm -o $@
+ONCE_BINS := $(if $(SAN),,$(BUILD)/checks/soak $(FUZZ_BIN))
 
-fuzz: $(BUILD)/fuzz/fuzz_reader
-	$(BUILD)/fuzz/fuzz_reader tests/fuzz/corpus -max_len=8192 -max_total_time=$${FUZZ_TIME:-600}
+# A long run of every harness: FUZZ_TIME seconds each (default 600).
+fuzz: $(FUZZ_BIN)
+	@for t in $(FUZZ_TARGETS); do \
+	    c=tests/fuzz/corpus-$$t; [ $$t = reader ] && c=tests/fuzz/corpus; \
+	    $(BUILD)/fuzz/fuzz_$$t $$c -max_len=8192 -close_fd_mask=3 \
+	        -max_total_time=$${FUZZ_TIME:-600} || exit 1; \
+	done
 
 # Runs every suite of this configuration; prints per-suite counts.
 RESULTS ?= $(BUILD)/results
