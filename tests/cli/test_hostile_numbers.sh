@@ -63,4 +63,9 @@ refuse huge-coordinates 'CONNECT\.DAT:1: bar 1: its length is not finite'
 m=$(model panel-90); printf '1 0 0\n2 0 10\n3 10 0\n4 10 10\n' >"$m/N2.DAT"
 refuse panel-90 'PANEL\.DAT:1: panel 1: the reference configuration cannot be evaluated .*pinnation angle is 90\.000 degrees'
 
+# docs/robustness.md counts the kinds refused here.
+kinds=$(grep -c '^refuse ' "$0")
+grep -q "| $kinds kinds × run and check |" "$(dirname "$0")/../../docs/robustness.md"
+ok $? "docs/robustness.md says $kinds kinds of number"
+
 finish
