@@ -138,7 +138,8 @@ FUZZ_BIN := $(patsubst %,$(BUILD)/fuzz/fuzz_%,$(FUZZ_TARGETS))
 FUZZ_SRC := $(CORE_SRC) $(filter-out port/host/dmm_main.c,$(wildcard port/host/*.c)) \
             $(wildcard port/common/*.c) tests/fuzz/fuzz_util.c
 FUZZ_OBJ := $(patsubst %.c,$(BUILD)/fuzz/obj/%.o,$(FUZZ_SRC))
-FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=all
+FUZZ_SAN := -fsanitize=address,undefined,float-divide-by-zero,float-cast-overflow \
+            -fno-sanitize-recover=all
 $(BUILD)/fuzz/obj/%.o: %.c $(wildcard include/*.h core/*.h port/*/*.h tests/fuzz/*.h)
 	@mkdir -p $(dir $@)
 	@$(if $(V),,echo "  CLANG   $<")

@@ -250,11 +250,12 @@ static int dmm_params_lambda0(const dmm_pctx *c)
     const dmm_material *m = &c->in->p.mat;
     const float *xy = c->in->xy;
     double lm0 = fabs((double)xy[2 * m->insertion] - (double)xy[2 * m->origin]);
-    double lambda0 = lm0 / (double)m->optimum_muscle_length;
+    double lambda0;
     char rule[200];
     if (!c->in->p.given[DMM_KEY_OPTIMUM_MUSCLE_LENGTH] || lm0 == 0.0) {
         return 0; /* the ratio is 1; a muscle without length is the builder's error */
     }
+    lambda0 = lm0 / (double)m->optimum_muscle_length; /* > 0: checked before */
     snprintf(rule, sizeof rule,
              "must be within 1/1000 and 1000 times the muscle's reference length "
              "|x_insertion - x_origin| = %g mm",
