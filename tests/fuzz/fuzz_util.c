@@ -18,6 +18,20 @@ static float fuzz_mem[DMM_MEM_LEN(DMM_MAX_NODES, DMM_MAX_BARS, DMM_MAX_PANELS,
                                   DMM_MAX_UNKNOWNS, DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)];
 static uint16_t fuzz_piv[DMM_PIV_LEN(DMM_MAX_UNKNOWNS)];
 
+/* The scratch directory goes at exit, with every file a harness can
+ * leave in it (the model's, the activation file, a result, a figure). */
+static void fuzz_cleanup(void)
+{
+    static const char *const names[] = {"N2.DAT",     "CONNECT.DAT", "SUPPORT.DAT",
+                                        "FORCE.DAT",  "PANEL.DAT",   "PARAMS.DAT",
+                                        "act.txt",    "r.csv",       "fig.svg"};
+    size_t k;
+    for (k = 0; k < sizeof names / sizeof names[0]; k++) {
+        remove(fuzz_path(names[k]));
+    }
+    rmdir(fuzz_dir);
+}
+
 const char *fuzz_path(const char *name)
 {
     if (fuzz_dir[0] == '\0') {
@@ -25,6 +39,7 @@ const char *fuzz_path(const char *name)
         if (mkdtemp(fuzz_dir) == NULL) {
             abort();
         }
+        atexit(fuzz_cleanup);
     }
     snprintf(fuzz_buf, sizeof fuzz_buf, "%s%s%s", fuzz_dir, name[0] ? "/" : "", name);
     return fuzz_buf;
