@@ -6,6 +6,7 @@
 
 #include <ctype.h>
 #include <dirent.h>
+#include <sys/stat.h>
 #include <float.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -495,7 +496,7 @@ int dmm_signal_locate(const char *dir, const char *name, const char *key,
 {
     char sub[DMM_TEXT_PATH], base[DMM_TEXT_PATH];
     const char *slash;
-    FILE *f;
+    struct stat st;
     DIR *d;
     int found;
     if (name[0] == '/') {
@@ -503,10 +504,9 @@ int dmm_signal_locate(const char *dir, const char *name, const char *key,
     } else {
         snprintf(path, DMM_TEXT_PATH, "%s/%s", dir, name);
     }
-    f = fopen(path, "rb");
-    if (f != NULL) {
-        fclose(f);
-        return 0;
+    if (stat(path, &st) == 0) {
+        return 0; /* there (not opened: a FIFO would block); the reader
+                     refuses what is not a regular file */
     }
     slash = strrchr(path, '/');
     snprintf(sub, sizeof sub, "%.*s", (int)(slash - path), path);

@@ -176,7 +176,8 @@ static void test_plain_columns_are_column_major(void **state)
 static void test_plain_crlf_eof_bom(void **state)
 {
     static const char text[] = "\xEF\xBB\xBF# excitation\r\n0\t0.1\r\n\r\n1 , 0.2\r\n"
-                               "\x1A" "2 garbage\n";
+                               "\x1A" "\r\n";
+    static const char cut[] = "0 0.1\n\x1A" "2 0.3\n"; /* 0x1A not at the end */
     const char *const label[1] = {"excitation"};
     dmm_signal_spec s = spec(1, label, "excitation", 0.0f, 1.0f);
     (void)state;
@@ -184,6 +185,9 @@ static void test_plain_crlf_eof_bom(void **state)
     assert_int_equal(read_cap(&s, CAP), 0);
     assert_int_equal(sig.len, 2);
     assert_true(ts[1] == 1.0f && vs[0] == 0.1f && vs[1] == 0.2f);
+    /* issue 14: a 0x1A followed by more than blanks would drop the rest */
+    write_bytes("e.txt", cut, sizeof cut - 1u);
+    assert_int_equal(read_cap(&s, CAP), -1);
 }
 
 static void test_plain_refusals(void **state)
