@@ -4,6 +4,12 @@
  *
  *   dmm-mkmuscle --sheath-length LS --pennation DEG (--fibre-length LF |
  *                --muscle-length LM) --depth H [options] -o MODEL_DIR
+ *   dmm-mkmuscle --max-isometric-force F0 --optimal-fibre-length LOPT
+ *                --tendon-slack-length LTS --pennation DEG [options] -o MODEL_DIR
+ *
+ * The second form builds the muscle from the parameters of a Hill-type
+ * model (the section "From Hill parameters" below); the first from its
+ * architecture.
  *
  * Geometry (thesis ch. 7.2; the appendix-B single panel is the case
  * --panels 1):
@@ -35,6 +41,41 @@
  *   appendix B's convention D = h, whose total fibre area grows with N).
  *   --fibre-diameter D gives every fibre the diameter D instead.
  *
+ * From Hill parameters (--max-isometric-force given; docs/validation.md,
+ * "A muscle from Hill parameters", says why each choice):
+ * - The geometry at optimal fibre length: fibres of length LOPT at the
+ *   pennation angle, --panels panels (default 8), sheaths of length LS
+ *   (--sheath-length, default half the tendon slack length, shortened
+ *   until the free tendon keeps at least half of it).  A Hill model's
+ *   tendon slack length is that of tendon and aponeurosis together
+ *   (Zajac 1989): the free tendon is LTS less the aponeuroses' share of
+ *   the path, D - LOPT cos(alpha) with D the origin-junction distance, so
+ *   that the muscle-tendon length at rest is LTS + LOPT cos(alpha) exactly.
+ * - The tendon: toe law with the toe ending at F0/3 (Thelen 2003's
+ *   shape: toe strain 0.612 e0), EA such that its strain at F0 is e0
+ *   (--tendon-strain-at-f0, default 0.049, OpenSim's and DeGroote-Fregly's),
+ *   E = e_tendon (1200 N/mm^2), a square cross-section of area EA / E.
+ * - The sheaths: the same toe law and modulus (e_sheath = e_tendon unless
+ *   --set), the tendon's cross-section (thickness = A / width), so that an
+ *   aponeurosis at its loaded end strains as much as the tendon
+ *   (Muramatsu et al. 2001; Arampatzis et al. 2005).
+ * - Fibres: tension-only passive; total cross-section k F0 / sigma_max
+ *   (the "pcsa" rule: the sheath width is F0 / (sigma_max LS sin alpha)),
+ *   vmax = --vmax (l_opt/s, default 10 as OpenSim); activation dynamics
+ *   first order with --tau-act, --tau-deact (0.01, 0.04 s).
+ * - Supports: origin fixed, junction held in y, the tendon's end (the
+ *   insertion) driven in x by MOTION.DAT, fixed in y.
+ * - The check: at full activation, the static equilibrium with the
+ *   insertion driven by LTS e*, e* the tendon's strain at F0 cos(alpha),
+ *   i.e. at the muscle-tendon length LTS (1 + e*) + LOPT cos(alpha) where a
+ *   Hill model with this tendon has its fibres at LOPT and delivers
+ *   F0 cos(alpha).  k is iterated until the model delivers F0 cos(alpha)
+ *   there (--calibrate off: k = 1, the force is only reported).  The
+ *   model's own run (PARAMS.DAT: static, MOTION.DAT) is that check.
+ * Values are taken to 12 significant digits and the files' banner lists
+ *   them in one order, so the same numbers give the same files however
+ *   they were written (an importer converting from metres, or a hand).
+ *
  * The model is written to a temporary directory beside MODEL_DIR, read
  * back and checked by the same reader and mechanism check as `dmm check`,
  * and only then renamed into place; on any error, or a signal (dmm_out.h),
@@ -54,6 +95,7 @@
 
 #include "dmm_cli.h"
 #include "dmm_capacity.h"
+#include "dmm_hill.h"
 #include "dmm_in.h"
 #include "dmm_out.h"
 
@@ -62,7 +104,7 @@
 #define MK_MAX_NODES (2 * MK_MAX_PANELS + 3)
 #define MK_MAX_BARS (3 * MK_MAX_PANELS + 2)
 
-enum { MK_BC_ISOMETRIC, MK_BC_ISOTONIC, MK_BC_JUNCTION };
+enum { MK_BC_ISOMETRIC, MK_BC_ISOTONIC, MK_BC_JUNCTION, MK_BC_HILL };
 enum { MK_AREA_SHEATH, MK_AREA_PCSA, MK_AREA_WIDTH };
 
 typedef struct {
@@ -77,6 +119,12 @@ typedef struct {
     const char *set_val[DMM_KEY_COUNT]; /* --set values by key, NULL if none */
     const char *out;
     char args[2048]; /* the options as given, for the files' banner */
+    /* Hill parameters (hill: --max-isometric-force given) */
+    int hill, panels_given, calibrate;
+    double f0, l_opt, l_slack, strain_f0, vmax, tau_act, tau_deact;
+    /* derived by mk_hill_design */
+    double fibre_scale;     /* k: fibre area / (F0 / sigma_max) */
+    double sigma, e_tendon, e_sheath, toe_strain, tendon_ea, drive, target, excess;
 } mk_opts;
 
 typedef struct {
@@ -89,7 +137,7 @@ typedef struct {
     double xy[2 * MK_MAX_NODES];
     mk_bar bar[MK_MAX_BARS];
     int panel[MK_MAX_PANELS][4];
-    int fixed[2 * MK_MAX_NODES][2]; /* node, direction (1-based) */
+    int fixed[2 * MK_MAX_NODES][3]; /* node, direction (1-based), value */
     int load_node;                  /* 0: no FORCE.DAT */
     double load;
 } mk_model;
@@ -125,8 +173,48 @@ static void mk_usage(FILE *f)
         "  --bc junction            thesis 8.2: junction free in x, fixed in y,\n"
         "                           tendon end fixed (needs a tendon)\n"
         "run parameters:\n"
-        "  --set key=value          a PARAMS.DAT line (any key of docs/file-formats.md)\n",
+        "  --set key=value          a PARAMS.DAT line (any key of docs/file-formats.md)\n"
+        "\n"
+        "usage: dmm-mkmuscle --max-isometric-force F0 --optimal-fibre-length LOPT\n"
+        "                    --tendon-slack-length LTS --pennation DEG [options] -o MODEL_DIR\n"
+        "from the parameters of a Hill-type muscle (units mm, N, s, degrees; OpenSim's\n"
+        "metres and radians converted by the caller):\n"
+        "  --max-isometric-force F0     N, the fibres' force at optimal length\n"
+        "  --optimal-fibre-length LOPT  mm\n"
+        "  --tendon-slack-length LTS    mm, tendon and aponeurosis together\n"
+        "  --pennation DEG              degrees, at optimal fibre length (0 < DEG < 90)\n"
+        "  --tendon-strain-at-f0 E0     tendon strain at F0 (default 0.049)\n"
+        "  --vmax V                     maximum contraction velocity, optimal fibre\n"
+        "                               lengths per second (default 10)\n"
+        "  --tau-act T --tau-deact T    activation time constants, s (0.01, 0.04)\n"
+        "  --panels N                   panels along the sheaths (default 8)\n"
+        "  --sheath-length LS           mm (default LTS / 2, less if the free tendon\n"
+        "                               would keep under half of LTS)\n"
+        "  --sheath-thickness T         mm (default: the tendon's cross-section over\n"
+        "                               the sheath width, so both strain alike)\n"
+        "  --calibrate on|off           scale the fibre area until the isometric check\n"
+        "                               delivers F0 cos(pennation) (default on)\n"
+        "  --set key=value              as above (e_tendon, e_sheath, sigma_max, ...;\n"
+        "                               not the keys these options set)\n"
+        "  dmm-mkmuscle --reference-curve force-length|force-velocity\n"
+        "                               prints OpenSim's default Millard2012 curve and\n"
+        "                               DMM's own law as CSV (docs/validation.md)\n"
+        "It writes the muscle at optimal fibre length with a toe tendon and toe sheaths,\n"
+        "tension-only passive fibres, the insertion driven in x by MOTION.DAT, and\n"
+        "checks it: at full activation and muscle-tendon length LTS (1 + e*) +\n"
+        "LOPT cos(DEG), e* the tendon strain at F0 cos(DEG) (where a Hill model with this\n"
+        "tendon has its fibres at LOPT), the force must be F0 cos(DEG) within 2 %; what\n"
+        "it chose and what the check gave are printed.  `dmm run MODEL_DIR` repeats it.\n",
         f);
+}
+
+/* v to 12 significant digits: a value converted from metres (0.051 * 1000
+ * = 51.000000000000007) and the same value typed (51) give one model. */
+static double mk_round12(double v)
+{
+    char buf[32];
+    snprintf(buf, sizeof buf, "%.12g", v);
+    return strtod(buf, NULL);
 }
 
 /* A whole-field finite number, or an error naming the option. */
@@ -207,13 +295,24 @@ static int mk_option(const char *opt, const char *val)
         {"--plateau", &mk_o.plateau}, {"--end-depth", &mk_o.end_depth},
         {"--fibre-diameter", &mk_o.fibre_diam}, {"--tendon-length", &mk_o.tendon_len},
         {"--tendon-thickness", &mk_o.tendon_thick},
-        {"--tendon-width", &mk_o.tendon_width}, {"--load", &mk_o.load}};
+        {"--tendon-width", &mk_o.tendon_width}, {"--load", &mk_o.load},
+        {"--max-isometric-force", &mk_o.f0}, {"--optimal-fibre-length", &mk_o.l_opt},
+        {"--tendon-slack-length", &mk_o.l_slack}, {"--tendon-strain-at-f0", &mk_o.strain_f0},
+        {"--vmax", &mk_o.vmax}, {"--tau-act", &mk_o.tau_act}, {"--tau-deact", &mk_o.tau_deact}};
+    static const char *const on_off[] = {"off", "on"};
     size_t k;
     double v;
     for (k = 0; k < sizeof nums / sizeof nums[0]; k++) {
         if (strcmp(opt, nums[k].name) == 0) {
-            return mk_number(opt, val, nums[k].dst);
+            if (mk_number(opt, val, nums[k].dst) != 0) {
+                return -1;
+            }
+            *nums[k].dst = mk_round12(*nums[k].dst);
+            return 0;
         }
+    }
+    if (strcmp(opt, "--calibrate") == 0) {
+        return mk_word(opt, val, on_off, 2, &mk_o.calibrate);
     }
     if (strcmp(opt, "--panels") == 0) {
         if (mk_number(opt, val, &v) != 0) {
@@ -225,6 +324,7 @@ static int mk_option(const char *opt, const char *val)
             return -1;
         }
         mk_o.panels = (int)v;
+        mk_o.panels_given = 1;
         return 0;
     }
     if (strcmp(opt, "--bc") == 0) {
@@ -251,7 +351,14 @@ static void mk_defaults(void)
     mk_o.sheath_len = mk_o.fibre_len = mk_o.muscle_len = mk_o.pennation = NAN;
     mk_o.depth = mk_o.plateau = mk_o.end_depth = mk_o.fibre_diam = NAN;
     mk_o.tendon_len = mk_o.tendon_thick = mk_o.tendon_width = mk_o.load = NAN;
-    mk_o.sheath_thick = 0.1;
+    mk_o.sheath_thick = NAN; /* 0.1 (appendix B), or the Hill rule */
+    mk_o.f0 = mk_o.l_opt = mk_o.l_slack = NAN;
+    mk_o.strain_f0 = 0.049;
+    mk_o.vmax = 10.0;
+    mk_o.tau_act = 0.01;
+    mk_o.tau_deact = 0.04;
+    mk_o.calibrate = 1;
+    mk_o.fibre_scale = 1.0;
     mk_o.bc = MK_BC_ISOMETRIC;
     mk_o.area_rule = MK_AREA_SHEATH;
 }
@@ -265,11 +372,43 @@ static void mk_remember(const char *opt, const char *val)
     }
 }
 
-/* The options: 0, 1 when --help was printed, -1 after an error message. */
+/* --reference-curve NAME: the normalised curves of docs/validation.md as
+ * CSV on standard output: OpenSim's Millard2012 defaults beside DMM's own
+ * laws (dmm_hill.h). */
+static int mk_reference_curve(const char *name)
+{
+    int i;
+    if (strcmp(name, "force-length") == 0) {
+        printf("norm_fibre_length,millard2012_active,dmm_active,dmm_passive\n");
+        for (i = 40; i <= 190; i++) {
+            double x = i / 100.0;
+            printf("%.2f,%.6f,%.6f,%.6f\n", x, dmm_hill_millard_fl(x), dmm_hill_dmm_fl(x),
+                   dmm_hill_dmm_fp(x));
+        }
+        return 0;
+    }
+    if (strcmp(name, "force-velocity") == 0) {
+        printf("norm_fibre_velocity,millard2012,dmm\n");
+        for (i = -100; i <= 100; i++) {
+            double v = i / 100.0;
+            printf("%.2f,%.6f,%.6f\n", v, dmm_hill_millard_fv(v), dmm_hill_dmm_fv(v));
+        }
+        return 0;
+    }
+    fprintf(stderr, "dmm-mkmuscle: --reference-curve '%s': use force-length or "
+                    "force-velocity\n", name);
+    return -1;
+}
+
+/* The options: 0, 1 when --help or a curve was printed, -1 after an error
+ * message. */
 static int mk_parse(int argc, char **argv)
 {
     int i;
     mk_defaults();
+    if (argc == 3 && strcmp(argv[1], "--reference-curve") == 0) {
+        return mk_reference_curve(argv[2]) == 0 ? 1 : -1;
+    }
     for (i = 1; i < argc; i++) {
         char opt[64];
         const char *val, *eq = strchr(argv[i], '=');
@@ -312,10 +451,123 @@ static int mk_given(double v)
     return !isnan(v);
 }
 
+/* Whether option opt was given (mk_remember's record). */
+static int mk_was_given(const char *opt)
+{
+    char pat[64];
+    snprintf(pat, sizeof pat, " %s ", opt);
+    return strstr(mk_o.args, pat) != NULL;
+}
+
+/* The options of one form that the other does not take. */
+static const char *const mk_hill_only[] = {
+    "--max-isometric-force", "--optimal-fibre-length", "--tendon-slack-length",
+    "--tendon-strain-at-f0", "--vmax", "--tau-act", "--tau-deact", "--calibrate"};
+static const char *const mk_arch_only[] = {
+    "--fibre-length", "--muscle-length", "--depth", "--plateau", "--end-depth",
+    "--fibre-area", "--fibre-diameter", "--tendon-length", "--tendon-thickness",
+    "--tendon-width", "--bc", "--load"};
+/* PARAMS keys the Hill form sets from its own options. */
+static const struct {
+    dmm_key key;
+    const char *use;
+} mk_hill_keys[] = {{DMM_KEY_VMAX, "--vmax"},
+                    {DMM_KEY_TAU_ACT, "--tau-act"},
+                    {DMM_KEY_TAU_DEACT, "--tau-deact"},
+                    {DMM_KEY_TENDON_TOE_STRAIN, "--tendon-strain-at-f0"},
+                    {DMM_KEY_TENDON_LAW, "--tendon-strain-at-f0 (the toe law)"},
+                    {DMM_KEY_MOTION_FILE, "the MOTION.DAT it writes (copy the model to drive it "
+                                          "otherwise)"},
+                    {DMM_KEY_OPTIMUM_MUSCLE_LENGTH, "--optimal-fibre-length"},
+                    {DMM_KEY_ORIGIN_NODE, "the geometry it writes"},
+                    {DMM_KEY_INSERTION_NODE, "the geometry it writes"}};
+
+static int mk_check_forms(void)
+{
+    size_t k;
+    int bad = 0;
+    mk_o.hill = mk_was_given("--max-isometric-force");
+    for (k = 0; k < sizeof mk_hill_only / sizeof mk_hill_only[0]; k++) {
+        if (!mk_o.hill && mk_was_given(mk_hill_only[k])) {
+            fprintf(stderr, "dmm-mkmuscle: %s is a Hill parameter: give it with "
+                            "--max-isometric-force (see --help)\n", mk_hill_only[k]);
+            bad = -1;
+        }
+    }
+    for (k = 0; k < sizeof mk_arch_only / sizeof mk_arch_only[0]; k++) {
+        if (mk_o.hill && mk_was_given(mk_arch_only[k])) {
+            fprintf(stderr, "dmm-mkmuscle: %s is not taken with --max-isometric-force: "
+                            "the Hill form derives it (see --help)\n", mk_arch_only[k]);
+            bad = -1;
+        }
+    }
+    for (k = 0; mk_o.hill && k < sizeof mk_hill_keys / sizeof mk_hill_keys[0]; k++) {
+        if (mk_o.set_val[mk_hill_keys[k].key] != NULL) {
+            fprintf(stderr, "dmm-mkmuscle: --set %s: with --max-isometric-force it comes "
+                            "from %s\n", dmm_key_name[mk_hill_keys[k].key], mk_hill_keys[k].use);
+            bad = -1;
+        }
+    }
+    return bad;
+}
+
+/* A --set value that the Hill form computes with: def when not given. */
+static int mk_set_number(dmm_key key, double def, double *out)
+{
+    const char *v = mk_o.set_val[key];
+    char opt[80];
+    *out = def;
+    if (v == NULL) {
+        return 0;
+    }
+    snprintf(opt, sizeof opt, "--set %s", dmm_key_name[key]);
+    if (mk_number(opt, v, out) != 0) {
+        return -1;
+    }
+    if (!(*out > 0)) {
+        fprintf(stderr, "dmm-mkmuscle: %s=%s must be > 0\n", opt, v);
+        return -1;
+    }
+    return 0;
+}
+
+static int mk_check_hill(void)
+{
+    mk_opts *o = &mk_o;
+    int bad = 0;
+    bad |= mk_require(o->out != NULL, "no output directory (-o MODEL_DIR)");
+    bad |= mk_require(o->f0 > 0, "--max-isometric-force must be > 0");
+    bad |= mk_require(mk_given(o->l_opt) && o->l_opt > 0,
+                      "--optimal-fibre-length must be given and > 0");
+    bad |= mk_require(mk_given(o->l_slack) && o->l_slack > 0,
+                      "--tendon-slack-length must be given and > 0 (DMM's tendon is a bar)");
+    bad |= mk_require(mk_given(o->pennation) && o->pennation > 0 && o->pennation < 90,
+                      "--pennation must be given, between 0 and 90 degrees (a DMM panel "
+                      "needs fibres at an angle to its sheaths)");
+    bad |= mk_require(o->strain_f0 > 0 && o->strain_f0 < 0.5,
+                      "--tendon-strain-at-f0 must be between 0 and 0.5");
+    bad |= mk_require(o->vmax > 0, "--vmax must be > 0");
+    bad |= mk_require(o->tau_act > 0 && o->tau_deact > 0,
+                      "--tau-act and --tau-deact must be > 0");
+    bad |= mk_require(!mk_given(o->sheath_len) || o->sheath_len > 0,
+                      "--sheath-length must be > 0");
+    bad |= mk_require(!mk_given(o->sheath_thick) || o->sheath_thick > 0,
+                      "--sheath-thickness must be > 0");
+    if (bad == 0) {
+        bad |= mk_set_number(DMM_KEY_SIGMA_MAX, 0.4, &o->sigma);
+        bad |= mk_set_number(DMM_KEY_E_TENDON, 1200.0, &o->e_tendon);
+        bad |= mk_set_number(DMM_KEY_E_SHEATH, o->e_tendon, &o->e_sheath);
+    }
+    return bad;
+}
+
 static int mk_check_shape(void)
 {
     mk_opts *o = &mk_o;
     int bad = 0;
+    if (!mk_given(o->sheath_thick)) {
+        o->sheath_thick = 0.1; /* appendix B */
+    }
     bad |= mk_require(o->out != NULL, "no output directory (-o MODEL_DIR)");
     bad |= mk_require(mk_given(o->sheath_len) && o->sheath_len > 0,
                       "--sheath-length must be given and > 0");
@@ -354,6 +606,69 @@ static int mk_check_ends(void)
     bad |= mk_require(mk_given(o->load) == (o->bc == MK_BC_ISOTONIC),
                       "--load goes with --bc isotonic, and isotonic needs a --load");
     return bad;
+}
+
+/* ------------------------------------------------- from Hill parameters */
+
+/* The aponeuroses' share of the muscle-tendon path with sheaths of length
+ * ls: the origin-junction distance less the fibres' projection. */
+static double mk_hill_excess(double ls)
+{
+    double l = mk_o.l_opt, c = cos(mk_o.pennation * MK_PI / 180.0);
+    return sqrt(ls * ls + l * l + 2.0 * ls * l * c) - l * c;
+}
+
+/* The architecture of the Hill form (see the header); 0, or -1 after a
+ * message. */
+static int mk_hill_design(void)
+{
+    mk_opts *o = &mk_o;
+    double a = o->pennation * MK_PI / 180.0, area_t;
+    if (!o->panels_given) {
+        o->panels = 8;
+    }
+    if (!mk_given(o->sheath_len)) {
+        double lo = 0.0, hi = 0.5 * o->l_slack;
+        int it;
+        if (mk_hill_excess(0.0) >= 0.5 * o->l_slack) {
+            fprintf(stderr, "dmm-mkmuscle: --tendon-slack-length %g mm is too short for "
+                            "fibres of %g mm at %g degrees: their own slant takes %g mm of "
+                            "the path, more than half of it\n",
+                    o->l_slack, o->l_opt, o->pennation, mk_hill_excess(0.0));
+            return -1;
+        }
+        for (it = 0; it < 200 && mk_hill_excess(hi) > 0.5 * o->l_slack; it++) {
+            double mid = 0.5 * (lo + hi);
+            if (mk_hill_excess(mid) > 0.5 * o->l_slack) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        o->sheath_len = mk_round12(hi);
+    }
+    o->excess = mk_hill_excess(o->sheath_len);
+    if (o->excess >= o->l_slack) {
+        fprintf(stderr, "dmm-mkmuscle: --sheath-length %g mm leaves no free tendon: the "
+                        "aponeuroses take %g mm of the %g mm tendon slack length\n",
+                o->sheath_len, o->excess, o->l_slack);
+        return -1;
+    }
+    o->toe_strain = dmm_hill_toe_strain(o->strain_f0);
+    o->tendon_ea = dmm_hill_tendon_ea(o->f0, o->strain_f0);
+    area_t = o->tendon_ea / o->e_tendon;
+    o->fibre_len = o->l_opt;
+    o->depth = o->f0 / o->sigma / (o->sheath_len * sin(a));
+    if (!mk_given(o->sheath_thick)) {
+        o->sheath_thick = area_t / o->depth * o->e_tendon / o->e_sheath;
+    }
+    o->area_rule = MK_AREA_PCSA;
+    o->tendon_len = o->l_slack - o->excess;
+    o->tendon_thick = o->tendon_width = sqrt(area_t);
+    o->bc = MK_BC_HILL;
+    o->target = o->f0 * cos(a);
+    o->drive = o->l_slack * dmm_hill_toe_strain_at(o->target / o->tendon_ea, o->toe_strain);
+    return 0;
 }
 
 /* Integral of the depth profile h over [0, s] (mm^2). */
@@ -407,7 +722,7 @@ static double mk_fibre_diameter(int i)
     if (o->area_rule == MK_AREA_PCSA) {
         area *= sin(o->pennation * MK_PI / 180.0);
     }
-    return sqrt(4.0 * area / MK_PI);
+    return sqrt(4.0 * area * o->fibre_scale / MK_PI);
 }
 
 static void mk_add_bar(int i, int j, int type, double diam, double depth)
@@ -420,11 +735,17 @@ static void mk_add_bar(int i, int j, int type, double diam, double depth)
     b->depth = depth;
 }
 
-static void mk_fix(int node, int dir)
+static void mk_support(int node, int dir, int value)
 {
     mk_m.fixed[mk_m.n_fixed][0] = node;
     mk_m.fixed[mk_m.n_fixed][1] = dir;
+    mk_m.fixed[mk_m.n_fixed][2] = value;
     mk_m.n_fixed++;
+}
+
+static void mk_fix(int node, int dir)
+{
+    mk_support(node, dir, 0);
 }
 
 /* Nodes of the parallelogram, its diagonal on +x (see the header). */
@@ -478,6 +799,12 @@ static void mk_supports(void)
     int last = mk_m.n_nodes, junction = 2 * o->panels + 2;
     mk_fix(1, 1);
     mk_fix(1, 2);
+    if (o->bc == MK_BC_HILL) { /* the insertion driven along the tendon */
+        mk_fix(junction, 2);
+        mk_support(last, 1, 2);
+        mk_fix(last, 2);
+        return;
+    }
     if (last != junction) {
         mk_fix(junction, 2); /* held only along the tendon otherwise */
     }
@@ -529,12 +856,14 @@ static void mk_untrack_all(void)
     }
 }
 
-static FILE *mk_open(const char *dir, const char *name, const char *what)
+/* A file of the temporary model directory dir; again: rewritten (it is
+ * tracked already). */
+static FILE *mk_open_file(const char *dir, const char *name, const char *what, int again)
 {
     char path[DMM_TEXT_PATH + 64];
     FILE *f = NULL;
     snprintf(path, sizeof path, "%s/%s", dir, name);
-    if (mk_track(path, 0) >= 0) {
+    if (again || mk_track(path, 0) >= 0) {
         f = fopen(path, "w"); /* in a directory of our own: a new file */
     }
     if (f == NULL) {
@@ -546,6 +875,11 @@ static FILE *mk_open(const char *dir, const char *name, const char *what)
     return f;
 }
 
+static FILE *mk_open(const char *dir, const char *name, const char *what)
+{
+    return mk_open_file(dir, name, what, 0);
+}
+
 static int mk_close(FILE *f, const char *dir, const char *name)
 {
     if (dmm_out_close_file(f) != 0) {
@@ -553,6 +887,23 @@ static int mk_close(FILE *f, const char *dir, const char *name)
         return -1;
     }
     return 0;
+}
+
+/* CONNECT.DAT (again: rewritten with the calibrated fibres). */
+static int mk_write_bars(const char *dir, int again)
+{
+    FILE *f = mk_open_file(dir, "CONNECT.DAT",
+                           "node1 node2 diameter type depth (mm; type 1 fibre, 2 sheath, 3 tendon)",
+                           again);
+    int k;
+    if (f == NULL) {
+        return -1;
+    }
+    for (k = 0; k < mk_m.n_bars; k++) {
+        const mk_bar *b = &mk_m.bar[k];
+        fprintf(f, "%d\t%d\t%.6g\t%d\t%.6g\n", b->i, b->j, b->diam, b->type, b->depth);
+    }
+    return mk_close(f, dir, "CONNECT.DAT");
 }
 
 static int mk_write_geometry(const char *dir)
@@ -565,16 +916,7 @@ static int mk_write_geometry(const char *dir)
     for (k = 0; k < mk_m.n_nodes; k++) {
         fprintf(f, "%d\t%.6f\t%.6f\n", k + 1, mk_m.xy[2 * k], mk_m.xy[2 * k + 1]);
     }
-    if (mk_close(f, dir, "NODES.DAT") != 0 ||
-        (f = mk_open(dir, "CONNECT.DAT",
-                     "node1 node2 diameter type depth (mm; type 1 fibre, 2 sheath, 3 tendon)")) == NULL) {
-        return -1;
-    }
-    for (k = 0; k < mk_m.n_bars; k++) {
-        const mk_bar *b = &mk_m.bar[k];
-        fprintf(f, "%d\t%d\t%.6g\t%d\t%.6g\n", b->i, b->j, b->diam, b->type, b->depth);
-    }
-    if (mk_close(f, dir, "CONNECT.DAT") != 0 ||
+    if (mk_close(f, dir, "NODES.DAT") != 0 || mk_write_bars(dir, 0) != 0 ||
         (f = mk_open(dir, "PANEL.DAT", "panel n1 n2 n3 n4")) == NULL) {
         return -1;
     }
@@ -587,13 +929,14 @@ static int mk_write_geometry(const char *dir)
 
 static int mk_write_supports(const char *dir)
 {
-    FILE *f = mk_open(dir, "SUPPORT.DAT", "node direction(1 x, 2 y) 0=fixed");
+    FILE *f = mk_open(dir, "SUPPORT.DAT", mk_o.hill ? "node direction(1 x, 2 y) 0=fixed 2=driven"
+                                                    : "node direction(1 x, 2 y) 0=fixed");
     int k;
     if (f == NULL) {
         return -1;
     }
     for (k = 0; k < mk_m.n_fixed; k++) {
-        fprintf(f, "%d\t%d\t0\n", mk_m.fixed[k][0], mk_m.fixed[k][1]);
+        fprintf(f, "%d\t%d\t%d\n", mk_m.fixed[k][0], mk_m.fixed[k][1], mk_m.fixed[k][2]);
     }
     if (mk_close(f, dir, "SUPPORT.DAT") != 0) {
         return -1;
@@ -606,6 +949,39 @@ static int mk_write_supports(const char *dir)
     }
     fprintf(f, "%d\t1\t%.9g\n", mk_m.load_node, mk_m.load);
     return mk_close(f, dir, "FORCE.DAT");
+}
+
+/* The Hill form's PARAMS.DAT values (the check's run: static, the
+ * activation ramped over 0.5 s with the drive, held to 1 s) into value. */
+static void mk_hill_params(const char **value)
+{
+    static char num[8][32];
+    static const struct {
+        dmm_key key;
+        const char *value;
+    } fixed[] = {{DMM_KEY_DENSITY, "1e-9"},       {DMM_KEY_ACTIVATION, "1"},
+                 {DMM_KEY_DURATION, "1.0"},       {DMM_KEY_DT, "0.025"},
+                 {DMM_KEY_RAMP_TIME, "0.5"},      {DMM_KEY_INTEGRATOR, "static"},
+                 {DMM_KEY_VELOCITY_DEPENDENCE, "on"}, {DMM_KEY_SHEATH_LAW, "toe"},
+                 {DMM_KEY_TENDON_LAW, "toe"},     {DMM_KEY_PASSIVE, "tension_only"},
+                 {DMM_KEY_ACTIVATION_DYNAMICS, "first_order"},
+                 {DMM_KEY_MOTION_FILE, "MOTION.DAT"}};
+    const struct {
+        dmm_key key;
+        double v;
+    } derived[] = {{DMM_KEY_E_SHEATH, mk_o.e_sheath},   {DMM_KEY_E_TENDON, mk_o.e_tendon},
+                   {DMM_KEY_SIGMA_MAX, mk_o.sigma},     {DMM_KEY_VMAX, mk_o.vmax},
+                   {DMM_KEY_SHEATH_TOE_STRAIN, mk_o.toe_strain},
+                   {DMM_KEY_TENDON_TOE_STRAIN, mk_o.toe_strain},
+                   {DMM_KEY_TAU_ACT, mk_o.tau_act}, {DMM_KEY_TAU_DEACT, mk_o.tau_deact}};
+    size_t k;
+    for (k = 0; k < sizeof fixed / sizeof fixed[0]; k++) {
+        value[fixed[k].key] = fixed[k].value;
+    }
+    for (k = 0; k < sizeof derived / sizeof derived[0]; k++) {
+        snprintf(num[k], sizeof num[k], "%.9g", derived[k].v);
+        value[derived[k].key] = num[k];
+    }
 }
 
 static int mk_write_params(const char *dir)
@@ -625,8 +1001,11 @@ static int mk_write_params(const char *dir)
     if (f == NULL) {
         return -1;
     }
-    for (k = 0; k < sizeof defaults / sizeof defaults[0]; k++) {
+    for (k = 0; !mk_o.hill && k < sizeof defaults / sizeof defaults[0]; k++) {
         value[defaults[k].key] = defaults[k].value;
+    }
+    if (mk_o.hill) {
+        mk_hill_params(value);
     }
     for (k = 0; k < DMM_KEY_COUNT; k++) {
         if (mk_o.set_val[k] != NULL) {
@@ -637,6 +1016,23 @@ static int mk_write_params(const char *dir)
         }
     }
     return mk_close(f, dir, "PARAMS.DAT");
+}
+
+/* MOTION.DAT of the Hill form: the insertion driven to the check's length
+ * with the activation ramp, then held. */
+static int mk_write_motion(const char *dir)
+{
+    FILE *f;
+    if (!mk_o.hill) {
+        return 0;
+    }
+    f = mk_open(dir, "MOTION.DAT", "t (s) and the insertion's x displacement (mm), "
+                                   "to the length of the isometric check");
+    if (f == NULL) {
+        return -1;
+    }
+    fprintf(f, "0\t0\n0.5\t%.9g\n", mk_o.drive);
+    return mk_close(f, dir, "MOTION.DAT");
 }
 
 /* ------------------------------------------------- checking, replacing */
@@ -763,6 +1159,86 @@ static int mk_replace(const char *tmp, const char *out)
     return rc;
 }
 
+/* ------------------------------------------------ the isometric check */
+
+#define MK_CHECK_PARTS 20 /* static steps from rest to the check */
+static dmm_hill_state mk_result;
+
+static int mk_hill_check(dmm_hill_state *st)
+{
+    char why[256];
+    double drive = mk_o.drive;
+    if (dmm_hill_equilibrium(&mk_in, 1.0, &drive, MK_CHECK_PARTS, st, why, sizeof why) != 0) {
+        fprintf(stderr, "dmm-mkmuscle: the isometric check failed: %s; nothing written\n",
+                why);
+        return -1;
+    }
+    return 0;
+}
+
+/* The fibres of mk_in with area scale k (their diameters when the model
+ * was read had scale k0), rebuilt. */
+static int mk_rescale(double k, double k0)
+{
+    dmm_build_report rep;
+    int b;
+    for (b = 0; b < mk_m.n_bars; b++) {
+        if (mk_m.bar[b].type == DMM_BAR_FIBRE) {
+            mk_in.bar[b].diameter = (float)(mk_m.bar[b].diam * sqrt(k / k0));
+        }
+    }
+    if (dmm_build(&mk_in.desc, &mk_in.store, &mk_in.model, &rep) != DMM_BUILD_OK) {
+        fprintf(stderr, "dmm-mkmuscle: fibre area scale %g: %s\n", k, rep.what);
+        return -1;
+    }
+    return 0;
+}
+
+/* The Hill form: k until the check delivers the target (a fixed point of
+ * k F_target / F, which converges as the force is nearly proportional to
+ * the fibre area), CONNECT.DAT rewritten with it, read back and checked
+ * again: mk_result is what the written model does. */
+static int mk_calibrate(const char *dir)
+{
+    double k = 1.0, err = 0.0;
+    int it;
+    for (it = 0; it < 40; it++) {
+        if (mk_hill_check(&mk_result) != 0) {
+            return -1;
+        }
+        err = mk_result.force / mk_o.target - 1.0;
+        if (!mk_o.calibrate || fabs(err) < 1e-4) {
+            break;
+        }
+        if (!(mk_result.force > 0.0)) {
+            fprintf(stderr, "dmm-mkmuscle: the muscle delivers no force at the check's "
+                            "length; nothing written\n");
+            return -1;
+        }
+        k *= mk_o.target / mk_result.force;
+        if (mk_rescale(k, 1.0) != 0) {
+            return -1;
+        }
+    }
+    if (mk_o.calibrate && fabs(err) >= 1e-4) {
+        fprintf(stderr, "dmm-mkmuscle: the fibre area did not converge (force %.6g N, "
+                        "target %.6g N, after 40 tries); nothing written\n",
+                mk_result.force, mk_o.target);
+        return -1;
+    }
+    mk_o.fibre_scale = k;
+    mk_build(); /* the same geometry, the fibres of area k F0 / sigma_max */
+    if (mk_write_bars(dir, 1) != 0 || mk_verify(dir) != 0 || mk_hill_check(&mk_result) != 0) {
+        return -1;
+    }
+    if (mk_o.calibrate && fabs(mk_result.force / mk_o.target - 1.0) > 0.02) {
+        fprintf(stderr, "dmm-mkmuscle: the written model delivers %.6g N, not %.6g N within "
+                        "2 %%; nothing written\n", mk_result.force, mk_o.target);
+        return -1;
+    }
+    return 0;
+}
+
 static int mk_write(void)
 {
     char tmp[DMM_TEXT_PATH];
@@ -797,7 +1273,9 @@ static int mk_write(void)
     rc = mk_write_geometry(tmp);
     rc = rc != 0 ? rc : mk_write_supports(tmp);
     rc = rc != 0 ? rc : mk_write_params(tmp);
+    rc = rc != 0 ? rc : mk_write_motion(tmp);
     rc = rc != 0 ? rc : mk_verify(tmp);
+    rc = rc != 0 || !mk_o.hill ? rc : mk_calibrate(tmp);
     if (rc == 0 && (rc = mk_replace(tmp, mk_o.out)) == -1) {
         fprintf(stderr, "dmm-mkmuscle: %s: cannot put the model in place: %s\n", mk_o.out,
                 strerror(errno));
@@ -809,18 +1287,97 @@ static int mk_write(void)
     return rc == 0 ? 0 : -1;
 }
 
+/* The Hill form's banner: every value in one order, to 12 digits. */
+static void mk_hill_banner(void)
+{
+    char *a = mk_o.args;
+    size_t cap = sizeof mk_o.args, n;
+    int k;
+    snprintf(a, cap,
+             " --max-isometric-force %.12g --optimal-fibre-length %.12g"
+             " --tendon-slack-length %.12g --pennation %.12g --tendon-strain-at-f0 %.12g"
+             " --vmax %.12g --tau-act %.12g --tau-deact %.12g --panels %d",
+             mk_o.f0, mk_o.l_opt, mk_o.l_slack, mk_o.pennation, mk_o.strain_f0, mk_o.vmax,
+             mk_o.tau_act, mk_o.tau_deact, mk_o.panels_given ? mk_o.panels : 8);
+    if (mk_given(mk_o.sheath_len)) {
+        n = strlen(a);
+        snprintf(a + n, cap - n, " --sheath-length %.12g", mk_o.sheath_len);
+    }
+    if (mk_given(mk_o.sheath_thick)) {
+        n = strlen(a);
+        snprintf(a + n, cap - n, " --sheath-thickness %.12g", mk_o.sheath_thick);
+    }
+    if (!mk_o.calibrate) {
+        n = strlen(a);
+        snprintf(a + n, cap - n, " --calibrate off");
+    }
+    for (k = 0; k < DMM_KEY_COUNT; k++) {
+        if (mk_o.set_val[k] != NULL) {
+            n = strlen(a);
+            snprintf(a + n, cap - n, " --set %s=%s", dmm_key_name[k], mk_o.set_val[k]);
+        }
+    }
+}
+
+/* What the Hill form chose and what its check gave. */
+static void mk_hill_report(void)
+{
+    const mk_opts *o = &mk_o;
+    const dmm_hill_state *r = &mk_result;
+    double a = o->pennation * MK_PI / 180.0, at = o->tendon_thick * o->tendon_width;
+    double area = o->fibre_scale * o->f0 / o->sigma;
+    printf("%s: a muscle from Hill parameters, F0 %.6g N, optimal fibre length %.6g mm, "
+           "tendon slack length %.6g mm, pennation %.6g deg; %d panels, %d nodes, %d bars\n",
+           o->out, o->f0, o->l_opt, o->l_slack, o->pennation, mk_m.n_panels, mk_m.n_nodes,
+           mk_m.n_bars);
+    printf("  sheaths (aponeuroses): %.6g mm long, %.6g mm wide, %.6g mm thick, E %.6g N/mm2, "
+           "toe law, toe strain %.4g\n",
+           o->sheath_len, o->depth, o->sheath_thick, o->e_sheath, o->toe_strain);
+    printf("  tendon: %.6g mm free (the slack length less the aponeuroses' %.6g mm of the path), "
+           "%.6g mm2, E %.6g N/mm2, toe law, toe strain %.4g, strain %.4g at F0\n",
+           o->tendon_len, o->excess, at, o->e_tendon, o->toe_strain, o->strain_f0);
+    printf("  fibres: %.6g mm at %.6g deg, cross-section %.6g mm2 = k F0/sigma_max, k = %.5f "
+           "(sigma_max %.6g N/mm2%s), tension-only passive, vmax %.6g l_opt/s, "
+           "tau_act %.6g s, tau_deact %.6g s\n",
+           o->l_opt, o->pennation, area, o->fibre_scale, o->sigma,
+           o->calibrate ? "" : ", not calibrated", o->vmax, o->tau_act, o->tau_deact);
+    printf("  check: full activation, insertion driven %.6g mm, to muscle-tendon length %.6g mm "
+           "= %.6g (1 + %.5f) + %.6g cos %.6g: force %.6g N = %.4f F0 cos(pennation) "
+           "(%.6g N); fibres at %.4f l_opt (%.4f..%.4f), pennation %.4g deg, tendon strain "
+           "%.5f, largest sheath strain %.5f\n",
+           o->drive, o->l_slack + o->drive + o->l_opt * cos(a), o->l_slack,
+           o->drive / o->l_slack, o->l_opt, o->pennation, r->force, r->force / o->target,
+           o->target, r->lambda, r->lambda_min, r->lambda_max, r->alpha, r->tendon_strain,
+           r->sheath_strain);
+}
+
 static int mk_main(int argc, char **argv)
 {
     int rc = mk_parse(argc, argv);
     if (rc != 0) {
         return rc > 0 ? DMM_EXIT_OK : DMM_EXIT_INPUT;
     }
-    if ((mk_check_shape() | mk_check_ends()) != 0) {
+    if (mk_check_forms() != 0) {
+        return DMM_EXIT_INPUT;
+    }
+    if (mk_o.hill) {
+        if (mk_check_hill() != 0) {
+            return DMM_EXIT_INPUT;
+        }
+        mk_hill_banner();
+        if (mk_hill_design() != 0) {
+            return DMM_EXIT_INPUT;
+        }
+    } else if ((mk_check_shape() | mk_check_ends()) != 0) {
         return DMM_EXIT_INPUT;
     }
     mk_build();
     if (mk_write() != 0) {
         return DMM_EXIT_INPUT;
+    }
+    if (mk_o.hill) {
+        mk_hill_report();
+        return DMM_EXIT_OK;
     }
     printf("%s: %d nodes, %d bars, %d panels; fibre length %.6g mm, pennation %.6g deg\n",
            mk_o.out, mk_m.n_nodes, mk_m.n_bars, mk_m.n_panels, mk_o.fibre_len, mk_o.pennation);
