@@ -29,6 +29,13 @@ run() {
     "$@"
 }
 
+# Runs a shell command line given as one string, and logs it as it is:
+# the copy and file-writing steps of the doc's list of commands.
+shell() {
+    printf '%s\n' "$1" >>"$W/commands.txt"
+    sh -c "$1"
+}
+
 # The rows of column NAME of a CSV, or the last value ("last").
 column() { # FILE NAME [last]
     awk -F, -v name="$2" -v last="${3:-}" '
@@ -262,6 +269,241 @@ awk -v f0="$1" -v f1="$2" -v l0="$3" -v l1="$4" -v F="$F83" 'BEGIN {
     printf "| muscle_force at the tendon end (N) | %.1f | | |\n", F }' >"$W/blocks/table-8.3.md"
 run "$DMM" plot config $m "$W/83.csv" -o $FIG/fig8_3.svg \
     --title "Fig. 8.3: cat medial gastrocnemius, initial and final configuration"
+
+# ------------------------------- a Hill-built human medial gastrocnemius
+# Rajagopal et al. 2016's gasmed_r (opensim-models, Models/Rajagopal/
+# Rajagopal2016.osim): F0 3115.51 N, l_opt 0.051 m, tendon slack length
+# 0.398716 m, pennation 0.16568155 rad, OpenSim's defaults for the rest
+# (vmax 10 l_opt/s, tendon strain 0.049 at F0, tau 0.01 / 0.04 s).
+HM=examples/hill-medial-gastrocnemius
+HILL="--max-isometric-force 3115.5147541 --optimal-fibre-length 51 \
+--tendon-slack-length 398.716332626 --pennation 9.49285355819"
+# shellcheck disable=SC2086
+run "$MK" $HILL -o $HM >"$W/hill-build.txt"
+sed "s#^$HM: #- #; s#^  #- #" "$W/hill-build.txt" >"$W/blocks/hill-model.md"
+F0C=$(sed -n 's/.*cos(pennation) (\([0-9.]*\) N).*/\1/p' "$W/hill-build.txt")
+run "$DMM" run $HM -o "$W/hill-check.csv"
+run "$DMM" plot config $HM "$W/hill-check.csv" -o $FIG/hill_mg.svg \
+    --title "Hill-built human medial gastrocnemius at the isometric check (full activation)"
+
+# At the issue's length, tendon slack length + l_opt cos(a0) (the model at
+# rest), and at the check's, beside a Hill model with Millard2012's f_L,
+# OpenSim's constant-thickness pennation and this tendon (its force
+# F0 f_L(l) cos(a) = E A toe(strain), solved for l by bisection).
+shell "cp -r $HM $W/hill-slack && printf '0 0\\n' >$W/hill-slack/MOTION.DAT"
+run "$DMM" run "$W/hill-slack" -o "$W/hill-slack.csv"
+hill_model() { # MT_LENGTH: the force of the Hill model (N) and its fibre length / l_opt
+    awk -F, -v L="$1" -v f0=3115.5147541 -v lo=51 -v lts=398.716332626 -v a0="$A0" \
+        -v e0=0.049 'NR > 1 { x[++n] = $1; y[n] = $2 }
+        function fl(l,  k) { for (k = 2; k <= n; k++) if (x[k] >= l) return y[k - 1] + (y[k] - y[k - 1]) * (l - x[k - 1]) / (x[k] - x[k - 1]) }
+        function toe(e) { if (e <= 0) return 0; if (e <= et) return et * (exp(3 * e / et) - 1) / (3 * exp(3)); return et * c + e - et }
+        function g(l,  s, ca) { s = sin(a0 * pi / 180) / l; ca = sqrt(1 - s * s)
+            return ea * toe((L - l * lo * ca) / lts - 1) - f0 * fl(l) * ca }
+        END { pi = 3.14159265358979; c = (exp(3) - 1) / (3 * exp(3)); et = e0 / (1 + 2 * c)
+              ea = f0 / (et * c + e0 - et); a = 0.5; b = 1.5
+              for (i = 0; i < 100; i++) { m = (a + b) / 2; if (g(m) > 0) a = m; else b = m }
+              s = sin(a0 * pi / 180) / m; printf "%.1f %.4f\n", f0 * fl(m) * sqrt(1 - s * s), m }' "$W/ref-fl.csv"
+}
+
+# insertion (a static run has no velocity: every row is an isometric
+# state), at full activation and nearly relaxed (activation 1e-4: the
+# tension-only passive fibres carry nothing below their slack length, so
+# a fully relaxed muscle is a mechanism there).
+shell "cp -r $HM $W/hill-fl"
+shell "printf '0 0\\n0.5 -16\\n2.5 36\\n' >$W/hill-fl/MOTION.DAT"
+run "$DMM" run "$W/hill-fl" -o "$W/hill-fl-active.csv" --set activation_dynamics=off \
+    --set duration=2.5 --set dt=0.01
+shell "printf '0 0\\n2 40\\n' >$W/hill-fl/MOTION.DAT"
+run "$DMM" run "$W/hill-fl" -o "$W/hill-fl-passive.csv" --set activation_dynamics=off \
+    --set activation=0.0001 --set ramp_time=0 --set duration=2 --set dt=0.01
+# The active force: total less the passive at the same mean fibre length.
+# the fibres' normalised lengths: length<b> / l_opt for the fibre bars
+awk '/^[ \t]*#/ || NF == 0 { next } { n++; if ($4 == 1) print n }' $HM/CONNECT.DAT >"$W/hill-fibres.txt"
+fibre_lams() { # CSV TMIN: "lambda force alpha_mean lambda_min lambda_max"
+    awk -F, -v tmin="$2" -v lopt=51 '
+        FNR == NR { fb[$1] = 1; next }
+        FNR == 1 { for (i = 1; i <= NF; i++) { h[$i] = i; if ($i ~ /^length[0-9]+$/ && fb[substr($i, 7)]) col[i] = 1
+                   if ($i ~ /^alpha[0-9]+$/) al[i] = 1 }; nf = NF; next }
+        $1 + 0 >= tmin { lo = 1e9; hi = 0; a = 0; na = 0
+            for (i = 1; i <= nf; i++) { if (col[i]) { l = $i / lopt; if (l < lo) lo = l; if (l > hi) hi = l }
+                                        if (al[i]) { a += $i; na++ } }
+            printf "%.6f %.6f %.6f %.6f %.6f\n", $h["fibre_length_norm"], $h["muscle_force"], a / na, lo, hi }' \
+        "$W/hill-fibres.txt" "$1"
+}
+fibre_lams "$W/hill-fl-active.csv" 0.5 >"$W/hill-fl-active.txt"
+fibre_lams "$W/hill-fl-passive.csv" 0 | sort -n >"$W/hill-fl-passive.txt"
+A0=9.49285355819
+awk -v f0c="$F0C" 'FNR == NR { pl[++np] = $1; pf[np] = $2; next }
+    function passive(l,  k) { if (l <= pl[1]) return 0
+        for (k = 2; k <= np; k++) if (pl[k] >= l) return pf[k - 1] + (pf[k] - pf[k - 1]) * (l - pl[k - 1]) / (pl[k] - pl[k - 1])
+        return pf[np] }
+    { printf "%.6f %.6f %.6f %.6f %.6f %.6f\n", $1, ($2 - passive($1)) / f0c, $2 / f0c, $3, $4, $5 }' \
+    "$W/hill-fl-passive.txt" "$W/hill-fl-active.txt" >"$W/hill-fl.txt"
+{ echo "t,f"; awk '{ printf "%s,%s\n", $1, $2 }' "$W/hill-fl.txt"; } >"$W/hill-fl-dmm.csv"
+{ echo "t,f"; awk '{ printf "%s,%s\n", $1, $3 }' "$W/hill-fl.txt"; } >"$W/hill-fl-dmm-total.csv"
+run "$MK" --reference-curve force-length >"$W/ref-fl.csv"
+run "$MK" --reference-curve force-velocity >"$W/ref-fv.csv"
+L_SLACK=$(awk -v a0="$A0" 'BEGIN { printf "%.3f", 398.716332626 + 51 * cos(a0 * 3.14159265358979 / 180) }')
+L_CHECK=$(sed -n 's/.*to muscle-tendon length \([0-9.]*\) mm.*/\1/p' "$W/hill-build.txt")
+{
+    echo "| muscle-tendon length | DMM, full activation | its fibres / l_opt | Hill model: Millard2012 f_L, this tendon | its fibre / l_opt |"
+    echo "|---|---|---|---|---|"
+    for row in "slack:$L_SLACK:tendon slack length + l_opt cos a0 = $L_SLACK mm (the muscle at rest)" \
+        "check:$L_CHECK:the check's, slack length (1 + e*) + l_opt cos a0 = $L_CHECK mm"; do
+        csv=$W/hill-slack.csv
+        [ "${row%%:*}" = check ] && csv=$W/hill-check.csv
+        rest=${row#*:}
+        set -- $(hill_model "${rest%%:*}")
+        awk -v lab="${rest#*:}" -v f="$(column "$csv" muscle_force last)" -v l="$(column "$csv" fibre_length_norm last)" \
+            -v n="$F0C" -v hf="$1" -v hl="$2" 'BEGIN { printf "| %s | %.1f N = %.3f F0 cos a0 | %.3f | %.1f N = %.3f F0 cos a0 | %.3f |\n", lab, f, f / n, l, hf, hf / n, hl }'
+    done
+} >"$W/blocks/hill-lengths.md"
+# Millard2012's muscle along its tendon: f_L cos(alpha) / cos(alpha0), the
+# constant-thickness pennation of OpenSim (sin alpha = sin alpha0 / l).
+awk -F, -v dir="$W" -v a0="$A0" 'NR == 1 { print "t,f" >dir "/ref-fl-millard.csv"
+        print "t,f" >dir "/ref-fl-millard-tendon.csv"; print "t,f" >dir "/ref-fl-dmm-law.csv"; next }
+    { s = sin(a0 * 3.14159265358979 / 180) / $1; c0 = cos(a0 * 3.14159265358979 / 180)
+      print $1 "," $2 >dir "/ref-fl-millard.csv"
+      if (s < 1) printf "%s,%.6f\n", $1, $2 * sqrt(1 - s * s) / c0 >dir "/ref-fl-millard-tendon.csv"
+      print $1 "," $3 >dir "/ref-fl-dmm-law.csv" }' "$W/ref-fl.csv"
+run "$DMM" plot series "$W/ref-fl-millard.csv=Millard2012 default f_L" \
+    "$W/ref-fl-millard-tendon.csv=Millard2012 f_L cos(a)/cos(a0)" \
+    "$W/ref-fl-dmm-law.csv=DMM fibre law (parabola)" "$W/hill-fl-dmm.csv=DMM muscle, active" \
+    "$W/hill-fl-dmm-total.csv=DMM muscle, active + passive" --column f --ymax 1.6 \
+    --xlabel "mean fibre length / optimal fibre length" --ylabel "force along the tendon / (F0 cos a0)" \
+    -o $FIG/hill_force_length.svg \
+    --title "Hill-built medial gastrocnemius: isometric force-length, static, driven lengths"
+# The table at round fibre lengths (interpolated along the sweep).
+{
+    echo "| l / l_opt | Millard2012 f_L | f_L cos(a)/cos(a0) | DMM law f_L | DMM muscle, active | DMM muscle − f_L cos(a)/cos(a0) | pennation, Millard (deg) | pennation, DMM (deg) | DMM fibre lengths, min..max |"
+    echo "|---|---|---|---|---|---|---|---|---|"
+    for l in 0.70 0.80 0.90 1.00 1.10 1.20 1.30; do
+        awk -v l="$l" -v a0="$A0" -F, 'FILENAME ~ /ref-fl.csv$/ { if ($1 == l) { mf = $2; df = $3 } next }
+            { split($0, r, " "); if (np && (pl - l) * (r[1] - l) <= 0 && !done) {
+                  w = (l - pl) / (r[1] - pl); act = pa + w * (r[2] - pa); al = pal + w * (r[4] - pal)
+                  lo = plo + w * (r[5] - plo); hi = phi + w * (r[6] - phi); done = 1 }
+              pl = r[1]; pa = r[2]; pal = r[4]; plo = r[5]; phi = r[6]; np++ }
+            END { s = sin(a0 * 3.14159265358979 / 180) / l; mt = mf * sqrt(1 - s * s) / cos(a0 * 3.14159265358979 / 180)
+                  printf "| %s | %.3f | %.3f | %.3f | %.3f | %+.3f | %.2f | %.2f | %.3f..%.3f |\n", l, mf, mt, df, act, act - mt,
+                         atan2(s, sqrt(1 - s * s)) * 45 / atan2(1, 1), al, lo, hi }' \
+            "$W/ref-fl.csv" FS=' ' "$W/hill-fl.txt"
+    done
+} >"$W/blocks/hill-fl.md"
+
+# Force-velocity: isovelocity ramps of the insertion at full activation
+# (velocity integrator: no inertia), through the length where the mean
+# fibre length is l_opt; the force and the mean fibre velocity where the
+# ramp crosses it, the force over the isometric one there.
+# mean fibre length against the insertion's displacement, full activation
+INS=$(awk '/^[ \t]*#/ || NF == 0 { next } { n = $1 } END { print n }' $HM/NODES.DAT)
+awk -F, -v c="u${INS}x" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+    $1 + 0 >= 0.5 { print $h["fibre_length_norm"], $h[c] }' "$W/hill-fl-active.csv" >"$W/hill-fl-lu.txt"
+FISO=$(awk '{ if (np && (pl - 1) * ($1 - 1) <= 0 && !d) { printf "%.4f", pf + (1 - pl) / ($1 - pl) * ($2 - pf); d = 1 }
+              pl = $1; pf = $2; np++ }' "$W/hill-fl-active.txt")
+: >"$W/hill-fv.txt"
+for v in -0.8 -0.6 -0.4 -0.2 -0.1 -0.05 0.05 0.1 0.2 0.4 0.6 0.8; do
+    # from fibres at 1.3 l_opt (shortening) or 0.7 l_opt (lengthening) to
+    # the other end, at v vmax l_opt cos(a0) (the fibres' speed if the
+    # tendon held its length)
+    eval "$(awk -v v="$v" -v a0="$A0" '{ if (np && (pl - 1.3) * ($1 - 1.3) <= 0) u13 = pu + (1.3 - pl) / ($1 - pl) * ($2 - pu)
+            if (np && (pl - 0.7) * ($1 - 0.7) <= 0) u07 = pu + (0.7 - pl) / ($1 - pl) * ($2 - pu)
+            pl = $1; pu = $2; np++ }
+        END { V = v * 10 * 51 * cos(a0 * 3.14159265358979 / 180); s = v < 0 ? u13 : u07; e = v < 0 ? u07 : u13
+              printf "FV_S=%.3f; FV_E=%.3f; FV_T=%.4f\n", s, e, 0.5 + (e - s) / V }' "$W/hill-fl-lu.txt")"
+    shell "printf '0 0\\n0.2 $FV_S\\n0.5 $FV_S\\n$FV_T $FV_E\\n' >$W/hill-fl/MOTION.DAT"
+    run "$DMM" run "$W/hill-fl" -o "$W/hill-fv-$v.csv" --set activation_dynamics=off \
+        --set integrator=velocity --set ramp_time=0.2 --set duration="$FV_T" --set dt=0.0005
+    awk -F, -v v="$v" -v fiso="$FISO" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+        $1 + 0 > 0.5 { l = $h["fibre_length_norm"]; f = $h["muscle_force"]; r = $h["fibre_velocity_norm"]
+            if (n && (pl - 1) * (l - 1) <= 0 && !d) { w = (1 - pl) / (l - pl)
+                printf "%s %.5f %.5f\n", v, pr + w * (r - pr), (pf + w * (f - pf)) / fiso; d = 1 }
+            pl = l; pf = f; pr = r; n++ }' "$W/hill-fv-$v.csv" >>"$W/hill-fv.txt"
+done
+{ echo "t,f"; sort -g -k2 "$W/hill-fv.txt" | awk '{ printf "%s,%s\n", $2, $3 }'; } >"$W/hill-fv-dmm.csv"
+awk -F, -v dir="$W" 'NR == 1 { print "t,f" >dir "/ref-fv-millard.csv"; print "t,f" >dir "/ref-fv-dmm-law.csv"; next }
+    { print $1 "," $2 >dir "/ref-fv-millard.csv"; print $1 "," $3 >dir "/ref-fv-dmm-law.csv" }' "$W/ref-fv.csv"
+run "$DMM" plot series "$W/ref-fv-millard.csv=Millard2012 default f_V" \
+    "$W/ref-fv-dmm-law.csv=DMM fibre law (Hill, thesis)" "$W/hill-fv-dmm.csv=DMM muscle, isovelocity ramps" \
+    --column f --ymax 2.5 --xlabel "mean fibre velocity / (vmax l_opt), lengthening positive" \
+    --ylabel "force / isometric force at l_opt" -o $FIG/hill_force_velocity.svg \
+    --title "Hill-built medial gastrocnemius: force-velocity at optimal fibre length"
+{
+    echo "| ramp speed / (vmax l_opt cos a0) | mean fibre velocity / (vmax l_opt) at l_opt | DMM muscle F / F_iso | DMM law f_V there | Millard2012 f_V there | DMM muscle − Millard |"
+    echo "|---|---|---|---|---|---|"
+    sort -g -k2 "$W/hill-fv.txt" | while read -r v r f; do
+        printf '%s %s %s %s\n' "$v" "$r" "$f" "$("$MK" --reference-curve force-velocity | awk -F, -v r="$r" '
+            NR > 1 { if (n && (px - r) * ($1 - r) <= 0 && !d) { w = (r - px) / ($1 - px)
+                     printf "%.4f %.4f", pd + w * ($3 - pd), pm + w * ($2 - pm); d = 1 }
+                     px = $1; pm = $2; pd = $3; n++ }')"
+    done | awk '{ printf "| %+.2f | %+.4f | %.4f | %.4f | %.4f | %+.4f |\n", $1, $2, $3, $4, $5, $3 - $5 }'
+} >"$W/blocks/hill-fv.md"
+
+# ------------------------------------------------------------ sensitivity
+# The delivered isometric force against the sheaths' thickness and
+# modulus, the fibre area and the panel count.  The 8.3 muscle: its own
+# run (Wilson, 1 s ramp; table 8.3) and the static equilibrium at the end.
+# The Hill muscle: its own run (the isometric check), over F0 cos(a0).
+last_force() { column "$1" muscle_force last; }
+sens83() { # LABEL MODEL [--set ...]
+    lab=$1 m=$2
+    shift 2
+    run "$DMM" run "$m" -o "$W/s83.csv" "$@"
+    run "$DMM" run "$m" -o "$W/s83s.csv" --set integrator=static "$@"
+    awk -v l="$lab" -v a="$(last_force "$W/s83.csv")" -v b="$(last_force "$W/s83s.csv")" -v n="$(siga "$m")" \
+        'BEGIN { printf "| %s | %.1f N | %.1f N | %.2f |\n", l, a, b, b / n }' >>"$W/blocks/sensitivity-8.3.md"
+}
+M83=examples/thesis-8.3-gastrocnemius
+siga() { # MODEL: sigma_max times the fibres' cross-sections (N)
+    awk '/^[ \t]*#/ || NF == 0 { next } $4 == 1 { a += 3.14159265358979 * $3 * $3 / 4 } END { printf "%.4f", 0.4 * a }' "$1/CONNECT.DAT"
+}
+SIGA=$(siga $M83)
+{
+    echo "| variant | force, its own run (Wilson, 1 s ramp; table 8.3) | static equilibrium | static / its σ_max·ΣA |"
+    echo "|---|---|---|---|"
+} >"$W/blocks/sensitivity-8.3.md"
+sens83 "as built: sheaths 0.1 mm, E 1200 N/mm², 8 panels (nominal σ·ΣA = $(printf '%.1f' "$SIGA") N)" $M83
+for t in 0.3 1 3; do
+    shell "cp -r $M83 $W/s83-t$t && awk -v t=$t 'BEGIN { OFS = \"\\t\" } /^#/ { print; next } \$4 == 2 { \$3 = t } { print }' $M83/CONNECT.DAT >$W/s83-t$t/CONNECT.DAT"
+    sens83 "sheaths $t mm thick" "$W/s83-t$t"
+done
+for e in 600 2400 12000 120000; do
+    sens83 "sheath modulus $e N/mm²" $M83 --set e_sheath=$e
+done
+shell "cp -r $M83 $W/s83-a2 && awk 'BEGIN { OFS = \"\\t\" } /^#/ { print; next } \$4 == 1 { \$3 = \$3 * sqrt(2); \$5 = \$3 } { print }' $M83/CONNECT.DAT >$W/s83-a2/CONNECT.DAT"
+sens83 "fibre area doubled" "$W/s83-a2"
+sens83 "fibre area doubled, sheath modulus 120000 N/mm²" "$W/s83-a2" --set e_sheath=120000
+for n in 4 16; do
+    # shellcheck disable=SC2086
+    run "$MK" --panels $n --muscle-length 50 $MG --set e_sheath=1200 -o "$W/s83-p$n" >/dev/null
+    sens83 "$n panels" "$W/s83-p$n"
+done
+sensh() { # LABEL MODEL [--set ...]
+    lab=$1 m=$2
+    shift 2
+    run "$DMM" run "$m" -o "$W/sh.csv" "$@"
+    awk -v l="$lab" -v b="$(last_force "$W/sh.csv")" -v n="$F0C" -v lam="$(column "$W/sh.csv" fibre_length_norm last)" \
+        'BEGIN { printf "| %s | %.1f N | %.4f | %.3f |\n", l, b, b / n, lam }' >>"$W/blocks/sensitivity-hill.md"
+}
+{
+    echo "| variant | force at the check's length (static) | / F0 cos a0 | mean fibre length / l_opt |"
+    echo "|---|---|---|---|"
+} >"$W/blocks/sensitivity-hill.md"
+ST=$(awk '/^[ \t]*#/ || NF == 0 { next } $4 == 2 { print $3; exit }' $HM/CONNECT.DAT)
+sensh "as built (calibrated): sheaths $ST mm thick, E 1200 N/mm², 8 panels" $HM
+for t in 0.1 0.2 0.8 1.5 3; do
+    shell "cp -r $HM $W/sh-t$t && awk -v t=$t 'BEGIN { OFS = \"\\t\" } /^#/ { print; next } \$4 == 2 { \$3 = t } { print }' $HM/CONNECT.DAT >$W/sh-t$t/CONNECT.DAT"
+    sensh "sheaths $t mm thick" "$W/sh-t$t"
+done
+for e in 300 600 2400 12000; do
+    sensh "sheath modulus $e N/mm²" $HM --set e_sheath=$e
+done
+for n in 2 4 8 16 32; do
+    # shellcheck disable=SC2086
+    run "$MK" $HILL --panels $n --calibrate off -o "$W/sh-p$n" >"$W/sh-p$n.txt"
+    # shellcheck disable=SC2086
+    run "$MK" $HILL --panels $n -o "$W/sh-pc$n" >"$W/sh-pc$n.txt"
+    sensh "$n panels, fibre area F0/σ_max (k = 1; calibrated: k = $(sed -n 's/.* k = \([0-9.]*\) .*/\1/p' "$W/sh-pc$n.txt"))" "$W/sh-p$n"
+done
 
 # ------------------------------------------------------- the doc's blocks
 sed 's#^#    #' "$W/commands.txt" >"$W/blocks/commands.md"

@@ -5,6 +5,7 @@
 # usage: test_hill.sh BUILD_DIR
 set -u
 B="$1"
+ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 MK="$B/dmm-mkmuscle"
 DMM="$B/dmm"
 TMP=$(mktemp -d)
@@ -92,6 +93,136 @@ ok $? "the same numbers in another order and spelling give byte-identical files"
 # shellcheck disable=SC2086
 "$MK" $HILL --tau-act 0.015 -o "$TMP/m3" >/dev/null 2>&1 && [ "$(param "$TMP/m3" tau_act)" = 0.015 ]
 ok $? "--tau-act sets tau_act"
+
+# ------------------------------------------------- the reference curves
+# OpenSim's default Millard2012 curves at their defining points.
+"$MK" --reference-curve force-length >"$TMP/fl.csv" &&
+    "$MK" --reference-curve force-velocity >"$TMP/fv.csv"
+ok $? "--reference-curve prints the force-length and force-velocity curves"
+at() { # CSV X COLUMN: the value of column COLUMN (2, 3...) at X
+    awk -F, -v x="$2" -v c="$3" 'NR > 1 && $1 + 0 == x + 0 { print $c }' "$1"
+}
+[ "$(at "$TMP/fl.csv" 1.00 2)" = 1.000000 ] && [ "$(at "$TMP/fl.csv" 0.44 2)" = 0.100000 ] &&
+    [ "$(at "$TMP/fl.csv" 1.90 2)" = 0.100000 ] && [ "$(at "$TMP/fl.csv" 0.60 3)" = 0.000000 ] &&
+    [ "$(at "$TMP/fl.csv" 0.70 3)" = 0.437500 ]
+ok $? "Millard2012 f_L: 1 at l_opt, its minimum 0.1 below 0.4441 and above 1.8123; DMM's parabola 0 at 0.6, 0.4375 at 0.7"
+[ "$(at "$TMP/fv.csv" 0.00 2)" = 1.000000 ] && [ "$(at "$TMP/fv.csv" -1.00 2)" = 0.000000 ] &&
+    [ "$(at "$TMP/fv.csv" 1.00 2)" = 1.400000 ] &&
+    awk -v a="$(at "$TMP/fv.csv" 0.01 2)" 'BEGIN { s = (a - 1) / 0.01; exit !(s > 4.8 && s < 5.0) }'
+ok $? "Millard2012 f_V: 0 at -vmax, 1 isometric with slope 5, 1.4 at +vmax"
+
+# ------------------------------------------ the Hill-built medial gastrocnemius
+# docs/validation.md, "A muscle from Hill parameters": Rajagopal 2016's
+# gasmed_r, and every claim of its sections from runs of this test's own.
+HM="$ROOT/examples/hill-medial-gastrocnemius"
+MG="--max-isometric-force 3115.5147541 --optimal-fibre-length 51 --tendon-slack-length 398.716332626 --pennation 9.49285355819"
+# shellcheck disable=SC2086
+"$MK" $MG -o "$TMP/mg" >"$TMP/mg.txt" 2>&1 && diff -r "$TMP/mg" "$HM" >/dev/null
+ok $? "examples/hill-medial-gastrocnemius is what dmm-mkmuscle writes from Rajagopal 2016's gasmed_r"
+F0C=$(awk 'BEGIN { printf "%.6f", 3115.5147541 * cos(9.49285355819 * 3.14159265358979 / 180) }')
+"$DMM" run "$HM" -o "$TMP/mg.csv" 2>/dev/null && near "$(last "$TMP/mg.csv" muscle_force)" "$F0C" 0.001
+ok $? "it delivers F0 cos(a0) = $F0C N within 0.1 % at its check: $(last "$TMP/mg.csv" muscle_force) N"
+sed -n 's/.*tendon strain \([0-9.]*\), largest sheath strain \([0-9.]*\).*/\1 \2/p' "$TMP/mg.txt" |
+    awk '{ exit !($1 > 0.048 && $1 < 0.049 && $2 > 0.04 && $2 < $1) }'
+ok $? "its sheaths at their loaded ends strain nearly as the tendon (4.7 % and 4.9 %)"
+grep -q "0\.384[0-9]* mm thick" "$TMP/mg.txt" && grep -q "k = 0.98" "$TMP/mg.txt"
+ok $? "sheaths 0.384 mm thick, fibre area k = 0.987 of F0 / sigma_max"
+# At the issue's length (the muscle at rest) it delivers less, and so
+# would a Hill model with Millard2012's f_L and this tendon.
+cp -r "$HM" "$TMP/slack" && printf '0 0\n' >"$TMP/slack/MOTION.DAT" &&
+    "$DMM" run "$TMP/slack" -o "$TMP/slack.csv" 2>/dev/null
+awk -v f="$(last "$TMP/slack.csv" muscle_force)" -v l="$(last "$TMP/slack.csv" fibre_length_norm)" -v n="$F0C" \
+    'BEGIN { exit !(f / n > 0.5 && f / n < 0.65 && l < 0.8) }'
+ok $? "at tendon slack length + l_opt cos(a0) it delivers 0.57 F0 cos(a0), its fibres short of 0.8 l_opt"
+awk -F, -v L="$(awk -v a0=9.49285355819 'BEGIN { printf "%.6f", 398.716332626 + 51 * cos(a0 * 3.14159265358979 / 180) }')" \
+    'NR > 1 { x[++n] = $1; y[n] = $2 }
+    function fl(l,  k) { for (k = 2; k <= n; k++) if (x[k] >= l) return y[k - 1] + (y[k] - y[k - 1]) * (l - x[k - 1]) / (x[k] - x[k - 1]) }
+    function toe(e) { if (e <= 0) return 0; if (e <= et) return et * (exp(3 * e / et) - 1) / (3 * exp(3)); return et * c + e - et }
+    function g(l,  s, ca) { s = sin(a0) / l; ca = sqrt(1 - s * s); return ea * toe((L - l * 51 * ca) / 398.716332626 - 1) - f0 * fl(l) * ca }
+    END { f0 = 3115.5147541; a0 = 9.49285355819 * 3.14159265358979 / 180; c = (exp(3) - 1) / (3 * exp(3))
+          et = 0.049 / (1 + 2 * c); ea = f0 / (et * c + 0.049 - et); a = 0.5; b = 1.5
+          for (i = 0; i < 100; i++) { m = (a + b) / 2; if (g(m) > 0) a = m; else b = m }
+          s = sin(a0) / m; r = fl(m) * sqrt(1 - s * s) / cos(a0); exit !(r > 0.68 && r < 0.78 && m < 0.75) }' "$TMP/fl.csv"
+ok $? "and a Hill model (Millard2012 f_L, this tendon) about 0.73 F0 cos(a0) there, its fibre at 0.69 l_opt"
+
+# Isometric force-length: the static sweeps of docs/validation.md, coarser.
+cp -r "$HM" "$TMP/fl" && printf '0 0\n0.5 -16\n2.5 36\n' >"$TMP/fl/MOTION.DAT" &&
+    "$DMM" run "$TMP/fl" -o "$TMP/fla.csv" --set activation_dynamics=off --set duration=2.5 \
+        --set dt=0.02 2>/dev/null &&
+    printf '0 0\n2 40\n' >"$TMP/fl/MOTION.DAT" &&
+    "$DMM" run "$TMP/fl" -o "$TMP/flp.csv" --set activation_dynamics=off --set activation=0.0001 \
+        --set ramp_time=0 --set duration=2 --set dt=0.02 2>/dev/null
+ok $? "the active and the nearly relaxed static sweeps run"
+# "l active/(F0 cos a0) alpha1" at round mean fibre lengths
+awk -F, -v n="$F0C" 'FNR == 1 { f++; for (i = 1; i <= NF; i++) h[$i] = i; next }
+    f == 1 { pl[++np] = $h["fibre_length_norm"]; pf[np] = $h["muscle_force"]; next }
+    function passive(l,  k) { if (l <= pl[1]) return 0
+        for (k = 2; k <= np; k++) if (pl[k] >= l) return pf[k - 1] + (pf[k] - pf[k - 1]) * (l - pl[k - 1]) / (pl[k] - pl[k - 1])
+        return pf[np] }
+    $1 + 0 >= 0.5 { l = $h["fibre_length_norm"]; a = ($h["muscle_force"] - passive(l)) / n; al = $h["alpha1"]
+        for (k = 7; k <= 13; k++) { x = k / 10; if (nr && (ql - x) * (l - x) <= 0 && !done[k]) {
+            w = (x - ql) / (l - ql); printf "%.1f %.4f %.3f\n", x, qa + w * (a - qa), qal + w * (al - qal); done[k] = 1 } }
+        ql = l; qa = a; qal = al; nr++ }' "$TMP/flp.csv" "$TMP/fla.csv" >"$TMP/fl.txt"
+awk 'FNR == NR { if ($1 ~ /^0\.[0-9]0$|^1\.[0-9]0$/) { m[$1 + 0] = $2; d[$1 + 0] = $3 }; next }
+    { x = $1 + 0; if (($2 - d[x]) > 0.012 || (d[x] - $2) > 0.012) bad++; k++ } END { exit !(k == 7 && !bad) }' \
+    FS=, "$TMP/fl.csv" FS=' ' "$TMP/fl.txt"
+ok $? "isometric: the muscle's active force follows its fibres' parabola within 0.012 from 0.7 to 1.3 l_opt"
+awk 'FNR == NR { m[$1 + 0] = $2; next } { x = $1 + 0; s = sin(9.49285355819 * 3.14159265358979 / 180) / x
+        mt[x] = m[x] * sqrt(1 - s * s) / cos(9.49285355819 * 3.14159265358979 / 180); dm[x] = $2 - mt[x] }
+    END { exit !(dm[0.7] < -0.3 && dm[1.3] < -0.2 && dm[0.9] > -0.03 && dm[1.1] > -0.03 && dm[1] > -0.01) }' \
+    FS=, "$TMP/fl.csv" FS=' ' "$TMP/fl.txt"
+ok $? "against Millard2012's f_L cos(a)/cos(a0): within 0.03 from 0.9 to 1.1 l_opt, 0.3 and 0.2 below at 0.7 and 1.3"
+awk '{ a[$1 + 0] = $3 } END { s = sin(9.49285355819 * 3.14159265358979 / 180)
+        m07 = atan2(s / 0.7, sqrt(1 - s * s / 0.49)) * 45 / atan2(1, 1)
+        exit !(a[0.7] > 9.49 && a[0.7] < m07 - 1 && a[1.3] > 7.5 && a[1] < 9.49) }' "$TMP/fl.txt"
+ok $? "the DMM pennation changes less than at constant thickness (0.7 l_opt: below 13.6 deg), 9.2 deg at l_opt under load"
+
+# Force-velocity: one shortening and one lengthening ramp through l_opt.
+fv() { # V START END: "fibre velocity, F / F_iso" where the mean fibre length crosses 1
+    t=$(awk -v v="$1" -v s="$2" -v e="$3" 'BEGIN { printf "%.4f", 0.5 + (e - s) / (v * 10 * 51 * cos(9.49285355819 * 3.14159265358979 / 180)) }')
+    printf '0 0\n0.2 %s\n0.5 %s\n%s %s\n' "$2" "$2" "$t" "$3" >"$TMP/fl/MOTION.DAT"
+    "$DMM" run "$TMP/fl" -o "$TMP/fv$1.csv" --set activation_dynamics=off --set integrator=velocity \
+        --set ramp_time=0.2 --set duration="$t" --set dt=0.0005 2>/dev/null || return 1
+    awk -F, -v fiso="$FISO" 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+        $1 + 0 > 0.5 { l = $h["fibre_length_norm"]; f = $h["muscle_force"]; r = $h["fibre_velocity_norm"]
+            if (n && (pl - 1) * (l - 1) <= 0 && !d) { w = (1 - pl) / (l - pl)
+                printf "%.5f %.5f\n", pr + w * (r - pr), (pf + w * (f - pf)) / fiso; d = 1 }
+            pl = l; pf = f; pr = r; n++ }' "$TMP/fv$1.csv"
+}
+FISO=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) h[$i] = i; next }
+    $1 + 0 >= 0.5 { l = $h["fibre_length_norm"]; f = $h["muscle_force"]
+        if (n && (pl - 1) * (l - 1) <= 0 && !d) { printf "%.4f", pf + (1 - pl) / (l - pl) * (f - pf); d = 1 }
+        pl = l; pf = f; n++ }' "$TMP/fla.csv")
+dmmfv() { awk -v r="$1" 'BEGIN { if (r <= 0) print (1 + r) / (1 - 4 * r); else print 2 - (1 - r) / (1 + 4 * r) }'; }
+millfv() { awk -F, -v r="$1" 'NR > 1 { if (n && (px - r) * ($1 - r) <= 0 && !d) { print pm + (r - px) / ($1 - px) * ($2 - pm); d = 1 }
+        px = $1; pm = $2; n++ }' "$TMP/fv.csv"; }
+set -- $(fv -0.4 30.8 -3)
+r=$1 f=$2
+awk -v f="$f" -v d="$(dmmfv "$r")" -v m="$(millfv "$r")" -v r="$r" \
+    'BEGIN { exit !(r < -0.3 && r > -0.4 && f - d < 0.005 && d - f < 0.005 && f - m < 0.02 && m - f < 0.02) }'
+ok $? "shortening at the fibres' $r vmax: F/F_iso $f, DMM's law within 0.005, Millard2012's f_V within 0.02"
+set -- $(fv 0.4 -3 30.8)
+r=$1 f=$2
+awk -v f="$f" -v d="$(dmmfv "$r")" -v m="$(millfv "$r")" -v r="$r" \
+    'BEGIN { exit !(r > 0.3 && f - d < 0.005 && d - f < 0.005 && f - m > 0.35) }'
+ok $? "lengthening at $r vmax: F/F_iso $f, DMM's law within 0.005, above Millard2012's f_V by more than 0.35"
+
+# ------------------------------------------------------------ sensitivity
+# The Hill-built muscle: sheaths 0.1 and 3 mm thick, and the panel count.
+for t in 0.1 3; do
+    cp -r "$HM" "$TMP/t$t" && awk -v t=$t 'BEGIN { OFS = "\t" } /^#/ { print; next } $4 == 2 { $3 = t } { print }' \
+        "$HM/CONNECT.DAT" >"$TMP/t$t/CONNECT.DAT" && "$DMM" run "$TMP/t$t" -o "$TMP/t$t.csv" 2>/dev/null
+done
+awk -v a="$(last "$TMP/t0.1.csv" muscle_force)" -v b="$(last "$TMP/t3.csv" muscle_force)" -v n="$F0C" \
+    -v la="$(last "$TMP/t0.1.csv" fibre_length_norm)" -v lb="$(last "$TMP/t3.csv" fibre_length_norm)" \
+    'BEGIN { exit !(a / n > 0.85 && a / n < 0.93 && la < 0.9 && b / n > 0.93 && b / n < 0.98 && lb > 1.1) }'
+ok $? "sheaths 0.1 mm: 0.89 F0 cos(a0), fibres short; 3 mm: 0.955, fibres long (the aponeurosis matters, +-11 %)"
+for p in 2 32; do
+    # shellcheck disable=SC2086
+    "$MK" $MG --panels $p -o "$TMP/p$p" | sed -n 's/.* k = \([0-9.]*\) .*/\1/p' >"$TMP/k$p"
+done
+awk -v a="$(cat "$TMP/k2")" -v b="$(cat "$TMP/k32")" 'BEGIN { exit !(a / b - 1 < 0.003 && 1 - a / b < 0.003) }'
+ok $? "the panel count hardly matters: k $(cat "$TMP/k2") with 2 panels, $(cat "$TMP/k32") with 32"
 
 # ---------------------------------------------------------------- refusals
 refuse() { # WHAT PATTERN ARGS...
