@@ -81,9 +81,8 @@ U_FULL=$(column "$W/full.csv" u3x last)
 RAMP_SLOW=$(awk -v u="$U_FULL" 'BEGIN { printf "%.6g", u / 8.5 }')
 RAMP_FAST=$(awk -v u="$U_FULL" 'BEGIN { printf "%.6g", u / 50 }')
 # Stiffness of the symmetric mode: +-0.1 N on nodes 3 and 2 in x, static.
-mkdir -p "$W/appendix-b-probe"
-cp $AB/*.DAT "$W/appendix-b-probe/"
-printf '2 1 -0.1\n3 1 0.1\n' >"$W/appendix-b-probe/FORCE.DAT"
+shell "mkdir -p $W/appendix-b-probe && cp $AB/*.DAT $W/appendix-b-probe/"
+shell "printf '2 1 -0.1\\n3 1 0.1\\n' >$W/appendix-b-probe/FORCE.DAT"
 run "$DMM" run "$W/appendix-b-probe" -o "$W/probe.csv" --set integrator=static \
     --set ramp_time=0 --set dt=0.01 --set duration=0.01
 U_PROBE=$(column "$W/probe.csv" u3x last)
@@ -137,8 +136,16 @@ period() { # RUN STATIC RAMP
     echo "|---|---|---|---|---|---|---|---|---|---|---|"
 } >"$W/blocks/table-8.4.md"
 : >"$W/failures.txt"
+# The thesis program's ramp is always 40 steps (ramp_time = 40 dt, SPEC.md
+# 6): its 8.4 ramps imply dt = ramp / 40.
+DT40_SLOW=$(awk -v r="$RAMP_SLOW" 'BEGIN { printf "%.6g", r / 40 }')
+DT40_FAST=$(awk -v r="$RAMP_FAST" 'BEGIN { printf "%.6g", r / 40 }')
 for speed in slow fast; do
-    if [ "$speed" = slow ]; then ramp=$RAMP_SLOW; else ramp=$RAMP_FAST; fi
+    if [ "$speed" = slow ]; then ramp=$RAMP_SLOW dt40=$DT40_SLOW; else ramp=$RAMP_FAST dt40=$DT40_FAST; fi
+    case84 static $speed "$dt40" --set integrator=static
+    case84 velocity $speed "$dt40" --set integrator=velocity
+    case84 inertia-wilson $speed "$dt40" --set integrator=wilson --set velocity_dependence=off
+    case84 both-wilson $speed "$dt40" --set integrator=wilson
     case84 static $speed "$DT_DAMP" --set integrator=static
     case84 static $speed "$DT_IN" --set integrator=static
     case84 static $speed 0.025 --set integrator=static
@@ -149,12 +156,12 @@ for speed in slow fast; do
     case84 both-newmark $speed "$DT_DAMP" --set integrator=newmark
     case84 both-wilson $speed 0.025 --set integrator=wilson
     if case84 both-wilson $speed "$DT_DAMP" --set integrator=wilson; then
-        cp "$W/84-$speed-both-wilson-$DT_DAMP.csv" "$W/84-$speed-both-$DT_DAMP.csv"
+        shell "cp $W/84-$speed-both-wilson-$DT_DAMP.csv $W/84-$speed-both-$DT_DAMP.csv"
         both_int=wilson
     else
         printf '%s, wilson, dt = %s s: %s\n' "$speed" "$DT_DAMP" \
             "$(sed 's/^dmm run: [^:]*: //' "$W/84-$speed-both-wilson-$DT_DAMP.err")" >>"$W/failures.txt"
-        cp "$W/84-$speed-both-newmark-$DT_DAMP.csv" "$W/84-$speed-both-$DT_DAMP.csv"
+        shell "cp $W/84-$speed-both-newmark-$DT_DAMP.csv $W/84-$speed-both-$DT_DAMP.csv"
         both_int="newmark (wilson fails)"
     fi
     for row in "velocity|velocity|$DT_DAMP|velocity only (no inertia)" \
@@ -162,8 +169,11 @@ for speed in slow fast; do
         "inertia-wilson|wilson, velocity_dependence=off|$DT_IN|inertia only" \
         "both|$both_int|$DT_DAMP|inertia and velocity" \
         "both-newmark|newmark|$DT_DAMP|inertia and velocity" \
-        "inertia-wilson|wilson, velocity_dependence=off|0.025|inertia only, thesis dt" \
-        "both-wilson|wilson|0.025|inertia and velocity, thesis dt"; do
+        "velocity|velocity|$dt40|velocity only, the thesis program's schedule (ramp = 40 steps)" \
+        "inertia-wilson|wilson, velocity_dependence=off|$dt40|inertia only, the thesis program's schedule" \
+        "both-wilson|wilson|$dt40|inertia and velocity, the thesis program's schedule" \
+        "inertia-wilson|wilson, velocity_dependence=off|0.025|inertia only, dt = 0.025 s (8.2's and 8.3's step)" \
+        "both-wilson|wilson|0.025|inertia and velocity, dt = 0.025 s (8.2's and 8.3's step)"; do
         IFS='|' read -r name integ dt label <<EOF
 $row
 EOF
@@ -189,37 +199,86 @@ else
     echo "- none: every case converged" >"$W/blocks/failures-8.4.md"
 fi
 
+# Table 8.2's geometry beside appendix B's data files, which the runs use.
+awk 'FNR == 1 { f++ } /^[ \t]*#/ || NF == 0 { next }
+    f == 1 { x[$1] = $2; y[$1] = $3 } f == 2 && $4 == 1 && !d { d = $3; h = $5 }
+    f == 2 && $4 == 2 && !hs { hs = $5; ts = $3 }
+    END { fx = x[2] - x[1]; fy = y[2] - y[1]; sx = x[3] - x[1]; sy = y[3] - y[1]
+          lf = sqrt(fx * fx + fy * fy); ls = sqrt(sx * sx + sy * sy)
+          a = atan2(fx * sy - fy * sx, fx * sx + fy * sy) * -45 / atan2(1, 1)
+          print "| quantity | table 8.2 | appendix B (N2.DAT, CONNECT.DAT) |"
+          print "|---|---|---|"
+          printf "| length of tendon sheath | 20.0 mm | %.3f mm |\n", ls
+          printf "| depth of tendon sheath | 14.2 mm | %.1f mm (thickness %.1f mm) |\n", hs, ts
+          printf "| diameter of fibre bundle | 14.2 mm | %.1f mm |\n", d
+          printf "| initial fibre length | 12.9 mm | %.3f mm |\n", lf
+          printf "| initial angle of pinnation | 26 degrees | %.2f degrees |\n", a }' \
+    $AB/N2.DAT $AB/CONNECT.DAT >"$W/blocks/geometry-8.4.md"
+
 # ------------------------------------------------------------ 8.4 figures
+{
+    echo "| speed | dt (s) | largest (with − without inertia) | smallest | largest \|difference\| / static deflection |"
+    echo "|---|---|---|---|---|"
+} >"$W/blocks/difference-8.4.md"
 f() { echo "$W/84-$1-$2-$3.csv=$4"; }
 S=$DT_DAMP
 run "$DMM" plot series "$(f slow velocity $S 'slow, velocity dependence')" \
     "$(f fast velocity $S 'fast, velocity dependence')" "$(f slow static $S 'slow, static')" \
-    "$(f fast static $S 'fast, static')" --node 3 -o $FIG/fig8_4.svg \
+    "$(f fast static $S 'fast, static')" --node 3 --ymax 2 -o $FIG/fig8_4.svg \
     --title "Fig. 8.4: slow and fast stimulation, no inertia, velocity dependence"
 run "$DMM" plot series "$(f slow inertia "$DT_IN" 'slow, inertia (Newmark)')" \
     "$(f fast inertia "$DT_IN" 'fast, inertia (Newmark)')" "$(f slow static "$DT_IN" 'slow, static')" \
-    "$(f fast static "$DT_IN" 'fast, static')" --node 3 -o $FIG/fig8_5.svg \
+    "$(f fast static "$DT_IN" 'fast, static')" --node 3 --ymax 2 -o $FIG/fig8_5.svg \
     --title "Fig. 8.5: slow and fast stimulation, inertia, no velocity dependence"
 Z0=$(awk -v r="$RAMP_FAST" 'BEGIN { printf "%.4f", r - 0.002 }')
 Z1=$(awk -v r="$RAMP_FAST" 'BEGIN { printf "%.4f", r + 0.008 }')
+# headroom for the legend above the curves in the window
+ZTOP=$(awk -F, -v z0="$Z0" -v z1="$Z1" 'FNR == 1 { for (i = 1; i <= NF; i++) if ($i == "u3x") c = i; next }
+    $1 >= z0 && $1 <= z1 { u = $c; if (!n++) hi = lo = u; if (u > hi) hi = u; if (u < lo) lo = u }
+    END { printf "%.4f", hi + 0.6 * (hi - lo) }' "$W/84-fast-inertia-$DT_IN.csv" \
+    "$W/84-fast-inertia-wilson-$DT_IN.csv" "$W/84-fast-static-$DT_IN.csv")
 run "$DMM" plot series "$(f fast inertia "$DT_IN" 'inertia, Newmark')" \
     "$(f fast inertia-wilson "$DT_IN" 'inertia, Wilson')" "$(f fast static "$DT_IN" 'static')" \
-    --node 3 --xmin "$Z0" --xmax "$Z1" -o $FIG/fig8_5_zoom.svg \
+    --node 3 --xmin "$Z0" --xmax "$Z1" --ymax "$ZTOP" -o $FIG/fig8_5_zoom.svg \
     --title "Fig. 8.5, fast, at the end of the ramp: the undamped oscillation"
+run "$DMM" plot series "$(f slow inertia-wilson "$DT40_SLOW" "slow, inertia, Wilson, dt $DT40_SLOW s")" \
+    "$(f fast inertia-wilson "$DT40_FAST" "fast, inertia, Wilson, dt $DT40_FAST s")" \
+    "$(f slow static "$DT40_SLOW" 'slow, static')" "$(f fast static "$DT40_FAST" 'fast, static')" \
+    --node 3 --ymax 2 -o $FIG/fig8_5_thesis_dt.svg \
+    --title "Fig. 8.5 on the thesis program's schedule: every ramp 40 steps (dt = ramp / 40)"
 run "$DMM" plot series "$(f slow inertia-wilson 0.025 'slow, inertia, Wilson')" \
     "$(f fast inertia-wilson 0.025 'fast, inertia, Wilson')" "$(f slow static 0.025 'slow, static')" \
-    "$(f fast static 0.025 'fast, static')" --node 3 -o $FIG/fig8_5_thesis_dt.svg \
-    --title "Fig. 8.5 with the thesis's dt = 0.025 s (about 30 natural periods)"
+    "$(f fast static 0.025 'fast, static')" --node 3 --ymax 2.5 -o $FIG/fig8_5_dt0025.svg \
+    --title "Fig. 8.5 with dt = 0.025 s, the step of 8.2 and 8.3 (about 30 natural periods)"
 run "$DMM" plot series "$(f slow both $S 'slow, inertia and velocity')" \
     "$(f fast both $S 'fast, inertia and velocity')" "$(f slow static $S 'slow, static')" \
-    "$(f fast static $S 'fast, static')" --node 3 -o $FIG/fig8_6.svg \
+    "$(f fast static $S 'fast, static')" --node 3 --ymax 2 -o $FIG/fig8_6.svg \
     --title "Fig. 8.6: slow and fast stimulation, inertia and velocity dependence"
 for speed in slow fast; do
     num=7
     [ $speed = fast ] && num=8
     run "$DMM" plot series "$(f $speed both $S 'with inertia')" "$(f $speed velocity $S 'without inertia')" \
-        "$(f $speed static $S 'static')" --node 3 -o $FIG/fig8_$num.svg \
+        "$(f $speed static $S 'static')" --node 3 --ymax 2 -o $FIG/fig8_$num.svg \
         --title "Fig. 8.$num: $speed stimulation, velocity dependent, with and without inertia"
+    # The two curves coincide: their difference, on the fine grid and on
+    # the thesis program's schedule.
+    if [ $speed = slow ]; then dt40=$DT40_SLOW; else dt40=$DT40_FAST; fi
+    for g in "both:$S" "both-wilson:$dt40"; do
+        paste -d, "$W/84-$speed-${g%%:*}-${g#*:}.csv" "$W/84-$speed-velocity-${g#*:}.csv" | awk -F, '
+            NR == 1 { n = NF / 2; for (i = 1; i <= n; i++) if ($i == "u3x") c = i; print "t,du3x"; next }
+            { printf "%s,%.9g\n", $1, $c - $(n + c) }' >"$W/84-$speed-difference-${g#*:}.csv"
+        awk -F, -v sp="$speed" -v dt="${g#*:}" -v uf="$U_FULL" '$1 != "t" {
+                if ($2 > hi) { hi = $2; thi = $1 } if ($2 < lo) { lo = $2; tlo = $1 } }
+            END { printf "| %s | %s | %+.4f mm at %.4f s | %+.4f mm at %.4f s | %.2f %% |\n", sp, dt, hi, thi, lo, tlo,
+                  100 * (hi > -lo ? hi : -lo) / uf }' "$W/84-$speed-difference-${g#*:}.csv" >>"$W/blocks/difference-8.4.md"
+    done
+    # headroom above the curves for the legend
+    ytop=$(cat "$W/84-$speed-difference-$S.csv" "$W/84-$speed-difference-$dt40.csv" | awk -F, '
+        $1 != "t" { if ($2 > hi) hi = $2; if ($2 < lo) lo = $2 } END { printf "%.3g", hi + 0.5 * (hi - lo) }')
+    run "$DMM" plot series "$W/84-$speed-difference-$S.csv=dt $S s (Wilson)" \
+        "$W/84-$speed-difference-$dt40.csv=dt $dt40 s (Wilson; the thesis program's schedule)" \
+        --column du3x --ymax "$ytop" --ylabel "u3x with inertia - u3x without (mm)" -o $FIG/fig8_${num}_difference.svg \
+        --title "Fig. 8.$num, the difference of its two curves: $speed stimulation"
 done
 
 # -------------------------------------------------------- 8.2 consistency
@@ -241,10 +300,10 @@ for mod in "600 1200" "1200 600"; do
 done
 awk '{ printf "| %d panels | %s / %s | %s | %s | %s | %s | %.2f |\n", $1, $2, $3, $4, $5, $6, $7, $8
        if ($1 == 4) { f4 = $5; t4 = $7 } else {
-       printf "| difference, 4 vs 8 | | | %.2f %% | | %.2f %% | |\n", 100 * (f4 - $5) / $5, 100 * (t4 - $7) / $7 } }' \
+       printf "| (4 − 8) / 8 | | | %+.2f %% | | %+.2f %% | |\n", 100 * (f4 - $5) / $5, 100 * (t4 - $7) / $7 } }' \
     "$W/82.txt" >>"$W/blocks/table-8.2.md"
-echo "| thesis, table 8.1: 4 / 8 panels | 1200 / 600 as printed in 8.1 (SPEC §9) | 12.53 | 6.64 / 6.55 (1.4 %) | 23.25 | 23.91 / 23.84 (0.29 %) | |" \
-    >>"$W/blocks/table-8.2.md"
+awk 'BEGIN { printf "| thesis, table 8.1: 4 / 8 panels | 1200 / 600 as printed in 8.1 (SPEC §9) | 12.53 | 6.64 / 6.55 (%+.2f %%) | 23.25 | 23.91 / 23.84 (%+.2f %%) | |\n",
+             100 * (6.64 - 6.55) / 6.55, 100 * (23.91 - 23.84) / 23.84 }' >>"$W/blocks/table-8.2.md"
 for n in 4 8; do
     run "$DMM" plot config examples/thesis-8.2-${n}panels "$W/82-$n-600-1200.csv" \
         -o $FIG/fig8_$((n / 4)).svg --title "Fig. 8.$((n / 4)): initial and final configuration, $n panels"

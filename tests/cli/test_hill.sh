@@ -224,6 +224,83 @@ done
 awk -v a="$(cat "$TMP/k2")" -v b="$(cat "$TMP/k32")" 'BEGIN { exit !(a / b - 1 < 0.003 && 1 - a / b < 0.003) }'
 ok $? "the panel count hardly matters: k $(cat "$TMP/k2") with 2 panels, $(cat "$TMP/k32") with 32"
 
+# ------------------------------------- chapter 8's page, corrected (issue 15)
+AB="$ROOT/examples/appendix-b"
+awk '/^[ \t]*#/ || NF == 0 { next } { x[$1] = $2; y[$1] = $3 }
+     END { fx = x[2] - x[1]; fy = y[2] - y[1]; sx = x[3] - x[1]; sy = y[3] - y[1]
+           lf = sqrt(fx * fx + fy * fy); a = -atan2(fx * sy - fy * sx, fx * sx + fy * sy) * 45 / atan2(1, 1)
+           exit !(lf > 11.17 && lf < 11.19 && a > 26.5 && a < 26.6) }' "$AB/N2.DAT"
+ok $? "appendix B's panel, which the 8.4 runs use: fibre 11.18 mm at 26.57 deg (table 8.2: 12.9 mm, 26 deg)"
+for np in 4 8; do
+    "$DMM" run "$ROOT/examples/thesis-8.2-${np}panels" --set integrator=static -o "$TMP/82-$np.csv" 2>/dev/null
+done
+nb=$(grep -cv '^[ 	]*#' "$ROOT/examples/thesis-8.2-4panels/CONNECT.DAT")
+nb8=$(grep -cv '^[ 	]*#' "$ROOT/examples/thesis-8.2-8panels/CONNECT.DAT")
+awk -v f4="$(last "$TMP/82-4.csv" length1)" -v f8="$(last "$TMP/82-8.csv" length1)" \
+    -v t4="$(last "$TMP/82-4.csv" "length$nb")" -v t8="$(last "$TMP/82-8.csv" "length$nb8")" \
+    'BEGIN { exit !(f4 < f8 && t4 > t8) }'
+ok $? "8.2: the 4-panel fibre bundle 1 ends shorter than the 8-panel one (table 8.1: longer), its tendon longer (as 8.1)"
+# 8.4 on the thesis program's schedule: every ramp 40 steps.
+"$DMM" run "$AB" -o "$TMP/full.csv" --set integrator=static --set ramp_time=0 --set dt=0.01 \
+    --set duration=0.01 2>/dev/null
+U=$(last "$TMP/full.csv" u3x)
+for sp in slow:8.5 fast:50; do
+    r=$(awk -v u="$U" -v v="${sp#*:}" 'BEGIN { printf "%.6g", u / v }')
+    dt=$(awk -v r="$r" 'BEGIN { printf "%.6g", r / 40 }')
+    for c in "static:integrator=static" "inertia:velocity_dependence=off" "both:integrator=wilson" \
+        "velocity:integrator=velocity"; do
+        "$DMM" run "$AB" -o "$TMP/84-${sp%%:*}-${c%%:*}.csv" --set dt="$dt" --set ramp_time="$r" \
+            --set duration=1 --set "${c#*:}" 2>/dev/null
+    done
+done
+over() { # RUN: the largest u3x of RUN above the static deflection, over it
+    awk -F, -v u="$U" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "u3x") c = i; next }
+        { if ($c - u > o) o = $c - u } END { printf "%.6f", o / u }' "$1"
+}
+awk -v s="$(over "$TMP/84-slow-inertia.csv")" -v f="$(over "$TMP/84-fast-inertia.csv")" \
+    'BEGIN { exit !(s > 0.005 && s < 0.02 && f > 0.005 && f < 0.02) }'
+ok $? "8.4 on the thesis program's schedule (dt = ramp/40): inertia alone overshoots by $(over "$TMP/84-slow-inertia.csv") (slow), $(over "$TMP/84-fast-inertia.csv") (fast)"
+awk -v s="$(over "$TMP/84-slow-both.csv")" -v f="$(over "$TMP/84-fast-both.csv")" 'BEGIN { exit !(s < 1e-5 && f < 1e-5) }'
+ok $? "with velocity dependence, on that schedule too, no overshoot above 1e-5 of the static deflection"
+for sp in slow fast; do
+    paste -d, "$TMP/84-$sp-both.csv" "$TMP/84-$sp-velocity.csv" | awk -F, -v u="$U" '
+        NR == 1 { n = NF / 2; for (i = 1; i <= n; i++) if ($i == "u3x") c = i; next }
+        { d = $c - $(n + c); if (d < 0) d = -d; if (d > m) m = d } END { printf "%.5f\n", m / u }'
+done >"$TMP/diff"
+awk 'NR == 1 { s = $1 } NR == 2 { f = $1 } END { exit !(s < 0.015 && f < 0.01 && s > 0.001) }' "$TMP/diff"
+ok $? "figs. 8.7, 8.8: with and without inertia differ by at most $(paste -sd/ "$TMP/diff") of the static deflection there"
+# 8.3: the force is limited by the sheaths' compliance.
+M83="$ROOT/examples/thesis-8.3-gastrocnemius"
+cp -r "$M83" "$TMP/a2" && awk 'BEGIN { OFS = "\t" } /^#/ { print; next } $4 == 1 { $3 = $3 * sqrt(2); $5 = $3 } { print }' \
+    "$M83/CONNECT.DAT" >"$TMP/a2/CONNECT.DAT"
+"$DMM" run "$M83" -o "$TMP/83.csv" 2>/dev/null
+"$DMM" run "$TMP/a2" -o "$TMP/83a2.csv" 2>/dev/null
+"$DMM" run "$M83" -o "$TMP/83e.csv" --set e_sheath=120000 2>/dev/null
+"$DMM" run "$TMP/a2" -o "$TMP/83a2e.csv" --set e_sheath=120000 2>/dev/null
+awk -v b="$(last "$TMP/83.csv" muscle_force)" -v a="$(last "$TMP/83a2.csv" muscle_force)" \
+    -v e="$(last "$TMP/83e.csv" muscle_force)" -v ae="$(last "$TMP/83a2e.csv" muscle_force)" \
+    'BEGIN { exit !(b > 51.5 && b < 53.5 && a > 66 && a < 68.5 && e > 86 && e < 88 && ae / e > 1.7) }'
+ok $? "8.3: $(last "$TMP/83.csv" muscle_force) N; fibre area doubled $(last "$TMP/83a2.csv" muscle_force) N, stiff sheaths $(last "$TMP/83e.csv" muscle_force) N, both $(last "$TMP/83a2e.csv" muscle_force) N"
+# The figures: no curve under a legend; the list of commands has the copy steps.
+bad=""
+for f in "$ROOT"/docs/figures/fig8_[4-8]*.svg "$ROOT"/docs/figures/hill_force_*.svg; do
+    awk '/class="legend-box"/ { match($0, /x="[0-9.]+"/); x = substr($0, RSTART + 3, RLENGTH - 4) + 0
+            match($0, /y="[0-9.]+"/); y = substr($0, RSTART + 3, RLENGTH - 4) + 0
+            match($0, /width="[0-9.]+"/); w = substr($0, RSTART + 7, RLENGTH - 8) + 0
+            match($0, /height="[0-9.]+"/); h = substr($0, RSTART + 8, RLENGTH - 9) + 0 }
+        /<polyline class="series"/ { match($0, /points="[^"]*"/); p[++np] = substr($0, RSTART + 8, RLENGTH - 9) }
+        END { for (k = 1; k <= np; k++) { n = split(p[k], pts, " ")
+                for (i = 1; i <= n; i++) { split(pts[i], c, ",")
+                    if (c[1] >= x && c[1] <= x + w && c[2] >= y && c[2] <= y + h) inside++ } }
+              exit inside > 0 }' "$f" || bad="$bad $(basename "$f")"
+done
+[ -z "$bad" ]
+ok $? "no point of a curve lies under the legend in figs. 8.4-8.8 and the Hill figures${bad:+:$bad}"
+grep -q "cp examples/appendix-b/\*.DAT build/figures/appendix-b-probe/" "$ROOT/docs/validation.md" &&
+    grep -q "printf '2 1 -0.1.n3 1 0.1.n' >build/figures/appendix-b-probe/FORCE.DAT" "$ROOT/docs/validation.md" &&
+    grep -q "cp build/figures/84-slow-both-wilson-0.0002.csv build/figures/84-slow-both-0.0002.csv" "$ROOT/docs/validation.md"
+ok $? "docs/validation.md's list of commands has the copy steps"
+
 # ---------------------------------------------------------------- refusals
 refuse() { # WHAT PATTERN ARGS...
     what=$1 pat=$2
