@@ -1,6 +1,7 @@
 #!/bin/sh
 # tools/validation.sh BUILD - thesis chapter 8 again (`make figures`):
-# rebuilds the example models with dmm-mkmuscle, runs every experiment,
+# rebuilds the example models with dmm-mkmuscle, runs every experiment
+# (and the standard experiments of a muscle in a limb, tools/experiments.sh),
 # draws docs/figures/*.svg and rewrites the generated blocks of
 # docs/validation.md (between "<!-- generated: NAME -->" and
 # "<!-- end: NAME -->"; the prose around them is left alone).
@@ -262,6 +263,10 @@ awk -v f0="$1" -v f1="$2" -v l0="$3" -v l1="$4" -v F="$F83" 'BEGIN {
     printf "| muscle_force at the tendon end (N) | %.1f | | |\n", F }' >"$W/blocks/table-8.3.md"
 run "$DMM" plot config $m "$W/83.csv" -o $FIG/fig8_3.svg \
     --title "Fig. 8.3: cat medial gastrocnemius, initial and final configuration"
+
+# ------------------------------------- the standard experiments (issue 18)
+# shellcheck source=tools/experiments.sh
+. tools/experiments.sh
 
 # ------------------------------------------------------- the doc's blocks
 sed 's#^#    #' "$W/commands.txt" >"$W/blocks/commands.md"

@@ -1,7 +1,7 @@
 #!/bin/sh
 # docs/validation.md's generated tables and docs/figures/*.svg are what
 # `make figures` makes with the current code: it is run in a copy of the
-# tree (docs, examples, tools/validation.sh; the binaries of BUILD_DIR)
+# tree (docs, examples, tools/validation.sh and experiments.sh; the binaries of BUILD_DIR)
 # and every file it writes must equal the committed one byte for byte.  A
 # change to the core's rounding fails here until `make figures` has been
 # run and its output committed.  Prints TAP.
@@ -17,7 +17,7 @@ trap 'rm -rf "$TMP"' EXIT
 T="$TMP/tree"
 mkdir -p "$T/tools" "$T/build"
 cp -r "$ROOT/docs" "$ROOT/examples" "$T/"
-cp "$ROOT/tools/validation.sh" "$T/tools/"
+cp "$ROOT/tools/validation.sh" "$ROOT/tools/experiments.sh" "$T/tools/"
 # the doc lists its commands with the default build directory
 ln -s "$BUILD/dmm" "$T/build/dmm"
 ln -s "$BUILD/dmm-mkmuscle" "$T/build/dmm-mkmuscle"
