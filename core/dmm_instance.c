@@ -59,15 +59,15 @@ uint32_t dmm_state_len(const dmm_model *m)
 }
 
 /* Scratch: the history terms hv, ha (2 per node each), rhs, dz, the
- * Jacobian; everything in it is written in a step before it is read (hv
- * also holds the constraints' share of the reactions in the outputs,
- * after the step's last use of it). */
+ * Jacobian, the constraints' share of the reactions; everything in it is
+ * written in a step before it is read. */
 uint32_t dmm_work_len(const dmm_model *m)
 {
     if (m == 0) {
         return 0u;
     }
-    return 4u * (uint32_t)m->n_nodes + 2u * (uint32_t)m->n_unknowns + m->jac_len;
+    return 4u * (uint32_t)m->n_nodes + 2u * (uint32_t)m->n_unknowns + m->jac_len +
+           (uint32_t)m->n_driven;
 }
 
 /* Index: pivots, the free DOFs (at most n_unknowns), the LU's reach. */
@@ -161,6 +161,7 @@ static void dmm_carve_work(dmm_instance *s, float *cur)
     s->rhs = dmm_take(&cur, m->n_unknowns);
     s->dz = dmm_take(&cur, m->n_unknowns);
     s->jac = dmm_take(&cur, m->jac_len);
+    s->rc = dmm_take(&cur, m->n_driven);
 }
 
 static void dmm_carve_index(dmm_instance *s, uint16_t *index)

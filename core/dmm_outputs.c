@@ -187,8 +187,7 @@ dmm_outcome dmm_outputs_eval(dmm_instance *s, float act)
     uint32_t ins = 2u * m->insertion;
     uint32_t org = 2u * m->origin;
     float fx, fp = 0.0f;
-    float *rp = s->hv; /* the constraints' share: scratch the step no
-                          longer needs (n_driven <= 2 n_nodes) */
+    float *rp = s->rc; /* the constraints' share, summed apart */
     dmm_outcome r;
     uint32_t k;
     for (k = 0; k < m->n_driven; k++) {

@@ -355,6 +355,8 @@ typedef struct {
     float *us, *vs;       /* [2 n_nodes] */
     /* scratch (dmm_storage.work), written in a step before it is read */
     float *hv, *ha;       /* [2 n_nodes] history terms of the step */
+    float *rc;            /* [n_driven] the constraints' share of the
+                             reactions (outputs) */
     float *jac;           /* [model->jac_len] */
     float *rhs;           /* [n_unknowns] */
     float *dz;            /* [n_unknowns] Newton correction */

@@ -33,10 +33,10 @@
  * Jacobian taken dense (tests/unit/test_storage.c holds these bounds to
  * the functions). */
 #define DMM_MAX_STATE_LEN                                                      \
-    (18 * DMM_MAX_NODES + 2 * DMM_MAX_PANELS + DMM_MAX_DOFS + 6 * DMM_MAX_BARS + \
-     4 * DMM_MAX_PANELS)
+    (24 * DMM_MAX_NODES + 6 * DMM_MAX_PANELS + 4 * DMM_MAX_DOFS + 10 * DMM_MAX_BARS)
 #define DMM_MAX_WORK_LEN                                                       \
-    (4 * DMM_MAX_NODES + 2 * DMM_MAX_UNKNOWNS + DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)
+    (4 * DMM_MAX_NODES + 2 * DMM_MAX_UNKNOWNS + DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS + \
+     DMM_MAX_DOFS)
 #define DMM_MAX_INDEX_LEN (5 * DMM_MAX_UNKNOWNS)
 
 #if DMM_MAX_UNKNOWNS > 32000
