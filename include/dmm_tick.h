@@ -12,8 +12,10 @@
  * The fault contract (docs/porting.md):
  *  - the call's validity (dmm_status) and what the step concluded
  *    (dmm_outcome, fault bits, counters) are reported apart;
- *  - inputs are checked before any arithmetic: an activation that is not
- *    finite or outside [0, 1], a configuration changed since init;
+ *  - inputs are checked before any arithmetic: an excitation (activation)
+ *    that is not finite or outside [0, 1], a drive or load not finite or
+ *    beyond the core's bounds, a muscle-tendon length not finite or <= 0,
+ *    a configuration changed since init;
  *  - a tick's fixed iterations are committed whenever their iterate
  *    evaluates, converged or not (real-time iteration, SPEC.md s. 7: the
  *    next tick goes on from it; the fault bits say how far it was); only
@@ -22,7 +24,8 @@
  *    from the last committed state;
  *  - after fault_after consecutive failed ticks the fault latches: the
  *    outputs go to the safe values (no force, the muscle at rest) and stay
- *    there, and the ticks do nothing, until dmm_tick_reset();
+ *    there, and the ticks do nothing, until dmm_tick_reset() or
+ *    dmm_tick_reset_inputs();
  *  - a failed or latched tick costs no more than a good one.
  *
  * Outputs are read in place through dmm_tick_output() (no copy is made):
@@ -43,6 +46,11 @@ typedef struct {
                                  count: the same work every tick) */
     uint16_t fault_after;     /* consecutive failed ticks that latch the
                                  fault; 0 -> DMM_TICK_FAULT_AFTER */
+    uint32_t model_hash;      /* dmm_tick_model_hash() of the one model this
+                                 configuration is for (a generated config
+                                 carries its model's, NAME_MODEL_HASH):
+                                 dmm_tick_init refuses another model with
+                                 DMM_ERR_ARGUMENT; 0: any model */
 } dmm_tick_config;
 
 #define DMM_TICK_FAULT_AFTER 10u
@@ -53,9 +61,14 @@ typedef struct {
 
 /* Fault bits: of this tick (dmm_tick_outputs.faults) and of every tick
  * since the last reset (.fault_history). */
-#define DMM_FAULT_INPUT 0x0001u         /* activation not finite or outside
-                                           [0, 1], or the configuration
-                                           changed since init: nothing done */
+#define DMM_FAULT_INPUT 0x0001u         /* an input not finite or out of
+                                           range (excitation outside [0, 1],
+                                           a drive or load beyond the core's
+                                           bounds, a muscle-tendon length
+                                           <= 0 or for a model without one
+                                           driven insertion x), or the
+                                           configuration changed since init:
+                                           nothing done */
 #define DMM_FAULT_INACCURATE 0x0002u    /* committed, but only within 10x
                                            tolerance */
 #define DMM_FAULT_NOT_CONVERGED 0x0004u /* beyond 10x tolerance: committed
@@ -69,18 +82,42 @@ typedef struct {
 #define DMM_FAULT_LATCHED 0x0080u       /* outputs are the safe values until
                                            dmm_tick_reset() */
 
-/* What a controller reads after each tick. */
+/* What a controller reads after each tick: the values of the committed
+ * state (SPEC.md s. 8; those of the last good tick while held, the safe
+ * values while latched), then what the last step attempted and the fault
+ * bookkeeping.  Arrays are the model's, in file order. */
 typedef struct {
     float muscle_force;        /* N, positive pulling insertion to origin */
     float muscle_length;       /* current / reference length */
+    float activation;          /* a(t) the force used */
+    float excitation;          /* e(t) as given (= activation unless the
+                                  model has activation dynamics) */
+    const float *reaction;     /* [n_driven] N: force the driver applies to
+                                  each driven DOF, model->driven order
+                                  (driving the insertion in x, it equals
+                                  muscle_force) */
+    float fibre_length;        /* mm: mean over the fibre bars (0: none) */
+    float fibre_velocity;      /* mm/s: mean elongation rate of the fibres */
+    float fibre_length_norm;   /* mean l / l_opt */
+    float fibre_velocity_norm; /* mean rate / (vmax l_opt) */
+    float tendon_force;        /* N: the one tendon bar ending at the
+                                  insertion (model->tendon); 0 if none */
+    float tendon_length;       /* mm; 0 if none */
+    float tendon_strain;       /* (l - l0) / l0; 0 if none */
+    float committed_constraint;/* max |V/V0 - 1| of the committed state (the
+                                  CSV's constraint column) */
     const float *bar_force;    /* [n_bars] N (fibres: bars of type 1) */
-    const float *bar_length;   /* [n_bars] mm: each fibre's length */
-    const float *bar_rate;     /* [n_bars] mm/s: each fibre's velocity */
+    const float *bar_length;   /* [n_bars] mm: each bar's length */
+    const float *bar_rate;     /* [n_bars] mm/s: each bar's elongation rate */
+    const float *bar_length_norm; /* [n_bars] fibres l / l_opt; others 0 */
+    const float *bar_rate_norm;   /* [n_bars] fibres rate / (vmax l_opt);
+                                     others 0 */
     const float *panel_alpha;  /* [n_panels] pinnation angle (deg) */
     const float *panel_volume; /* [n_panels] V / V0 */
     const float *lambda;       /* [n_panels] multipliers (N/mm^2) */
     float residual;            /* max |R| (N) of the last step attempted */
-    float constraint;          /* max |V/V0 - 1| of the last step attempted */
+    float constraint;          /* max |V/V0 - 1| at the solve point of the
+                                  last step attempted */
     uint8_t outcome;           /* dmm_outcome of the last step attempted */
     uint16_t faults;           /* DMM_FAULT_* of this tick */
     uint16_t fault_history;    /* DMM_FAULT_* since init or reset */
@@ -98,22 +135,38 @@ typedef struct {
     uint8_t latched;
 } dmm_tick;
 
-/* A configuration with the defaults for period dt and iterations. */
+/* A configuration with the defaults for period dt and iterations (for any
+ * model: model_hash 0). */
 dmm_tick_config dmm_tick_config_default(float dt, uint16_t iterations);
+
+/* A hash of every value of a model (counts, indices, floats by their
+ * bits), never 0; what dmmgen writes as NAME_MODEL_HASH into the model's
+ * config.  The model must pass dmm_model_check(); 0 for NULL. */
+uint32_t dmm_tick_model_hash(const dmm_model *model);
 
 /* Initialises the instance at rest.  mem: arrays of at least the
  * generated NAME_STATE_LEN, NAME_WORK_LEN and NAME_INDEX_LEN (the core's
  * dmm_state_len() and friends).  Returns DMM_OK, DMM_ERR_ARGUMENT (bad
- * config: iterations 0 included), DMM_ERR_MODEL or DMM_ERR_MEMORY. */
+ * config: iterations 0 included; or cfg->model_hash is not 0 and not this
+ * model's: a generated config used with another model), DMM_ERR_MODEL or
+ * DMM_ERR_MEMORY. */
 dmm_status dmm_tick_init(dmm_tick *t, const dmm_model *model,
                          const dmm_tick_config *cfg, const dmm_storage *mem);
 
-/* Back to rest with activation a0 in [0, 1]; clears a latched fault, the
- * fault bits and the counters. */
+/* Back to rest with activation a0 in [0, 1]: dmm_tick_reset_inputs with
+ * excitation a0, the driven DOFs at 0 and the model's loads. */
 dmm_status dmm_tick_reset(dmm_tick *t, float a0);
 
-/* One control period with the inputs in (dmm_inputs: the activation, and
- * the driven displacements in the model's order).
+/* Back to t = 0 with the inputs at t = 0 (the core's dmm_reset_inputs:
+ * a(0) = e(0) = in->excitation; in->drive NULL: 0, the muscle at rest in
+ * its reference geometry; in->load NULL: the model's magnitudes); clears a
+ * latched fault, the fault bits and the counters.  DMM_ERR_ARGUMENT: an
+ * input not finite or out of range, nothing changed (a latch stays). */
+dmm_status dmm_tick_reset_inputs(dmm_tick *t, const dmm_inputs *in);
+
+/* One control period with the inputs in at its end (dmm_inputs: the
+ * excitation, the driven displacements in model->driven order, the load
+ * magnitudes in model->load order; a NULL array holds them).
  *  DMM_OK               outputs are those of the new state (faults may
  *                       still say DMM_FAULT_INACCURATE);
  *  DMM_ERR_STEP_FAILED  the step failed: outputs held (faults say why);
@@ -123,8 +176,30 @@ dmm_status dmm_tick_reset(dmm_tick *t, float a0);
  * Every failure counts towards the latch. */
 dmm_status dmm_tick_step_inputs(dmm_tick *t, const dmm_inputs *in);
 
-/* dmm_tick_step_inputs with the activation only. */
+/* dmm_tick_step_inputs with the activation (excitation) only. */
 dmm_status dmm_tick_step(dmm_tick *t, float activation);
+
+/* 1 when dmm_tick_step_mtu() can drive the model: its one driven DOF is
+ * the insertion's x and the origin is fixed in x (the generated header's
+ * NAME_MTU_DRIVEN says the same); else 0. */
+int dmm_tick_mtu_model(const dmm_model *model);
+
+/* The muscle-tendon unit's length, for the common model whose one driven
+ * DOF is the insertion's x, with the origin fixed in x: its length L (mm)
+ * is the insertion-origin distance along x, |model->muscle_len0| at rest,
+ * so the insertion's drive is u = L - |muscle_len0| (negated for a
+ * mirrored muscle, muscle_len0 < 0, whose insertion lies at smaller x).
+ * DMM_OK and *drive = u; DMM_ERR_ARGUMENT for another model (driven DOFs
+ * not exactly the insertion's x, or the origin free in x) or a length that
+ * is not finite and > 0.  Books nothing: for dmm_tick_reset_inputs, or a
+ * step that also has loads. */
+dmm_status dmm_tick_mtu_drive(const dmm_tick *t, float mtu_length_mm, float *drive);
+
+/* One control period from an excitation and the muscle-tendon length at
+ * its end (dmm_tick_mtu_drive; loads held): as dmm_tick_step_inputs.  A
+ * model dmm_tick_mtu_drive refuses, or a length not finite or <= 0, is an
+ * invalid input: DMM_ERR_ARGUMENT, DMM_FAULT_INPUT, outputs held. */
+dmm_status dmm_tick_step_mtu(dmm_tick *t, float excitation, float mtu_length_mm);
 
 /* The outputs, in place. */
 const dmm_tick_outputs *dmm_tick_output(const dmm_tick *t);

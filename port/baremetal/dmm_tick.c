@@ -4,28 +4,160 @@
  */
 #include "dmm_tick.h"
 
+#include <float.h>
+#include <string.h>
+
 dmm_tick_config dmm_tick_config_default(float dt, uint16_t iterations)
 {
     dmm_tick_config c;
     c.core = dmm_settings_default(dt);
     c.core.iterations = iterations;
     c.fault_after = 0u;
+    c.model_hash = 0u;
     return c;
 }
 
-/* Points the output view at the instance's published values. */
+/* ------------------------------------------------------------ the hash */
+/* FNV-1a (32 bits) over 32-bit words, low byte first: the same on every
+ * target whatever its byte order or struct padding. */
+static uint32_t dmm_tick_mix(uint32_t h, uint32_t w)
+{
+    int k;
+    for (k = 0; k < 4; k++) {
+        h = (h ^ (w & 0xFFu)) * 16777619u;
+        w >>= 8;
+    }
+    return h;
+}
+
+static uint32_t dmm_tick_mixf(uint32_t h, const float *x, uint32_t n)
+{
+    uint32_t k, w;
+    for (k = 0; k < n; k++) {
+        memcpy(&w, &x[k], sizeof w);
+        h = dmm_tick_mix(h, w);
+    }
+    return h;
+}
+
+static uint32_t dmm_tick_mixi(uint32_t h, const int16_t *x, uint32_t n)
+{
+    uint32_t k;
+    for (k = 0; k < n; k++) {
+        h = dmm_tick_mix(h, (uint32_t)(uint16_t)x[k]);
+    }
+    return h;
+}
+
+static uint32_t dmm_tick_mixu(uint32_t h, const uint16_t *x, uint32_t n)
+{
+    uint32_t k;
+    for (k = 0; k < n; k++) {
+        h = dmm_tick_mix(h, x[k]);
+    }
+    return h;
+}
+
+static uint32_t dmm_tick_hash_elements(uint32_t h, const dmm_model *m)
+{
+    uint32_t k;
+    for (k = 0; k < m->n_loads; k++) {
+        h = dmm_tick_mix(h, m->load[k].dof);
+        h = dmm_tick_mixf(h, &m->load[k].magnitude, 1u);
+    }
+    for (k = 0; k < m->n_bars; k++) {
+        const dmm_bar *b = &m->bar[k];
+        h = dmm_tick_mixu(h, b->node, 2u);
+        h = dmm_tick_mixi(h, b->unk, 4u);
+        h = dmm_tick_mix(h, (uint32_t)b->type | (uint32_t)b->law << 8);
+        h = dmm_tick_mixf(h, b->d0, 2u);
+        h = dmm_tick_mixf(h, &b->len0, 1u);
+        h = dmm_tick_mixf(h, &b->stiff, 1u);
+        h = dmm_tick_mixf(h, &b->inv_lopt, 1u);
+        h = dmm_tick_mixf(h, &b->inv_vmax, 1u);
+        h = dmm_tick_mixf(h, &b->toe, 1u);
+    }
+    for (k = 0; k < m->n_panels; k++) {
+        const dmm_panel *p = &m->panel[k];
+        h = dmm_tick_mixu(h, p->node, 4u);
+        h = dmm_tick_mixi(h, p->unk, 8u);
+        h = dmm_tick_mixi(h, &p->lam, 1u);
+        h = dmm_tick_mixf(h, &p->vol0, 1u);
+        h = dmm_tick_mixf(h, &p->orient, 1u);
+    }
+    return h;
+}
+
+uint32_t dmm_tick_model_hash(const dmm_model *m)
+{
+    uint32_t h = 2166136261u;
+    uint16_t c[11];
+    float f[5];
+    if (m == 0) {
+        return 0u;
+    }
+    c[0] = m->n_nodes;
+    c[1] = m->n_bars;
+    c[2] = m->n_panels;
+    c[3] = m->n_unknowns;
+    c[4] = m->origin;
+    c[5] = m->insertion;
+    c[6] = (uint16_t)(m->force_length | m->act_dynamics << 4 | m->jac_kind << 8);
+    c[7] = m->band;
+    c[8] = m->n_driven;
+    c[9] = m->n_loads;
+    c[10] = (uint16_t)m->tendon;
+    f[0] = m->muscle_len0;
+    f[1] = m->lambda0;
+    f[2] = m->force_scale;
+    f[3] = m->tau_act;
+    f[4] = m->tau_deact;
+    h = dmm_tick_mixu(h, c, 11u);
+    h = dmm_tick_mix(h, m->jac_len);
+    h = dmm_tick_mixf(h, f, 5u);
+    h = dmm_tick_mixf(h, m->x0, 2u * m->n_nodes);
+    h = dmm_tick_mixi(h, m->unk, 2u * m->n_nodes);
+    h = dmm_tick_mixu(h, m->driven, m->n_driven);
+    h = dmm_tick_mixf(h, m->mass, m->n_nodes);
+    h = dmm_tick_hash_elements(h, m);
+    return h != 0u ? h : 1u;
+}
+
+/* ---------------------------------------------------------- the view */
+/* Points the output view at a bank of outputs: the instance's published
+ * one, or the safe values of a latch. */
+static void dmm_tick_view(dmm_tick *t, const dmm_outputs *src, const float *lambda,
+                          float activation, float excitation)
+{
+    dmm_tick_outputs *o = &t->out;
+    o->muscle_force = src->muscle_force;
+    o->muscle_length = src->muscle_length;
+    o->activation = activation;
+    o->excitation = excitation;
+    o->reaction = src->reaction;
+    o->fibre_length = src->fibre_length;
+    o->fibre_velocity = src->fibre_velocity;
+    o->fibre_length_norm = src->fibre_length_norm;
+    o->fibre_velocity_norm = src->fibre_velocity_norm;
+    o->tendon_force = src->tendon_force;
+    o->tendon_length = src->tendon_length;
+    o->tendon_strain = src->tendon_strain;
+    o->committed_constraint = src->constraint;
+    o->bar_force = src->bar_force;
+    o->bar_length = src->bar_length;
+    o->bar_rate = src->bar_rate;
+    o->bar_length_norm = src->bar_length_norm;
+    o->bar_rate_norm = src->bar_rate_norm;
+    o->panel_alpha = src->panel_alpha;
+    o->panel_volume = src->panel_volume;
+    o->lambda = lambda;
+}
+
+/* The view of the instance's committed state. */
 static void dmm_tick_publish(dmm_tick *t)
 {
     const dmm_instance *s = &t->core;
-    dmm_tick_outputs *o = &t->out;
-    o->muscle_force = s->out.muscle_force;
-    o->muscle_length = s->out.muscle_length;
-    o->bar_force = s->out.bar_force;
-    o->bar_length = s->out.bar_length;
-    o->bar_rate = s->out.bar_rate;
-    o->panel_alpha = s->out.panel_alpha;
-    o->panel_volume = s->out.panel_volume;
-    o->lambda = s->lambda;
+    dmm_tick_view(t, &s->out, s->lambda, s->activation, s->excitation);
 }
 
 /* Has the instance's configuration been changed since init (by a stray
@@ -63,6 +195,12 @@ dmm_status dmm_tick_init(dmm_tick *t, const dmm_model *model,
     if (t == 0 || cfg == 0 || cfg->core.iterations == 0u) {
         return DMM_ERR_ARGUMENT;
     }
+    /* a generated configuration is for its own model only: checked once
+       the tables are known to be sound enough to read */
+    if (cfg->model_hash != 0u && model != 0 && dmm_model_check(model) == DMM_OK &&
+        dmm_tick_model_hash(model) != cfg->model_hash) {
+        return DMM_ERR_ARGUMENT;
+    }
     t->cfg = *cfg;
     if (t->cfg.fault_after == 0u) {
         t->cfg.fault_after = (uint16_t)DMM_TICK_FAULT_AFTER;
@@ -75,14 +213,14 @@ dmm_status dmm_tick_init(dmm_tick *t, const dmm_model *model,
     return st;
 }
 
-dmm_status dmm_tick_reset(dmm_tick *t, float a0)
+dmm_status dmm_tick_reset_inputs(dmm_tick *t, const dmm_inputs *in)
 {
     dmm_status st;
     if (t == 0 || t->core.model == 0) {
         return DMM_ERR_ARGUMENT;
     }
     t->core.cfg = t->cfg.core;
-    st = dmm_reset(&t->core, a0);
+    st = dmm_reset_inputs(&t->core, in);
     if (st == DMM_OK) {
         dmm_tick_clear(t);
         dmm_tick_publish(t);
@@ -90,9 +228,15 @@ dmm_status dmm_tick_reset(dmm_tick *t, float a0)
     return st;
 }
 
+dmm_status dmm_tick_reset(dmm_tick *t, float a0)
+{
+    dmm_inputs in = {a0, 0, 0};
+    return dmm_tick_reset_inputs(t, &in);
+}
+
 /* The safe outputs of a latched fault, in the core's spare output bank and
  * multiplier array (no step runs while latched): the muscle at rest in its
- * reference geometry, no pressure. */
+ * reference geometry, no activation, no pressure. */
 static void dmm_tick_latch(dmm_tick *t)
 {
     dmm_instance *s = &t->core;
@@ -102,14 +246,7 @@ static void dmm_tick_latch(dmm_tick *t)
     for (k = 0; k < s->model->n_panels; k++) {
         s->lams[k] = 0.0f;
     }
-    t->out.muscle_force = safe->muscle_force;
-    t->out.muscle_length = safe->muscle_length;
-    t->out.bar_force = safe->bar_force;
-    t->out.bar_length = safe->bar_length;
-    t->out.bar_rate = safe->bar_rate;
-    t->out.panel_alpha = safe->panel_alpha;
-    t->out.panel_volume = safe->panel_volume;
-    t->out.lambda = s->lams;
+    dmm_tick_view(t, safe, s->lams, 0.0f, 0.0f);
     t->latched = 1u;
 }
 
@@ -137,20 +274,18 @@ static dmm_status dmm_tick_fail(dmm_tick *t, uint16_t faults, dmm_status st)
     return st;
 }
 
-dmm_status dmm_tick_step_inputs(dmm_tick *t, const dmm_inputs *in)
+/* One tick with inputs in; usable 0: inputs the caller already found
+ * invalid (booked as the core's refusal would be). */
+static dmm_status dmm_tick_advance(dmm_tick *t, const dmm_inputs *in, int usable)
 {
-    dmm_tick_outputs *o;
+    dmm_tick_outputs *o = &t->out;
     dmm_status st;
-    if (t == 0) {
-        return DMM_ERR_ARGUMENT;
-    }
-    o = &t->out;
     o->ticks++;
     if (t->latched) {
         o->faults = DMM_FAULT_LATCHED;
         return DMM_ERR_LATCHED;
     }
-    if (!dmm_tick_config_intact(t)) {
+    if (!usable || !dmm_tick_config_intact(t)) {
         return dmm_tick_fail(t, DMM_FAULT_INPUT, DMM_ERR_ARGUMENT);
     }
     st = dmm_step_inputs(&t->core, in);
@@ -172,10 +307,57 @@ dmm_status dmm_tick_step_inputs(dmm_tick *t, const dmm_inputs *in)
     return DMM_OK;
 }
 
+dmm_status dmm_tick_step_inputs(dmm_tick *t, const dmm_inputs *in)
+{
+    if (t == 0) {
+        return DMM_ERR_ARGUMENT;
+    }
+    return dmm_tick_advance(t, in, 1);
+}
+
 dmm_status dmm_tick_step(dmm_tick *t, float activation)
 {
     dmm_inputs in = {activation, 0, 0};
     return dmm_tick_step_inputs(t, &in);
+}
+
+/* ---------------------------------------- the muscle-tendon length */
+/* The model's one driven DOF is the insertion's x, and the origin's x is
+ * fixed: the insertion-origin distance along x is the length. */
+int dmm_tick_mtu_model(const dmm_model *m)
+{
+    return m != 0 && m->n_driven == 1u && m->driven != 0 &&
+           m->driven[0] == 2u * (uint32_t)m->insertion &&
+           m->unk[2u * (uint32_t)m->origin] == DMM_FIXED && m->muscle_len0 != 0.0f;
+}
+
+dmm_status dmm_tick_mtu_drive(const dmm_tick *t, float mtu_length_mm, float *drive)
+{
+    float len0;
+    if (t == 0 || drive == 0 || !dmm_tick_mtu_model(t->core.model) ||
+        !(mtu_length_mm > 0.0f && mtu_length_mm <= FLT_MAX)) { /* NaN fails */
+        return DMM_ERR_ARGUMENT;
+    }
+    /* x_ins - x_org = len0 + u: for len0 > 0 the length is len0 + u, for
+       a mirrored muscle -(len0 + u); L - |len0| and its negation, exact */
+    len0 = t->core.model->muscle_len0;
+    *drive = len0 > 0.0f ? mtu_length_mm - len0 : -(mtu_length_mm + len0);
+    return DMM_OK;
+}
+
+dmm_status dmm_tick_step_mtu(dmm_tick *t, float excitation, float mtu_length_mm)
+{
+    float u = 0.0f;
+    dmm_inputs in;
+    int usable;
+    if (t == 0) {
+        return DMM_ERR_ARGUMENT;
+    }
+    usable = dmm_tick_mtu_drive(t, mtu_length_mm, &u) == DMM_OK;
+    in.excitation = excitation;
+    in.drive = &u;
+    in.load = 0;
+    return dmm_tick_advance(t, &in, usable);
 }
 
 const dmm_tick_outputs *dmm_tick_output(const dmm_tick *t)
