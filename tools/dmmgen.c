@@ -2,7 +2,9 @@
  * dmmgen.c - model tables for firmware: reads a thesis-style model
  * directory with the CLI's own reader (same checks, same messages) and
  * writes NAME_model.h / NAME_model.c with const tables of the built model,
- * its run configuration and activation schedule.
+ * its run configuration and schedule (the activation or excitation, the
+ * motion of the driven DOFs and the loads in time), and in the header the
+ * layout of its inputs (counts, what each is, a struct of those sizes).
  *
  *   dmmgen MODEL_DIR --name NAME -o DIR [--set key=value]...
  *
@@ -167,6 +169,31 @@ static void gen_model_struct(gen_out *o, const dmm_model *m)
             m->n_loads != 0u ? load : "0", o->name, m->n_panels != 0u ? panel : "0");
 }
 
+/* The samples of an input series, for the schedule: NAME_WHAT_t[len] and
+ * NAME_WHAT_v[cols * len] (column c at c * len, as dmm_series). */
+static void gen_series_tables(gen_out *o, const char *what, const dmm_series *sr)
+{
+    char t[32], v[32];
+    if (sr->len == 0u) {
+        return;
+    }
+    snprintf(t, sizeof t, "%s_t", what);
+    snprintf(v, sizeof v, "%s_v", what);
+    gen_floats(o, t, sr->t, sr->len);
+    gen_floats(o, v, sr->v, sr->cols * sr->len);
+}
+
+/* The schedule's field of that series (its tables' names). */
+static void gen_series(gen_out *o, const char *what, const dmm_series *sr)
+{
+    if (sr->len == 0u) {
+        fprintf(o->f, "    .%s = {.t = 0, .v = 0, .len = 0, .cols = 0},\n", what);
+        return;
+    }
+    fprintf(o->f, "    .%s = {.t = %s_%s_t, .v = %s_%s_v, .len = %u, .cols = %u},\n", what,
+            o->name, what, o->name, what, (unsigned)sr->len, (unsigned)sr->cols);
+}
+
 static void gen_run(gen_out *o, const dmm_params *p)
 {
     char b[6][40];
@@ -174,6 +201,8 @@ static void gen_run(gen_out *o, const dmm_params *p)
         gen_floats(o, "act_t", p->sched.table_t, p->sched.table_len);
         gen_floats(o, "act_a", p->sched.table_a, p->sched.table_len);
     }
+    gen_series_tables(o, "motion", &p->sched.motion);
+    gen_series_tables(o, "loads", &p->sched.loads);
     fprintf(o->f,
             "const dmm_tick_config %s_config = {\n"
             "    .core = {\n        .dt = %s,\n        .theta = %s,\n        .beta = %s,\n"
@@ -186,10 +215,16 @@ static void gen_run(gen_out *o, const dmm_params *p)
     fprintf(o->f,
             "        .max_iterations = %u,\n        .tol_residual = %s,\n"
             "        .tol_constraint = %s,\n        .max_step = %s,\n    },\n"
-            "    .fault_after = 0,\n};\n\n",
+            "    .fault_after = 0,\n"
+            "    .model_hash = %s_MODEL_HASH, /* dmm_tick_init refuses another model */\n"
+            "};\n\n",
             (unsigned)p->cfg.max_iterations, gen_float(p->cfg.tol_residual, b[0]),
-            gen_float(p->cfg.tol_constraint, b[1]), gen_float(p->cfg.max_step, b[2]));
+            gen_float(p->cfg.tol_constraint, b[1]), gen_float(p->cfg.max_step, b[2]), o->up);
     fprintf(o->f,
+            "/* The run of the model's files, for a replay (dmm_run.h: what `dmm run`\n"
+            " * feeds the core at every step): the time grid, the activation ramp or\n"
+            " * table (the excitation with activation dynamics), the motion of the\n"
+            " * driven DOFs and the loads in time (empty: held). */\n"
             "const dmm_schedule %s_schedule = {\n"
             "    .start_time = %s,\n    .duration = %s,\n    .dt = %s,\n"
             "    .activation = %s,\n    .ramp_time = %s,\n",
@@ -198,11 +233,14 @@ static void gen_run(gen_out *o, const dmm_params *p)
             gen_float(p->sched.activation, b[3]), gen_float(p->sched.ramp_time, b[4]));
     if (p->sched.table_len > 0u) {
         fprintf(o->f, "    .table_t = %s_act_t,\n    .table_a = %s_act_a,\n"
-                      "    .table_len = %u,\n};\n",
+                      "    .table_len = %u,\n",
                 o->name, o->name, (unsigned)p->sched.table_len);
     } else {
-        fprintf(o->f, "    .table_t = 0,\n    .table_a = 0,\n    .table_len = 0,\n};\n");
+        fprintf(o->f, "    .table_t = 0,\n    .table_a = 0,\n    .table_len = 0,\n");
     }
+    gen_series(o, "motion", &p->sched.motion);
+    gen_series(o, "loads", &p->sched.loads);
+    fprintf(o->f, "};\n");
 }
 
 /* FNV-1a, 64 bits, over each input file's base name and bytes. */
@@ -225,7 +263,7 @@ static uint64_t gen_hash_file(uint64_t h, const char *path)
 
 static uint64_t gen_hash(const dmm_input *in)
 {
-    const char *files[7];
+    const char *files[9];
     uint64_t h = 14695981039346656037ull;
     int k;
     files[0] = in->nodes_path;
@@ -235,7 +273,9 @@ static uint64_t gen_hash(const dmm_input *in)
     files[4] = in->panel_path;
     files[5] = in->params_path;
     files[6] = in->p.activation_file;
-    for (k = 0; k < 7; k++) {
+    files[7] = in->p.motion_file;
+    files[8] = in->p.load_file;
+    for (k = 0; k < 9; k++) {
         if (files[k][0] != '\0') {
             h = gen_hash_file(h, files[k]);
         }
@@ -251,6 +291,119 @@ static void gen_banner(gen_out *o, const char *what, const char *model_name,
             " * '%s' (input files FNV-1a-64 %016llx).  Do not edit: regenerate\n"
             " * with `make gen` (tools/dmmgen.c).  Units: mm, N, s, t.\n */\n",
             o->name, what, model_name, (unsigned long long)hash);
+}
+
+/* "SUPPORT.DAT" of a path: the base name, so the tables do not depend on
+ * where the model lies. */
+static const char *gen_base(const char *path)
+{
+    const char *b = strrchr(path, '/');
+    return b != NULL ? b + 1 : path;
+}
+
+/* "u7x": a DOF as the CSV and the input files' labels name it. */
+static void gen_dof(unsigned dof, char *buf, size_t cap, int upper)
+{
+    snprintf(buf, cap, "%c%u%c", upper ? 'U' : 'u', dof / 2u + 1u,
+             (dof & 1u) ? (upper ? 'Y' : 'y') : (upper ? 'X' : 'x'));
+}
+
+/* The model's inputs: the counts, what each entry is (driven DOFs in
+ * SUPPORT.DAT order, loads in FORCE.DAT order, with index macros), a
+ * struct with arrays of exactly those sizes, its rest value and the
+ * dmm_inputs it stands for. */
+static void gen_inputs(gen_out *o, const dmm_input *in)
+{
+    const dmm_model *m = &in->model;
+    char dof[16], b[40];
+    unsigned k;
+    int mtu = dmm_tick_mtu_model(m);
+    fprintf(o->f,
+            "/* Identity of the model (dmm_tick_model_hash): %s_config carries it,\n"
+            " * and dmm_tick_init refuses the config with another model. */\n"
+            "#define %s_MODEL_HASH 0x%08lxu\n\n",
+            o->name, o->up, (unsigned long)dmm_tick_model_hash(m));
+    fprintf(o->f,
+            "/* The muscle-tendon length at rest, |muscle_len0| (mm): the origin-\n"
+            " * insertion distance along x%s.  %s_MTU_DRIVEN is 1 when\n"
+            " * dmm_tick_step_mtu() can drive the model: its one driven DOF is the\n"
+            " * insertion's x (node %u) and the origin (node %u) is fixed in x. */\n"
+            "#define %s_MUSCLE_LEN0 %s\n#define %s_MTU_DRIVEN %d\n\n",
+            m->muscle_len0 < 0.0f ? " (mirrored: the insertion lies at smaller x)" : "",
+            o->up, (unsigned)m->insertion + 1u, (unsigned)m->origin + 1u, o->up,
+            gen_float(m->muscle_len0 < 0.0f ? -m->muscle_len0 : m->muscle_len0, b), o->up,
+            mtu);
+    fprintf(o->f,
+            "/* The inputs of a tick (dmm_inputs), at its end time:\n"
+            " *   excitation  in [0, 1]: %s\n",
+            m->act_dynamics == (uint8_t)DMM_ACT_FIRST_ORDER
+                ? "the excitation, through first-order activation dynamics"
+                : "the activation itself (no activation dynamics)");
+    if (m->n_driven == 0u) {
+        fprintf(o->f, " *   drive       none: no DOF is driven (SUPPORT.DAT value 2)\n");
+    }
+    for (k = 0; k < m->n_driven; k++) {
+        unsigned d = m->driven[k];
+        gen_dof(d, dof, sizeof dof, 0);
+        fprintf(o->f, " *   drive[%u]    node %u %c (%s), %s line %u: displacement (mm)\n", k,
+                d / 2u + 1u, (d & 1u) ? 'y' : 'x', dof, gen_base(in->support_path),
+                (unsigned)in->support_line[d]);
+    }
+    if (m->n_loads == 0u) {
+        fprintf(o->f, " *   load        none: no FORCE.DAT line\n");
+    }
+    for (k = 0; k < m->n_loads; k++) {
+        unsigned d = m->load[k].dof;
+        gen_dof(d, dof, sizeof dof, 0);
+        fprintf(o->f, " *   load[%u]     node %u %c (%s), %s line %u: magnitude (N), %.9g at rest\n",
+                k, d / 2u + 1u, (d & 1u) ? 'y' : 'x', dof, gen_base(in->force_path),
+                (unsigned)in->force_line[d], (double)m->load[k].magnitude);
+    }
+    fprintf(o->f, " * Their indices by DOF: */\n");
+    for (k = 0; k < m->n_driven; k++) {
+        gen_dof(m->driven[k], dof, sizeof dof, 1);
+        fprintf(o->f, "#define %s_DRIVE_%s %uu\n", o->up, dof, k);
+    }
+    for (k = 0; k < m->n_loads; k++) {
+        gen_dof(m->load[k].dof, dof, sizeof dof, 1);
+        fprintf(o->f, "#define %s_LOAD_%s %uu\n", o->up, dof, k);
+    }
+    fprintf(o->f,
+            "\n/* The inputs with the model's sizes: fill them every tick and pass\n"
+            " * %s_inputs_to_dmm(&in) to dmm_tick_step_inputs(). */\n"
+            "typedef struct {\n    float excitation;\n", o->name);
+    if (m->n_driven != 0u) {
+        fprintf(o->f, "    float drive[%s_N_DRIVEN]; /* mm, %s_DRIVE_* */\n", o->up, o->up);
+    } else {
+        fprintf(o->f, "    float drive[1];  /* unused: no driven DOF */\n");
+    }
+    if (m->n_loads != 0u) {
+        fprintf(o->f, "    float load[%s_N_LOADS];  /* N, %s_LOAD_* */\n", o->up, o->up);
+    } else {
+        fprintf(o->f, "    float load[1];   /* unused: no load */\n");
+    }
+    fprintf(o->f, "} %s_inputs;\n\n", o->name);
+    fprintf(o->f,
+            "/* At rest: excitation 0, the driven DOFs at 0, the loads at their\n"
+            " * FORCE.DAT magnitudes:  %s_inputs in = %s_INPUTS_REST; */\n"
+            "#define %s_INPUTS_REST {0.0f, {", o->name, o->up, o->up);
+    for (k = 0; k < (m->n_driven != 0u ? m->n_driven : 1u); k++) {
+        fprintf(o->f, "%s0.0f", k != 0u ? ", " : "");
+    }
+    fprintf(o->f, "}, {");
+    for (k = 0; k < (m->n_loads != 0u ? m->n_loads : 1u); k++) {
+        fprintf(o->f, "%s%s", k != 0u ? ", " : "",
+                m->n_loads != 0u ? gen_float(m->load[k].magnitude, b) : "0.0f");
+    }
+    fprintf(o->f, "}}\n\n");
+    fprintf(o->f,
+            "/* The dmm_inputs of in (its arrays, not a copy: in must outlive the\n"
+            " * call it is passed to). */\n"
+            "static inline dmm_inputs %s_inputs_to_dmm(const %s_inputs *in)\n{\n"
+            "    dmm_inputs x;\n    x.excitation = in->excitation;\n"
+            "    x.drive = %s\n    x.load = %s\n    return x;\n}\n\n",
+            o->name, o->name, m->n_driven != 0u ? "in->drive;" : "0; /* no driven DOF */",
+            m->n_loads != 0u ? "in->load;" : "0; /* no load: the model's */");
 }
 
 static void gen_header(gen_out *o, const dmm_input *in, const char *model_name,
@@ -285,6 +438,7 @@ static void gen_header(gen_out *o, const dmm_input *in, const char *model_name,
             o->name, o->up, o->name, o->up, o->name, o->up, o->up,
             (unsigned long)dmm_state_len(m), o->up, (unsigned long)dmm_work_len(m), o->up,
             (unsigned long)dmm_index_len(m));
+    gen_inputs(o, in);
     fprintf(o->f,
             "extern const dmm_model %s_model;\nextern const dmm_tick_config %s_config;\n"
             "extern const dmm_schedule %s_schedule;\n\n"

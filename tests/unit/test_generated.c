@@ -67,6 +67,10 @@ static void test_tables_equal_the_files(void **state)
         assert_memory_equal(a->unk, b->unk, sizeof a->unk);
     }
     assert_int_equal(dmm_model_check(g), DMM_OK);
+    /* the hash the generator wrote is the one the tick computes, on the
+       model built from the files as on the tables */
+    assert_true(dmm_tick_model_hash(f) == APPENDIX_B_MODEL_HASH);
+    assert_true(dmm_tick_model_hash(g) == APPENDIX_B_MODEL_HASH);
 }
 
 static void test_schedule_and_config_equal_the_files(void **state)

@@ -15,6 +15,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "appendix_b_model.h"
 #include "dmm_test.h"
 #include "dmm_tick.h"
 
@@ -422,6 +423,38 @@ static void test_config_with_a_model_hash(void **state)
     assert_int_equal(dmm_tick_init(&ti, &b, &cfg, &mem), DMM_OK);
 }
 
+/* The generated tables: their config names them, their inputs struct has
+ * their sizes and its rest value their loads. */
+static void test_generated_config_and_inputs(void **state)
+{
+    static dmm_model_store store;
+    dmm_model m;
+    dmm_storage mem = dmm_test_mem(&ti_store);
+    appendix_b_inputs in = APPENDIX_B_INPUTS_REST;
+    dmm_inputs x = appendix_b_inputs_to_dmm(&in);
+    uint32_t k;
+    (void)state;
+    assert_true(dmm_tick_model_hash(&appendix_b_model) == APPENDIX_B_MODEL_HASH);
+    assert_true(appendix_b_config.model_hash == APPENDIX_B_MODEL_HASH);
+    ti_build(TI_DRIVE_X, &store, &m);
+    assert_int_equal(dmm_tick_init(&ti, &m, &appendix_b_config, &mem), DMM_ERR_ARGUMENT);
+    assert_int_equal(dmm_tick_init(&ti, &appendix_b_model, &appendix_b_config, &mem), DMM_OK);
+    assert_int_equal(APPENDIX_B_MTU_DRIVEN, dmm_tick_mtu_model(&appendix_b_model));
+    assert_true(APPENDIX_B_MUSCLE_LEN0 == appendix_b_model.muscle_len0);
+    assert_int_equal(sizeof in.load, APPENDIX_B_N_LOADS * sizeof(float));
+    assert_true(x.drive == NULL && x.load == in.load && x.excitation == 0.0f);
+    for (k = 0; k < APPENDIX_B_N_LOADS; k++) {
+        assert_true(in.load[k] == appendix_b_model.load[k].magnitude);
+        assert_int_equal(appendix_b_model.load[k].dof, k); /* every DOF, in order */
+    }
+    assert_int_equal(APPENDIX_B_LOAD_U3Y, 5u);
+    /* the struct's inputs step the tick as the raw ones do */
+    in.excitation = 0.3f;
+    x = appendix_b_inputs_to_dmm(&in);
+    assert_int_equal(dmm_tick_step_inputs(&ti, &x), DMM_OK);
+    assert_true(dmm_tick_output(&ti)->activation == 0.3f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -433,6 +466,7 @@ int main(void)
         cmocka_unit_test(test_bad_drives_and_loads_are_refused_and_latch),
         cmocka_unit_test(test_reset_with_inputs),
         cmocka_unit_test(test_config_with_a_model_hash),
+        cmocka_unit_test(test_generated_config_and_inputs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -97,8 +97,13 @@ const dmm_tick_config appendix_b_config = {
         .max_step = 0.0f,
     },
     .fault_after = 0,
+    .model_hash = APPENDIX_B_MODEL_HASH, /* dmm_tick_init refuses another model */
 };
 
+/* The run of the model's files, for a replay (dmm_run.h: what `dmm run`
+ * feeds the core at every step): the time grid, the activation ramp or
+ * table (the excitation with activation dynamics), the motion of the
+ * driven DOFs and the loads in time (empty: held). */
 const dmm_schedule appendix_b_schedule = {
     .start_time = 0.0f,
     .duration = 1.0f,
@@ -108,4 +113,6 @@ const dmm_schedule appendix_b_schedule = {
     .table_t = 0,
     .table_a = 0,
     .table_len = 0,
+    .motion = {.t = 0, .v = 0, .len = 0, .cols = 0},
+    .loads = {.t = 0, .v = 0, .len = 0, .cols = 0},
 };

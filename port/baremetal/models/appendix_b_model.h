@@ -35,6 +35,61 @@ extern "C" {
 #define APPENDIX_B_WORK_LEN 51u
 #define APPENDIX_B_INDEX_LEN 25u
 
+/* Identity of the model (dmm_tick_model_hash): appendix_b_config carries it,
+ * and dmm_tick_init refuses the config with another model. */
+#define APPENDIX_B_MODEL_HASH 0x11d8d079u
+
+/* The muscle-tendon length at rest, |muscle_len0| (mm): the origin-
+ * insertion distance along x.  APPENDIX_B_MTU_DRIVEN is 1 when
+ * dmm_tick_step_mtu() can drive the model: its one driven DOF is the
+ * insertion's x (node 4) and the origin (node 1) is fixed in x. */
+#define APPENDIX_B_MUSCLE_LEN0 30.4139996f
+#define APPENDIX_B_MTU_DRIVEN 0
+
+/* The inputs of a tick (dmm_inputs), at its end time:
+ *   excitation  in [0, 1]: the activation itself (no activation dynamics)
+ *   drive       none: no DOF is driven (SUPPORT.DAT value 2)
+ *   load[0]     node 1 x (u1x), FORCE.DAT line 1: magnitude (N), 0 at rest
+ *   load[1]     node 1 y (u1y), FORCE.DAT line 2: magnitude (N), 0 at rest
+ *   load[2]     node 2 x (u2x), FORCE.DAT line 3: magnitude (N), 0 at rest
+ *   load[3]     node 2 y (u2y), FORCE.DAT line 4: magnitude (N), 0 at rest
+ *   load[4]     node 3 x (u3x), FORCE.DAT line 5: magnitude (N), 0 at rest
+ *   load[5]     node 3 y (u3y), FORCE.DAT line 6: magnitude (N), 0 at rest
+ *   load[6]     node 4 x (u4x), FORCE.DAT line 7: magnitude (N), 0 at rest
+ *   load[7]     node 4 y (u4y), FORCE.DAT line 8: magnitude (N), 0 at rest
+ * Their indices by DOF: */
+#define APPENDIX_B_LOAD_U1X 0u
+#define APPENDIX_B_LOAD_U1Y 1u
+#define APPENDIX_B_LOAD_U2X 2u
+#define APPENDIX_B_LOAD_U2Y 3u
+#define APPENDIX_B_LOAD_U3X 4u
+#define APPENDIX_B_LOAD_U3Y 5u
+#define APPENDIX_B_LOAD_U4X 6u
+#define APPENDIX_B_LOAD_U4Y 7u
+
+/* The inputs with the model's sizes: fill them every tick and pass
+ * appendix_b_inputs_to_dmm(&in) to dmm_tick_step_inputs(). */
+typedef struct {
+    float excitation;
+    float drive[1];  /* unused: no driven DOF */
+    float load[APPENDIX_B_N_LOADS];  /* N, APPENDIX_B_LOAD_* */
+} appendix_b_inputs;
+
+/* At rest: excitation 0, the driven DOFs at 0, the loads at their
+ * FORCE.DAT magnitudes:  appendix_b_inputs in = APPENDIX_B_INPUTS_REST; */
+#define APPENDIX_B_INPUTS_REST {0.0f, {0.0f}, {0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f}}
+
+/* The dmm_inputs of in (its arrays, not a copy: in must outlive the
+ * call it is passed to). */
+static inline dmm_inputs appendix_b_inputs_to_dmm(const appendix_b_inputs *in)
+{
+    dmm_inputs x;
+    x.excitation = in->excitation;
+    x.drive = 0; /* no driven DOF */
+    x.load = in->load;
+    return x;
+}
+
 extern const dmm_model appendix_b_model;
 extern const dmm_tick_config appendix_b_config;
 extern const dmm_schedule appendix_b_schedule;
