@@ -122,15 +122,22 @@ $(BUILD)/%: $(BUILD)/obj/tools/%.o $(HOST_LIBS)
 	$(Q)$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
 
 # ---------------------------------------------------------------- gen
-# Generated model tables of the shipped examples (committed; a test checks
-# they are up to date): MODEL_DIR:name pairs.
-GEN_MODELS := examples/appendix-b:appendix_b
+# Generated model tables (committed; tests check they are up to date):
+# MODEL_DIR:name[:key=value...], the key=value pairs given to dmmgen as
+# --set.  appendix_b is the demonstration firmware's; trap2_drive, a driven
+# insertion with bdf2, is the second firmware image's and the host test's
+# of the tick API's inputs (6 iterations: converged to float rounding).
+GEN_MODELS := examples/appendix-b:appendix_b \
+              tests/models/trap2-drive-bdf2-toe:trap2_drive:iterations=6
 GEN_DIR := port/baremetal/models
 gen: $(BUILD)/dmmgen
 	@mkdir -p $(GEN_DIR)
-	@for pair in $(GEN_MODELS); do \
-	    ./$(BUILD)/dmmgen $${pair%%:*} --name $${pair##*:} -o $(GEN_DIR) || exit 1; \
-	    echo "gen: $(GEN_DIR)/$${pair##*:}_model.[ch] from $${pair%%:*}"; \
+	@for spec in $(GEN_MODELS); do \
+	    dir=$${spec%%:*}; rest=$${spec#*:}; name=$${rest%%:*}; sets=""; \
+	    case $$rest in *:*) for kv in $$(echo "$${rest#*:}" | tr ':' ' '); do \
+	        sets="$$sets --set $$kv"; done;; esac; \
+	    ./$(BUILD)/dmmgen $$dir --name $$name -o $(GEN_DIR) $$sets || exit 1; \
+	    echo "gen: $(GEN_DIR)/$${name}_model.[ch] from $$dir$$sets"; \
 	done
 
 # ---------------------------------------------------------------- demo

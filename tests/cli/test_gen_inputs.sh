@@ -33,8 +33,18 @@ gen() {
 # has FILE TEXT: the generated file has this exact line
 has() { grep -qxF "$2" "$1"; }
 
-# --- the layout of a driven model's header
+# --- the committed tables of the driven model (GEN_MODELS in the Makefile)
 M="$ROOT/tests/models"
+G="$ROOT/port/baremetal/models"
+iters=$(sed -n 's/^#define TRAP2_DRIVE_ITERATIONS \([0-9]*\)u$/\1/p' "$G/trap2_drive_model.h")
+gen "$TMP/c" trap2_drive "$M/trap2-drive-bdf2-toe" "iterations=${iters:-0}" &&
+    cmp -s "$TMP/c/trap2_drive_model.h" "$G/trap2_drive_model.h" &&
+    cmp -s "$TMP/c/trap2_drive_model.c" "$G/trap2_drive_model.c"
+r=$?
+ok $r "port/baremetal/models/trap2_drive_model.[ch] are up to date with tests/models/trap2-drive-bdf2-toe and iterations=${iters:-?} (make gen)"
+[ $r -eq 0 ] || diff "$G/trap2_drive_model.c" "$TMP/c/trap2_drive_model.c" | head -20 | sed 's/^/# /'
+
+# --- the layout of a driven model's header
 gen "$TMP/d" drv "$M/trap2-drive-bdf2-toe" iterations=6
 ok $? "dmmgen runs on trap2-drive-bdf2-toe"
 H="$TMP/d/drv_model.h"

@@ -1,34 +1,51 @@
 /*
- * test_generated.c - the generated appendix-B tables (port/baremetal/
- * models, made by dmmgen) against the same model read from its files:
- * the same numbers in every table, and bit-identical results step by step.
+ * test_generated.c - the generated tables (port/baremetal/models, made by
+ * dmmgen) against the same model read from its files: the same numbers in
+ * every table, and bit-identical results step by step.  For appendix B
+ * (activation only) and for trap2_drive (tests/models/trap2-drive-bdf2-
+ * toe, its insertion driven by a motion file, bdf2): the tick API given
+ * the generated schedule's samples writes the CLI's CSV byte for byte and
+ * reads, in its output view, the numbers of the model read from its files.
  */
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "appendix_b_model.h"
+#include "dmm_cli.h"
+#include "dmm_csv.h"
 #include "dmm_reader.h"
 #include "dmm_test.h"
+#include "trap2_drive_model.h"
+
+#define GEN_DRIVE_DIR "tests/models/trap2-drive-bdf2-toe"
 
 static dmm_input gen_in;
 static dmm_test_storage gen_store_a, gen_store_b;
+static dmm_tick gen_tick;
 
-static void gen_read(void)
+static void gen_read_dir(const char *dir, const char *set)
 {
     dmm_err e;
-    int rc = dmm_read_model("examples/appendix-b", NULL, 0, &gen_in, &e);
+    const char *sets[1] = {set};
+    int rc = dmm_read_model(dir, sets, set != NULL ? 1 : 0, &gen_in, &e);
     if (rc != 0) {
         print_error("%s\n", e.msg);
     }
     assert_int_equal(rc, 0);
 }
 
-static void test_tables_equal_the_files(void **state)
+static void gen_read(void)
 {
-    const dmm_model *f = &gen_in.model;
-    const dmm_model *g = &appendix_b_model;
+    gen_read_dir("examples/appendix-b", NULL);
+}
+
+/* Every table of the generated model g is that of the model f read from
+ * its files, to the bit. */
+static void gen_assert_tables(const dmm_model *f, const dmm_model *g)
+{
     uint32_t k;
-    (void)state;
-    gen_read();
     assert_int_equal(f->n_nodes, g->n_nodes);
     assert_int_equal(f->n_bars, g->n_bars);
     assert_int_equal(f->n_panels, g->n_panels);
@@ -67,10 +84,17 @@ static void test_tables_equal_the_files(void **state)
         assert_memory_equal(a->unk, b->unk, sizeof a->unk);
     }
     assert_int_equal(dmm_model_check(g), DMM_OK);
+    assert_true(dmm_tick_model_hash(f) == dmm_tick_model_hash(g));
+}
+
+static void test_tables_equal_the_files(void **state)
+{
+    (void)state;
+    gen_read();
+    gen_assert_tables(&gen_in.model, &appendix_b_model);
     /* the hash the generator wrote is the one the tick computes, on the
        model built from the files as on the tables */
-    assert_true(dmm_tick_model_hash(f) == APPENDIX_B_MODEL_HASH);
-    assert_true(dmm_tick_model_hash(g) == APPENDIX_B_MODEL_HASH);
+    assert_true(dmm_tick_model_hash(&gen_in.model) == APPENDIX_B_MODEL_HASH);
 }
 
 static void test_schedule_and_config_equal_the_files(void **state)
@@ -120,12 +144,212 @@ static void test_same_results_bit_for_bit(void **state)
     }
 }
 
+/* ------------------------------------------------ the driven model */
+
+static void gen_read_drive(void)
+{
+    gen_read_dir(GEN_DRIVE_DIR, "iterations=6");
+    assert_int_equal(gen_in.p.cfg.iterations, TRAP2_DRIVE_ITERATIONS);
+}
+
+static void gen_assert_series(const dmm_series *a, const dmm_series *b)
+{
+    assert_int_equal(a->len, b->len);
+    assert_int_equal(a->cols, b->cols);
+    if (a->len != 0u) {
+        assert_memory_equal(a->t, b->t, a->len * sizeof(float));
+        assert_memory_equal(a->v, b->v, a->cols * a->len * sizeof(float));
+    }
+}
+
+static void test_drive_tables_equal_the_files(void **state)
+{
+    const dmm_schedule *f, *g = &trap2_drive_schedule;
+    const dmm_settings *c = &trap2_drive_config.core;
+    (void)state;
+    gen_read_drive();
+    gen_assert_tables(&gen_in.model, &trap2_drive_model);
+    assert_true(dmm_tick_model_hash(&gen_in.model) == TRAP2_DRIVE_MODEL_HASH);
+    assert_true(trap2_drive_config.model_hash == TRAP2_DRIVE_MODEL_HASH);
+    assert_int_equal(TRAP2_DRIVE_N_DRIVEN, 1u);
+    assert_int_equal(trap2_drive_model.driven[TRAP2_DRIVE_DRIVE_U7X], 2u * 6u + 0u);
+    assert_int_equal(TRAP2_DRIVE_MTU_DRIVEN, 1);
+    assert_true(TRAP2_DRIVE_MUSCLE_LEN0 == trap2_drive_model.muscle_len0);
+    f = &gen_in.p.sched;
+    assert_true(f->start_time == g->start_time && f->duration == g->duration &&
+                f->dt == g->dt && f->activation == g->activation &&
+                f->ramp_time == g->ramp_time && g->table_len == 0u);
+    gen_assert_series(&f->motion, &g->motion);
+    gen_assert_series(&f->loads, &g->loads);
+    assert_int_equal(gen_in.p.steps, TRAP2_DRIVE_STEPS);
+    assert_true(gen_in.p.cfg.dt == c->dt && gen_in.p.cfg.integrator == c->integrator &&
+                c->integrator == (uint8_t)DMM_BDF2 && gen_in.p.cfg.theta == c->theta &&
+                gen_in.p.cfg.velocity_dependence == c->velocity_dependence);
+}
+
+/* A CSV in memory, through the rows' sink. */
+typedef struct {
+    char *text;
+    size_t len, cap;
+} gen_buf;
+
+static void gen_put(void *ctx, const char *text, size_t len)
+{
+    gen_buf *b = ctx;
+    if (b->len + len > b->cap) {
+        b->cap = 2u * (b->len + len);
+        b->text = realloc(b->text, b->cap);
+        assert_non_null(b->text);
+    }
+    memcpy(b->text + b->len, text, len);
+    b->len += len;
+}
+
+/* `dmm run DIR --set iterations=N -o FILE`, read back into b. */
+static void gen_cli_csv(const char *dir, const char *set, gen_buf *b)
+{
+    char path[] = "/tmp/dmm_test_generated_XXXXXX";
+    char d[256], s[64], o[8], p[64], *argv[5];
+    char chunk[4096];
+    size_t n;
+    FILE *f;
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    snprintf(d, sizeof d, "%s", dir);
+    snprintf(s, sizeof s, "%s", set);
+    snprintf(o, sizeof o, "-o");
+    snprintf(p, sizeof p, "%s", path);
+    argv[0] = d;
+    argv[1] = "--set";
+    argv[2] = s;
+    argv[3] = o;
+    argv[4] = p;
+    assert_int_equal(dmm_cli_run(5, argv), DMM_EXIT_OK);
+    f = fopen(path, "rb");
+    assert_non_null(f);
+    while ((n = fread(chunk, 1, sizeof chunk, f)) > 0) {
+        gen_put(b, chunk, n);
+    }
+    fclose(f);
+    remove(path);
+}
+
+/* The view of the tick is what the instance of the files' model holds. */
+static void gen_assert_view(const dmm_tick *t, const dmm_instance *s)
+{
+    const dmm_tick_outputs *o = dmm_tick_output(t);
+    const dmm_model *m = s->model;
+    const dmm_outputs *r = &s->out;
+    const float a[13] = {o->muscle_force, o->muscle_length, o->activation, o->excitation,
+                         o->fibre_length, o->fibre_velocity, o->fibre_length_norm,
+                         o->fibre_velocity_norm, o->tendon_force, o->tendon_length,
+                         o->tendon_strain, o->committed_constraint, o->reaction[0]};
+    const float b[13] = {r->muscle_force, r->muscle_length, s->activation, s->excitation,
+                         r->fibre_length, r->fibre_velocity, r->fibre_length_norm,
+                         r->fibre_velocity_norm, r->tendon_force, r->tendon_length,
+                         r->tendon_strain, r->constraint, r->reaction[0]};
+    assert_memory_equal(a, b, sizeof a);
+    assert_memory_equal(o->bar_length_norm, r->bar_length_norm, m->n_bars * sizeof(float));
+    assert_memory_equal(o->bar_rate_norm, r->bar_rate_norm, m->n_bars * sizeof(float));
+    assert_memory_equal(o->bar_force, r->bar_force, m->n_bars * sizeof(float));
+    assert_memory_equal(o->lambda, s->lambda, m->n_panels * sizeof(float));
+}
+
+/* The tick on the generated tables, given the generated schedule's
+ * samples as the firmware gives them (port/baremetal/cm4/main.c), against
+ * the CLI on the files: its CSV byte for byte, and step by step the
+ * instance of the files' model that the CLI steps. */
+static void test_drive_tick_gives_the_cli_csv(void **state)
+{
+    static float st[TRAP2_DRIVE_STATE_LEN], wk[TRAP2_DRIVE_WORK_LEN];
+    static uint16_t ix[TRAP2_DRIVE_INDEX_LEN];
+    const dmm_schedule *sc = &trap2_drive_schedule;
+    dmm_storage mem = DMM_STORAGE(st, wk, ix);
+    trap2_drive_inputs in = TRAP2_DRIVE_INPUTS_REST;
+    gen_buf cli = {NULL, 0, 0}, tick = {NULL, 0, 0};
+    dmm_instance ref;
+    dmm_inputs x;
+    dmm_csv w;
+    uint32_t k;
+    (void)state;
+    gen_cli_csv(GEN_DRIVE_DIR, "iterations=6", &cli);
+    gen_read_drive();
+    dmm_test_init(&ref, &gen_in.model, &gen_in.p.cfg, &gen_store_a);
+    assert_int_equal(dmm_tick_init(&gen_tick, &trap2_drive_model, &trap2_drive_config, &mem),
+                     DMM_OK);
+    x.excitation = dmm_run_activation(sc, 0u);
+    x.drive = dmm_run_series(sc, &sc->motion, 0u, in.drive);
+    x.load = dmm_run_series(sc, &sc->loads, 0u, in.load);
+    assert_non_null(x.drive);
+    assert_null(x.load);
+    assert_int_equal(dmm_tick_reset_inputs(&gen_tick, &x), DMM_OK);
+    assert_int_equal(dmm_reset_inputs(&ref, &x), DMM_OK);
+    w.put = gen_put;
+    w.ctx = &tick;
+    w.sep = ',';
+    w.time = "t";
+    dmm_csv_header(&w, &trap2_drive_model);
+    dmm_csv_row(&w, &gen_tick.core, dmm_run_time(sc, 0u));
+    gen_assert_view(&gen_tick, &ref);
+    for (k = 1u; k <= TRAP2_DRIVE_STEPS; k++) {
+        x.excitation = dmm_run_activation(sc, k);
+        x.drive = dmm_run_series(sc, &sc->motion, k, in.drive);
+        x.load = dmm_run_series(sc, &sc->loads, k, in.load);
+        assert_int_equal(dmm_tick_step_inputs(&gen_tick, &x), DMM_OK);
+        assert_int_equal(dmm_step_inputs(&ref, &x), DMM_OK);
+        gen_assert_view(&gen_tick, &ref);
+        dmm_csv_row(&w, &gen_tick.core, dmm_run_time(sc, k));
+    }
+    /* the drive happened, and the driver's force is the muscle's */
+    assert_true(in.drive[TRAP2_DRIVE_DRIVE_U7X] > 0.5f);
+    assert_close(dmm_tick_output(&gen_tick)->reaction[0],
+                 dmm_tick_output(&gen_tick)->muscle_force, 1e-3, 1e-5);
+    assert_int_equal(dmm_tick_output(&gen_tick)->fault_history, 0u);
+    assert_int_equal(tick.len, cli.len);
+    assert_memory_equal(tick.text, cli.text, cli.len);
+    free(cli.text);
+    free(tick.text);
+}
+
+/* The same run through dmm_tick_step_mtu: the muscle-tendon length of
+ * every step, L = L0 + u, gives the same drive and so the same bits. */
+static void test_drive_through_the_mtu_length(void **state)
+{
+    static float st[TRAP2_DRIVE_STATE_LEN], wk[TRAP2_DRIVE_WORK_LEN];
+    static uint16_t ix[TRAP2_DRIVE_INDEX_LEN];
+    static dmm_test_storage ref_store;
+    const dmm_schedule *sc = &trap2_drive_schedule;
+    dmm_storage mem = DMM_STORAGE(st, wk, ix);
+    dmm_instance ref;
+    uint32_t k;
+    (void)state;
+    assert_int_equal(dmm_tick_init(&gen_tick, &trap2_drive_model, &trap2_drive_config, &mem),
+                     DMM_OK);
+    dmm_test_init(&ref, &trap2_drive_model, &trap2_drive_config.core, &ref_store);
+    for (k = 1u; k <= TRAP2_DRIVE_STEPS; k++) {
+        float u = dmm_run_series_at(&sc->motion, 0u, dmm_run_time(sc, k));
+        float L = TRAP2_DRIVE_MUSCLE_LEN0 + u, back;
+        dmm_inputs x = {dmm_run_activation(sc, k), &back, NULL};
+        assert_int_equal(dmm_tick_mtu_drive(&gen_tick, L, &back), DMM_OK);
+        assert_close(back, u, 4e-6, 0.0); /* L's rounding only */
+        assert_int_equal(dmm_tick_step_mtu(&gen_tick, x.excitation, L), DMM_OK);
+        assert_int_equal(dmm_step_inputs(&ref, &x), DMM_OK);
+        gen_assert_view(&gen_tick, &ref);
+        assert_close(dmm_tick_output(&gen_tick)->muscle_length * TRAP2_DRIVE_MUSCLE_LEN0, L,
+                     1e-5, 0.0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_tables_equal_the_files),
         cmocka_unit_test(test_schedule_and_config_equal_the_files),
         cmocka_unit_test(test_same_results_bit_for_bit),
+        cmocka_unit_test(test_drive_tables_equal_the_files),
+        cmocka_unit_test(test_drive_tick_gives_the_cli_csv),
+        cmocka_unit_test(test_drive_through_the_mtu_length),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
