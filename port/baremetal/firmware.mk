@@ -2,9 +2,11 @@
 # the cross tests.  Included at the end of the top Makefile, so $(BUILD),
 # $(CPPFLAGS) and $(SAN) are the top Makefile's.
 #
-#   make firmware      $(BUILD)/firmware/dmm-appendix-b.elf and libdmm-core.a
-#   make run-firmware  runs it under QEMU (mps2-an386), CSV to
-#                      $(BUILD)/firmware/appendix-b.csv
+#   make firmware      $(BUILD)/firmware/dmm-appendix-b.elf and libdmm-core.a,
+#                      and dmm-trap2-drive.elf (a driven insertion: the
+#                      tick API's inputs)
+#   make run-firmware  runs them under QEMU (mps2-an386), CSV to
+#                      $(BUILD)/firmware/appendix-b.csv and trap2-drive.csv
 #   make size          flash, RAM and worst-case tick stack (docs/firmware-size.md)
 #   make cross-bins    everything the cross suites (tests/cross) run; a piece
 #                      whose compiler is missing is left out, and its suite
@@ -32,8 +34,8 @@ FW_CFLAGS := $(FW_ARCH) $(FW_OPT) -g -ffp-contract=off -ffunction-sections \
              -fdata-sections -fstack-usage -fcallgraph-info=su $(FW_WARN)
 FW_CPPFLAGS := -Iinclude -Icore -Iport/baremetal/models -Iport/baremetal/cm4
 FW_LD_SCRIPT := port/baremetal/cm4/mps2_an386.ld
-FW_LDFLAGS := $(FW_ARCH) --specs=rdimon.specs -T $(FW_LD_SCRIPT) \
-              -Wl,--gc-sections -Wl,-Map=$(FW_DIR)/dmm-appendix-b.map
+FW_LDFLAGS_ANY := $(FW_ARCH) --specs=rdimon.specs -T $(FW_LD_SCRIPT) -Wl,--gc-sections
+FW_LDFLAGS := $(FW_LDFLAGS_ANY) -Wl,-Map=$(FW_DIR)/dmm-appendix-b.map
 
 FW_CORE_OBJ := $(patsubst %.c,$(FW_DIR)/obj/%.o,$(wildcard core/*.c))
 FW_APP_SRC := port/baremetal/dmm_tick.c port/common/dmm_csv.c \
@@ -49,13 +51,23 @@ FW_FAULT_ELF := $(FW_DIR)/dmm-fault.elf
 FW_STACK_ELF := $(FW_DIR)/dmm-stack.elf
 FW_HEADERS := $(wildcard include/*.h core/*.h port/baremetal/models/*.h \
                 port/baremetal/cm4/*.h)
+# The second image: the same main.c on the generated trap2_drive tables
+# (tests/models/trap2-drive-bdf2-toe, GEN_MODELS), whose insertion is
+# driven by the schedule's motion series: tests/cross/test_firmware_inputs.sh
+# compares its CSV with the host CLI's.
+FW_DRIVE_ELF := $(FW_DIR)/dmm-trap2-drive.elf
+FW_DRIVE_CSV := $(FW_DIR)/trap2-drive.csv
+FW_DRIVE_MAIN := $(FW_DIR)/obj/trap2_drive/main.o
+FW_DRIVE_OBJ := $(FW_DRIVE_MAIN) $(FW_DIR)/obj/port/baremetal/models/trap2_drive_model.o \
+                $(FW_DIR)/obj/port/baremetal/dmm_tick.o $(FW_DIR)/obj/port/common/dmm_csv.o \
+                $(FW_DIR)/obj/port/baremetal/cm4/startup.o
 
 FW_QEMU := timeout 120 qemu-system-arm -M mps2-an386 -nographic \
            -semihosting-config enable=on,target=native
 
 .PHONY: firmware run-firmware size cross-bins cross-bins-build cross-unit-bins \
         cross-unit-list
-firmware: $(FW_ELF) $(FW_LIBCORE)
+firmware: $(FW_ELF) $(FW_LIBCORE) $(FW_DRIVE_ELF)
 
 # The objects depend on the flags too: FW_FLAGS_STAMP is rewritten only when
 # they change (FW_OPT=-O2, say), so a build never links objects compiled
@@ -79,6 +91,15 @@ $(FW_LIBCORE): $(FW_CORE_OBJ)
 
 $(FW_ELF): $(FW_APP_OBJ) $(FW_LIBCORE) $(FW_LD_SCRIPT)
 	$(Q)$(FW_CC) $(FW_LDFLAGS) $(FW_APP_OBJ) $(FW_LIBCORE) -lm -o $@
+
+$(FW_DRIVE_MAIN): port/baremetal/cm4/main.c $(FW_HEADERS) $(FW_FLAGS_STAMP)
+	@mkdir -p $(dir $@)
+	$(Q)$(FW_CC) $(FW_CPPFLAGS) $(FW_CFLAGS) -DFW_MODEL=trap2_drive -DFW_MODEL_UP=TRAP2_DRIVE \
+	    '-DFW_MODEL_HEADER="trap2_drive_model.h"' -c $< -o $@
+
+$(FW_DRIVE_ELF): $(FW_DRIVE_OBJ) $(FW_LIBCORE) $(FW_LD_SCRIPT)
+	$(Q)$(FW_CC) $(FW_LDFLAGS_ANY) -Wl,-Map=$(FW_DIR)/dmm-trap2-drive.map $(FW_DRIVE_OBJ) \
+	    $(FW_LIBCORE) -lm -o $@
 
 $(FW_FAULT_ELF): $(FW_DIR)/obj/port/baremetal/cm4/startup.o \
                  $(FW_DIR)/obj/tests/cross/fw_fault.o $(FW_LD_SCRIPT)
@@ -110,10 +131,13 @@ $(FW_COUNT_ELF): tools/bench/bench_fw.c $(FW_COUNT_GEN)/bench_model.c \
 	    $(FW_DIR)/obj/port/baremetal/cm4/startup.o $(FW_LIBCORE) -lm -o $@
 
 # stdin from /dev/null: QEMU's -nographic console must not take the terminal.
-run-firmware: $(FW_ELF)
+run-firmware: $(FW_ELF) $(FW_DRIVE_ELF)
 	@$(FW_QEMU) -kernel $(FW_ELF) >$(FW_CSV) </dev/null || \
 	    { rc=$$?; echo "run-firmware: QEMU exited with status $$rc" >&2; exit 1; }
 	@echo "run-firmware: $$(($$(wc -l <$(FW_CSV)) - 1)) rows in $(FW_CSV)"
+	@$(FW_QEMU) -kernel $(FW_DRIVE_ELF) >$(FW_DRIVE_CSV) </dev/null || \
+	    { rc=$$?; echo "run-firmware: QEMU exited with status $$rc" >&2; exit 1; }
+	@echo "run-firmware: $$(($$(wc -l <$(FW_DRIVE_CSV)) - 1)) rows in $(FW_DRIVE_CSV)"
 
 size: $(FW_ELF)
 	@FW_OPT="$(FW_OPT)" tools/firmware-size.sh $(FW_DIR)
@@ -174,11 +198,11 @@ cross-unit-list:
 have_tool = $(shell command -v $(1) >/dev/null 2>&1 && echo yes)
 cross-bins:
 	@rm -f $(CROSS_UNIT_BIN) $(CROSS_DIR)/libdmm.a $(FW_ELF) $(FW_LIBCORE) \
-	    $(FW_FAULT_ELF) $(FW_STACK_ELF) $(FW_COUNT_ELF)
+	    $(FW_FAULT_ELF) $(FW_STACK_ELF) $(FW_COUNT_ELF) $(FW_DRIVE_ELF)
 	-@$(MAKE) --no-print-directory -k cross-bins-build
 cross-bins-build: \
     $(if $(call have_tool,$(FW_CC)),$(FW_ELF) $(FW_LIBCORE) $(FW_FAULT_ELF) $(FW_STACK_ELF) \
-        $(FW_COUNT_ELF)) \
+        $(FW_COUNT_ELF) $(FW_DRIVE_ELF)) \
     $(if $(and $(call have_tool,$(CROSS_CC)),$(wildcard $(CROSS_CMOCKA_LIB))),cross-unit-bins,cross-unit-list)
 
 # The cross suites, in the normal configuration only (not under SAN=1):
