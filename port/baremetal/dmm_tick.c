@@ -18,109 +18,135 @@ dmm_tick_config dmm_tick_config_default(float dt, uint16_t iterations)
 }
 
 /* ------------------------------------------------------------ the hash */
-/* FNV-1a (32 bits) over 32-bit words, low byte first: the same on every
- * target whatever its byte order or struct padding. */
+/* MurmurHash3's 32-bit word step: every bit of a word reaches every bit
+ * of the hash; the same on every target whatever its byte order or struct
+ * padding (the words are values, not memory), and small code. */
 static uint32_t dmm_tick_mix(uint32_t h, uint32_t w)
 {
-    int k;
-    for (k = 0; k < 4; k++) {
-        h = (h ^ (w & 0xFFu)) * 16777619u;
-        w >>= 8;
-    }
-    return h;
+    w *= 0xCC9E2D51u;
+    w = (w << 15) | (w >> 17);
+    w *= 0x1B873593u;
+    h ^= w;
+    h = (h << 13) | (h >> 19);
+    return h * 5u + 0xE6546B64u;
 }
 
-static uint32_t dmm_tick_mixf(uint32_t h, const float *x, uint32_t n)
+static uint32_t dmm_tick_bits(float x)
 {
-    uint32_t k, w;
-    for (k = 0; k < n; k++) {
-        memcpy(&w, &x[k], sizeof w);
-        h = dmm_tick_mix(h, w);
-    }
-    return h;
+    uint32_t w;
+    memcpy(&w, &x, sizeof w);
+    return w;
 }
 
-static uint32_t dmm_tick_mixi(uint32_t h, const int16_t *x, uint32_t n)
+static uint32_t dmm_tick_pair(int32_t lo, int32_t hi)
+{
+    return (uint32_t)(uint16_t)lo | (uint32_t)(uint16_t)hi << 16;
+}
+
+/* Out of line and not cloned: the hash runs once, at init, and small code
+ * matters more than speed there (-O3 would otherwise unroll it at every
+ * call: 1.3 KiB instead of 0.5). */
+#if defined(__clang__)
+__attribute__((noinline))
+#elif defined(__GNUC__)
+__attribute__((noinline, noclone))
+#endif
+static uint32_t dmm_tick_words(uint32_t h, const uint32_t *w, uint32_t n)
 {
     uint32_t k;
     for (k = 0; k < n; k++) {
-        h = dmm_tick_mix(h, (uint32_t)(uint16_t)x[k]);
+        h = dmm_tick_mix(h, w[k]);
     }
     return h;
 }
 
-static uint32_t dmm_tick_mixu(uint32_t h, const uint16_t *x, uint32_t n)
+/* The nodes' coordinates, unknowns and masses, the driven DOFs, the
+ * loads. */
+static uint32_t dmm_tick_hash_nodes(uint32_t h, const dmm_model *m)
 {
     uint32_t k;
-    for (k = 0; k < n; k++) {
-        h = dmm_tick_mix(h, x[k]);
+    for (k = 0; k < 2u * m->n_nodes; k++) {
+        uint32_t w[3];
+        w[0] = dmm_tick_bits(m->x0[k]);
+        w[1] = dmm_tick_pair(m->unk[k], 0);
+        w[2] = dmm_tick_bits(m->mass[k >> 1]);
+        h = dmm_tick_words(h, w, 3u);
+    }
+    for (k = 0; k < m->n_driven; k++) {
+        h = dmm_tick_mix(h, m->driven[k]);
+    }
+    for (k = 0; k < m->n_loads; k++) {
+        uint32_t w[2];
+        w[0] = m->load[k].dof;
+        w[1] = dmm_tick_bits(m->load[k].magnitude);
+        h = dmm_tick_words(h, w, 2u);
     }
     return h;
 }
 
+/* Every field of every bar and panel. */
 static uint32_t dmm_tick_hash_elements(uint32_t h, const dmm_model *m)
 {
     uint32_t k;
-    for (k = 0; k < m->n_loads; k++) {
-        h = dmm_tick_mix(h, m->load[k].dof);
-        h = dmm_tick_mixf(h, &m->load[k].magnitude, 1u);
-    }
     for (k = 0; k < m->n_bars; k++) {
         const dmm_bar *b = &m->bar[k];
-        h = dmm_tick_mixu(h, b->node, 2u);
-        h = dmm_tick_mixi(h, b->unk, 4u);
-        h = dmm_tick_mix(h, (uint32_t)b->type | (uint32_t)b->law << 8);
-        h = dmm_tick_mixf(h, b->d0, 2u);
-        h = dmm_tick_mixf(h, &b->len0, 1u);
-        h = dmm_tick_mixf(h, &b->stiff, 1u);
-        h = dmm_tick_mixf(h, &b->inv_lopt, 1u);
-        h = dmm_tick_mixf(h, &b->inv_vmax, 1u);
-        h = dmm_tick_mixf(h, &b->toe, 1u);
+        uint32_t w[11];
+        w[0] = dmm_tick_pair(b->node[0], b->node[1]);
+        w[1] = dmm_tick_pair(b->unk[0], b->unk[1]);
+        w[2] = dmm_tick_pair(b->unk[2], b->unk[3]);
+        w[3] = dmm_tick_pair(b->type, b->law);
+        w[4] = dmm_tick_bits(b->d0[0]);
+        w[5] = dmm_tick_bits(b->d0[1]);
+        w[6] = dmm_tick_bits(b->len0);
+        w[7] = dmm_tick_bits(b->stiff);
+        w[8] = dmm_tick_bits(b->inv_lopt);
+        w[9] = dmm_tick_bits(b->inv_vmax);
+        w[10] = dmm_tick_bits(b->toe);
+        h = dmm_tick_words(h, w, 11u);
     }
     for (k = 0; k < m->n_panels; k++) {
         const dmm_panel *p = &m->panel[k];
-        h = dmm_tick_mixu(h, p->node, 4u);
-        h = dmm_tick_mixi(h, p->unk, 8u);
-        h = dmm_tick_mixi(h, &p->lam, 1u);
-        h = dmm_tick_mixf(h, &p->vol0, 1u);
-        h = dmm_tick_mixf(h, &p->orient, 1u);
+        uint32_t w[9];
+        w[0] = dmm_tick_pair(p->node[0], p->node[1]);
+        w[1] = dmm_tick_pair(p->node[2], p->node[3]);
+        w[2] = dmm_tick_pair(p->unk[0], p->unk[1]);
+        w[3] = dmm_tick_pair(p->unk[2], p->unk[3]);
+        w[4] = dmm_tick_pair(p->unk[4], p->unk[5]);
+        w[5] = dmm_tick_pair(p->unk[6], p->unk[7]);
+        w[6] = dmm_tick_pair(p->lam, 0);
+        w[7] = dmm_tick_bits(p->vol0);
+        w[8] = dmm_tick_bits(p->orient);
+        h = dmm_tick_words(h, w, 9u);
     }
     return h;
 }
 
 uint32_t dmm_tick_model_hash(const dmm_model *m)
 {
-    uint32_t h = 2166136261u;
-    uint16_t c[11];
-    float f[5];
+    uint32_t w[13];
     if (m == 0) {
         return 0u;
     }
-    c[0] = m->n_nodes;
-    c[1] = m->n_bars;
-    c[2] = m->n_panels;
-    c[3] = m->n_unknowns;
-    c[4] = m->origin;
-    c[5] = m->insertion;
-    c[6] = (uint16_t)(m->force_length | m->act_dynamics << 4 | m->jac_kind << 8);
-    c[7] = m->band;
-    c[8] = m->n_driven;
-    c[9] = m->n_loads;
-    c[10] = (uint16_t)m->tendon;
-    f[0] = m->muscle_len0;
-    f[1] = m->lambda0;
-    f[2] = m->force_scale;
-    f[3] = m->tau_act;
-    f[4] = m->tau_deact;
-    h = dmm_tick_mixu(h, c, 11u);
-    h = dmm_tick_mix(h, m->jac_len);
-    h = dmm_tick_mixf(h, f, 5u);
-    h = dmm_tick_mixf(h, m->x0, 2u * m->n_nodes);
-    h = dmm_tick_mixi(h, m->unk, 2u * m->n_nodes);
-    h = dmm_tick_mixu(h, m->driven, m->n_driven);
-    h = dmm_tick_mixf(h, m->mass, m->n_nodes);
-    h = dmm_tick_hash_elements(h, m);
-    return h != 0u ? h : 1u;
+    w[0] = dmm_tick_pair(m->n_nodes, m->n_bars);
+    w[1] = dmm_tick_pair(m->n_panels, m->n_unknowns);
+    w[2] = dmm_tick_pair(m->origin, m->insertion);
+    w[3] = (uint32_t)m->force_length | (uint32_t)m->act_dynamics << 8 |
+           (uint32_t)m->jac_kind << 16;
+    w[4] = dmm_tick_pair(m->band, m->tendon);
+    w[5] = dmm_tick_pair(m->n_driven, m->n_loads);
+    w[6] = m->jac_len;
+    w[7] = dmm_tick_bits(m->muscle_len0);
+    w[8] = dmm_tick_bits(m->lambda0);
+    w[9] = dmm_tick_bits(m->force_scale);
+    w[10] = dmm_tick_bits(m->tau_act);
+    w[11] = dmm_tick_bits(m->tau_deact);
+    w[12] = DMM_MODEL_FORMAT;
+    {
+        uint32_t h = dmm_tick_words(0x9E3779B9u, w, 13u);
+        h = dmm_tick_hash_nodes(h, m);
+        h = dmm_tick_hash_elements(h, m);
+        return h != 0u ? h : 1u;
+    }
 }
 
 /* ---------------------------------------------------------- the view */
@@ -274,18 +300,22 @@ static dmm_status dmm_tick_fail(dmm_tick *t, uint16_t faults, dmm_status st)
     return st;
 }
 
-/* One tick with inputs in; usable 0: inputs the caller already found
- * invalid (booked as the core's refusal would be). */
-static dmm_status dmm_tick_advance(dmm_tick *t, const dmm_inputs *in, int usable)
+/* One tick with the inputs in; in NULL: inputs its caller found invalid
+ * (as the core refuses them). */
+dmm_status dmm_tick_step_inputs(dmm_tick *t, const dmm_inputs *in)
 {
-    dmm_tick_outputs *o = &t->out;
+    dmm_tick_outputs *o;
     dmm_status st;
+    if (t == 0) {
+        return DMM_ERR_ARGUMENT;
+    }
+    o = &t->out;
     o->ticks++;
     if (t->latched) {
         o->faults = DMM_FAULT_LATCHED;
         return DMM_ERR_LATCHED;
     }
-    if (!usable || !dmm_tick_config_intact(t)) {
+    if (in == 0 || !dmm_tick_config_intact(t)) {
         return dmm_tick_fail(t, DMM_FAULT_INPUT, DMM_ERR_ARGUMENT);
     }
     st = dmm_step_inputs(&t->core, in);
@@ -305,14 +335,6 @@ static dmm_status dmm_tick_advance(dmm_tick *t, const dmm_inputs *in, int usable
     o->fault_history |= o->faults;
     dmm_tick_publish(t);
     return DMM_OK;
-}
-
-dmm_status dmm_tick_step_inputs(dmm_tick *t, const dmm_inputs *in)
-{
-    if (t == 0) {
-        return DMM_ERR_ARGUMENT;
-    }
-    return dmm_tick_advance(t, in, 1);
 }
 
 dmm_status dmm_tick_step(dmm_tick *t, float activation)
@@ -349,15 +371,11 @@ dmm_status dmm_tick_step_mtu(dmm_tick *t, float excitation, float mtu_length_mm)
 {
     float u = 0.0f;
     dmm_inputs in;
-    int usable;
-    if (t == 0) {
-        return DMM_ERR_ARGUMENT;
-    }
-    usable = dmm_tick_mtu_drive(t, mtu_length_mm, &u) == DMM_OK;
+    int usable = dmm_tick_mtu_drive(t, mtu_length_mm, &u) == DMM_OK;
     in.excitation = excitation;
     in.drive = &u;
     in.load = 0;
-    return dmm_tick_advance(t, &in, usable);
+    return dmm_tick_step_inputs(t, usable ? &in : 0);
 }
 
 const dmm_tick_outputs *dmm_tick_output(const dmm_tick *t)

@@ -37,7 +37,7 @@ extern "C" {
 
 /* Identity of the model (dmm_tick_model_hash): appendix_b_config carries it,
  * and dmm_tick_init refuses the config with another model. */
-#define APPENDIX_B_MODEL_HASH 0x11d8d079u
+#define APPENDIX_B_MODEL_HASH 0xcfbed4a5u
 
 /* The muscle-tendon length at rest, |muscle_len0| (mm): the origin-
  * insertion distance along x.  APPENDIX_B_MTU_DRIVEN is 1 when

@@ -37,7 +37,7 @@ extern "C" {
 
 /* Identity of the model (dmm_tick_model_hash): trap2_drive_config carries it,
  * and dmm_tick_init refuses the config with another model. */
-#define TRAP2_DRIVE_MODEL_HASH 0x7e2eb76du
+#define TRAP2_DRIVE_MODEL_HASH 0x8a17b583u
 
 /* The muscle-tendon length at rest, |muscle_len0| (mm): the origin-
  * insertion distance along x.  TRAP2_DRIVE_MTU_DRIVEN is 1 when
