@@ -7,6 +7,7 @@
  * the generated schedule's samples writes the CLI's CSV byte for byte and
  * reads, in its output view, the numbers of the model read from its files.
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -341,6 +342,59 @@ static void test_drive_through_the_mtu_length(void **state)
     }
 }
 
+/* The 1 kHz loop of docs/porting.md: a joint at 1 Hz, +-0.1 rad through a
+ * 5 mm moment arm, and excitation bursts (0.05 -> 1 for 0.4 s of every
+ * second), 4 iterations a tick, 3 s; dmm_tick_step_mtu every tick.
+ * Returns the fault history; *flagged the ticks flagged inaccurate. */
+static uint32_t gen_porting_loop(const dmm_model *m, uint32_t *flagged)
+{
+    static float st[DMM_MAX_STATE_LEN], wk[DMM_MAX_WORK_LEN];
+    static uint16_t ix[DMM_MAX_INDEX_LEN];
+    dmm_storage mem = DMM_STORAGE(st, wk, ix);
+    dmm_tick_config c = trap2_drive_config;
+    const dmm_tick_outputs *o = dmm_tick_output(&gen_tick);
+    float len0 = m->muscle_len0, fmax = 0.0f;
+    uint32_t k;
+    c.core.dt = 0.001f;
+    c.core.iterations = 4u;
+    c.model_hash = dmm_tick_model_hash(m);
+    assert_int_equal(dmm_tick_init(&gen_tick, m, &c, &mem), DMM_OK);
+    for (k = 1u; k <= 3000u; k++) {
+        float t = 0.001f * (float)k, phase = t - (float)(uint32_t)t;
+        float theta = 0.1f * sinf(6.2831853f * t);
+        float e = phase > 0.2f && phase < 0.6f ? 1.0f : 0.05f;
+        float L = len0 - 5.0f * theta;
+        assert_int_equal(dmm_tick_step_mtu(&gen_tick, e, L), DMM_OK);
+        assert_close(o->muscle_length * len0, L, 1e-5, 0.0);
+        assert_close(o->reaction[0], o->muscle_force, 1e-3, 1e-4);
+        assert_true(o->tendon_force > 0.0f && o->fibre_length > 0.0f);
+        fmax = o->tendon_force > fmax ? o->tendon_force : fmax;
+    }
+    assert_true(fmax > 60.0f); /* the bursts pull */
+    assert_int_equal(o->failed, 0u);
+    *flagged = o->inaccurate;
+    return o->fault_history;
+}
+
+/* What docs/porting.md says of that loop: with first-order activation
+ * dynamics every tick converges with 4 iterations; without them (the
+ * shipped trap2_drive: the excitation is the activation, stepping by 0.95
+ * in a tick) some ticks are flagged, and committed all the same. */
+static void test_porting_loop_at_1khz(void **state)
+{
+    uint32_t flagged = 0u, hist;
+    (void)state;
+    gen_read_dir(GEN_DRIVE_DIR, "activation_dynamics=first_order");
+    assert_int_equal(gen_in.model.act_dynamics, DMM_ACT_FIRST_ORDER);
+    hist = gen_porting_loop(&gen_in.model, &flagged);
+    assert_int_equal(hist, 0u);
+    assert_int_equal(flagged, 0u);
+    hist = gen_porting_loop(&trap2_drive_model, &flagged);
+    assert_true(hist != 0u && (hist & ~(uint32_t)(DMM_FAULT_INACCURATE |
+                                                  DMM_FAULT_NOT_CONVERGED)) == 0u);
+    assert_true(flagged >= 10u && flagged <= 100u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -350,6 +404,7 @@ int main(void)
         cmocka_unit_test(test_drive_tables_equal_the_files),
         cmocka_unit_test(test_drive_tick_gives_the_cli_csv),
         cmocka_unit_test(test_drive_through_the_mtu_length),
+        cmocka_unit_test(test_porting_loop_at_1khz),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
