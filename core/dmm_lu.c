@@ -223,8 +223,8 @@ uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
     float thr;
     uint32_t k;
 
-    if (s->small) {
-        return dmm_lu_factor_small(a, s->n, piv);
+    if (DMM_LU_SMALL > 0u && s->small) { /* constant false without it: */
+        return dmm_lu_factor_small(a, s->n, piv); /* the code is dropped */
     }
     thr = DMM_LU_PIVOT_TOL * dmm_lu_matrix_scale(a, s);
     if (!dmm_isfinite(thr)) {
@@ -292,7 +292,7 @@ DMM_NOINLINE void dmm_lu_solve_small(const float *lu, uint32_t n, const uint16_t
 void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv, float *b)
 {
     uint32_t k, i, j, rows, last;
-    if (s->small) {
+    if (DMM_LU_SMALL > 0u && s->small) {
         dmm_lu_solve_small(lu, s->n, piv, b);
         return;
     }
