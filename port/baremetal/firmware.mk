@@ -27,7 +27,7 @@ FW_WARN := -std=c99 -Wall -Wextra -Wdouble-promotion -Wconversion -Wshadow \
 # -fcallgraph-info=su leave NAME.su / NAME.ci beside each object for
 # tools/stack-depth.sh.
 # -O3: about 7 % fewer instructions a tick than -O2 (docs/benchmarks.md),
-# for about 2.4 KB more code; the results are the same bits (no
+# for about 5.3 KB more code (docs/firmware-size.md); the same bits (no
 # reassociation, no contraction).
 FW_OPT ?= -O3
 FW_CFLAGS := $(FW_ARCH) $(FW_OPT) -g -ffp-contract=off -ffunction-sections \
