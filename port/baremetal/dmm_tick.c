@@ -45,7 +45,7 @@ static uint32_t dmm_tick_pair(int32_t lo, int32_t hi)
 
 /* Out of line and not cloned: the hash runs once, at init, and small code
  * matters more than speed there (-O3 would otherwise unroll it at every
- * call: 1.3 KiB instead of 0.5). */
+ * call: 1.3 KiB instead of 0.9). */
 #if defined(__clang__)
 __attribute__((noinline))
 #elif defined(__GNUC__)
