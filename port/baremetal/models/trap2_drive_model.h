@@ -32,7 +32,7 @@ extern "C" {
  *   float trap2_drive_state[TRAP2_DRIVE_STATE_LEN], trap2_drive_work[TRAP2_DRIVE_WORK_LEN];
  *   uint16_t trap2_drive_index[TRAP2_DRIVE_INDEX_LEN]; */
 #define TRAP2_DRIVE_STATE_LEN 263u
-#define TRAP2_DRIVE_WORK_LEN 196u
+#define TRAP2_DRIVE_WORK_LEN 197u
 #define TRAP2_DRIVE_INDEX_LEN 60u
 
 /* Identity of the model (dmm_tick_model_hash): trap2_drive_config carries it,
