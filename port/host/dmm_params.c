@@ -519,13 +519,36 @@ static int dmm_inputs_motion_start(const dmm_input *in, const dmm_signal *sig,
     return 0;
 }
 
+/* A motion or load file of cols columns into the series dst: the label
+ * of each column, a capacity that fits DMM_READER_MAX_VALUES, the read. */
+static int dmm_inputs_series(dmm_input *in, const dmm_raw *raw, int motion,
+                             dmm_signal *sig, dmm_signal_spec *spec, char (*buf)[16],
+                             dmm_series *dst, dmm_err *e)
+{
+    static const char *label[DMM_MAX_DOFS];
+    int key = motion ? DMM_KEY_MOTION_FILE : DMM_KEY_LOAD_FILE;
+    spec->cols = motion ? in->n_driven : in->n_loads;
+    spec->labels = label;
+    sig->cap = (uint32_t)DMM_READER_MAX_VALUES / spec->cols;
+    sig->cap = sig->cap < DMM_READER_MAX_SAMPLES ? sig->cap : DMM_READER_MAX_SAMPLES;
+    dmm_inputs_labels(in, motion, buf, label);
+    if (dmm_inputs_file(in, raw, key, spec, sig, motion ? in->p.motion_file : in->p.load_file,
+                        e) != 0) {
+        return -1;
+    }
+    dst->t = sig->t;
+    dst->v = sig->v;
+    dst->len = sig->len;
+    dst->cols = sig->cols;
+    return 0;
+}
+
 /* motion_file, one column per driven DOF; every driven DOF needs one. */
 static int dmm_inputs_motion(dmm_input *in, const dmm_raw *raw, dmm_err *e)
 {
     static char buf[DMM_MAX_DOFS][16];
-    static const char *label[DMM_MAX_DOFS];
     dmm_signal sig = {NULL, in->motion_t, in->motion_v, 0u, 0u, 0u, in->motion_line};
-    dmm_signal_spec spec = {0u, label, "motion", -1.0e6f, 1.0e6f};
+    dmm_signal_spec spec = {0u, NULL, "motion", -1.0e6f, 1.0e6f};
     if (!in->p.given[DMM_KEY_MOTION_FILE]) {
         if (in->n_driven == 0u) {
             return 0;
@@ -540,18 +563,11 @@ static int dmm_inputs_motion(dmm_input *in, const dmm_raw *raw, dmm_err *e)
         return dmm_inputs_refuse(in, DMM_KEY_MOTION_FILE,
                                  "no DOF is driven (SUPPORT.DAT value 2)", e);
     }
-    spec.cols = in->n_driven;
-    sig.cap = (uint32_t)DMM_READER_MAX_VALUES / in->n_driven;
-    sig.cap = sig.cap < DMM_READER_MAX_SAMPLES ? sig.cap : DMM_READER_MAX_SAMPLES;
-    dmm_inputs_labels(in, 1, buf, label);
-    if (dmm_inputs_file(in, raw, DMM_KEY_MOTION_FILE, &spec, &sig, in->p.motion_file, e) != 0 ||
+    if (dmm_inputs_series(in, raw, 1, &sig, &spec, buf, &in->p.sched.motion, e) != 0 ||
         dmm_inputs_motion_start(in, &sig, (const char(*)[16])buf, e) != 0) {
+        memset(&in->p.sched.motion, 0, sizeof in->p.sched.motion);
         return -1;
     }
-    in->p.sched.motion.t = in->motion_t;
-    in->p.sched.motion.v = in->motion_v;
-    in->p.sched.motion.len = sig.len;
-    in->p.sched.motion.cols = sig.cols;
     return 0;
 }
 
@@ -559,9 +575,8 @@ static int dmm_inputs_motion(dmm_input *in, const dmm_raw *raw, dmm_err *e)
 static int dmm_inputs_loads(dmm_input *in, const dmm_raw *raw, dmm_err *e)
 {
     static char buf[DMM_MAX_DOFS][16];
-    static const char *label[DMM_MAX_DOFS];
     dmm_signal sig = {NULL, in->load_t, in->load_v, 0u, 0u, 0u, NULL};
-    dmm_signal_spec spec = {0u, label, "load", -1.0e9f, 1.0e9f};
+    dmm_signal_spec spec = {0u, NULL, "load", -1.0e9f, 1.0e9f};
     if (!in->p.given[DMM_KEY_LOAD_FILE]) {
         return 0;
     }
@@ -569,18 +584,7 @@ static int dmm_inputs_loads(dmm_input *in, const dmm_raw *raw, dmm_err *e)
         return dmm_inputs_refuse(in, DMM_KEY_LOAD_FILE,
                                  "the model has no loads (no FORCE.DAT lines)", e);
     }
-    spec.cols = in->n_loads;
-    sig.cap = (uint32_t)DMM_READER_MAX_VALUES / in->n_loads;
-    sig.cap = sig.cap < DMM_READER_MAX_SAMPLES ? sig.cap : DMM_READER_MAX_SAMPLES;
-    dmm_inputs_labels(in, 0, buf, label);
-    if (dmm_inputs_file(in, raw, DMM_KEY_LOAD_FILE, &spec, &sig, in->p.load_file, e) != 0) {
-        return -1;
-    }
-    in->p.sched.loads.t = in->load_t;
-    in->p.sched.loads.v = in->load_v;
-    in->p.sched.loads.len = sig.len;
-    in->p.sched.loads.cols = sig.cols;
-    return 0;
+    return dmm_inputs_series(in, raw, 0, &sig, &spec, buf, &in->p.sched.loads, e);
 }
 
 static void dmm_params_defaults(dmm_params *p)
