@@ -13,6 +13,7 @@
 #include "dmm_cli.h"
 #include "dmm_csv.h"
 #include "dmm_out.h"
+#include "dmm_sto.h"
 
 typedef struct {
     const char *dest;   /* NULL or "-": stdout */
@@ -53,19 +54,6 @@ static int dmm_run_options(char **rest, int n, dmm_run_out *o)
         }
     }
     return DMM_EXIT_OK;
-}
-
-/* The header's first line is the model directory, which may hold any byte
- * but '/' and NUL: sanitised, so that a newline in it cannot add header
- * lines (an "endheader" of its own). */
-static void dmm_run_sto_header(FILE *f, const dmm_input *in)
-{
-    char dir[DMM_TEXT_PATH];
-    dmm_out_sanitize(in->dir, dir, sizeof dir);
-    fprintf(f, "%s\nversion=1\nnRows=%u\nnColumns=%u\ninDegrees=yes\n", dir,
-            (unsigned)in->p.steps + 1u, dmm_csv_columns(&in->model));
-    fprintf(f, "# DMM dynamic muscle model: units mm, N, s; alpha in degrees,\n"
-               "# lambda in N/mm^2, volume = V/V0.\nendheader\n");
 }
 
 static void dmm_run_progress(const dmm_run_out *o, uint32_t k, uint32_t n, float t)
@@ -171,7 +159,8 @@ int dmm_cli_run(int argc, char **argv)
     w.sep = o.sto ? '\t' : ',';
     w.time = o.sto ? "time" : "t";
     if (o.sto) {
-        dmm_run_sto_header(o.out.f, in);
+        dmm_sto_header(o.out.f, in->dir, (unsigned)in->p.steps + 1u,
+                       dmm_csv_columns(&in->model));
     }
     dmm_csv_header(&w, &in->model);
     rc = dmm_run_steps_write(in, &s, &w, &o);

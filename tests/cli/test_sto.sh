@@ -1,0 +1,110 @@
+#!/bin/sh
+# The .sto files of `dmm run --format sto` against the header grammar of
+# OpenSim's storage readers (tests/cli/sto_read.py implements it: Storage,
+# DelimFileAdapter / STOFileAdapter), and round trips: written, read back
+# with that grammar, compared with the CSV of the same run.  The grammar
+# checker is itself checked on files it must refuse.  Prints TAP.
+# usage: test_sto.sh BUILD_DIR
+set -u
+DMM="$(cd "$1" && pwd)/dmm"
+ROOT="$(dirname "$0")/../.."
+READ="$ROOT/tests/cli/sto_read.py"
+PY=/usr/bin/python3
+[ -x "$PY" ] || PY=python3
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+# shellcheck source=tests/tap.sh
+. "$(dirname "$0")/../tap.sh"
+need "$PY"
+
+# run NAME ARGS...: dmm run ARGS -o $TMP/NAME; its status
+run() {
+    out="$TMP/$1"
+    shift
+    "$DMM" run "$@" -o "$out" 2>"$TMP/err"
+}
+
+# grammar FILE WHAT: the strict grammar accepts FILE
+grammar() {
+    "$PY" "$READ" "$1" --strict >/dev/null 2>"$TMP/gerr"
+    rc=$?
+    ok $rc "$2"
+    [ $rc -eq 0 ] || sed 's/^/# /' "$TMP/gerr"
+}
+
+# refused FILE PATTERN WHAT: the strict grammar refuses FILE, saying PATTERN
+refused() {
+    "$PY" "$READ" "$1" --strict >/dev/null 2>"$TMP/gerr"
+    rc=$?
+    [ $rc -ne 0 ] && grep -q -- "$2" "$TMP/gerr"
+    r=$?
+    ok $r "$3"
+    [ $r -eq 0 ] || { echo "# status $rc"; sed 's/^/# /' "$TMP/gerr"; }
+}
+
+# ------------------------------------------------ the grammar checker itself
+B="$ROOT/examples/appendix-b"
+run ref.csv "$B" && run ref.sto "$B" --format sto
+ok $? "dmm run writes the appendix-B model as CSV and as .sto"
+grammar "$TMP/ref.sto" "the default .sto keeps to the storage header grammar (strict)"
+
+# the header of before this fix: a comment with '=' in it became a key
+sed 's/volume is V/volume = V/' "$TMP/ref.sto" >"$TMP/eq.sto"
+refused "$TMP/eq.sto" "stray key: '# lambda in N/mm^2, volume '" \
+    "the checker: a comment with '=' is read as a header key (the old header's bug)"
+sed '/^endheader$/d' "$TMP/ref.sto" >"$TMP/noend.sto"
+refused "$TMP/noend.sto" "reads as data" "the checker: no endheader (a data row is met first)"
+sed '1s/.*/2024 1/' "$TMP/ref.sto" >"$TMP/digits.sto"
+refused "$TMP/digits.sto" "reads as data" "the checker: a name line of digits is read as a data row"
+sed 's/^nRows=41$/nRows=40/' "$TMP/ref.sto" >"$TMP/nrows.sto"
+refused "$TMP/nrows.sto" "nRows=40, 41 rows" "the checker: nRows must count the rows"
+sed 's/^nColumns=33$/nColumns=32/' "$TMP/ref.sto" >"$TMP/ncols.sto"
+refused "$TMP/ncols.sto" "nColumns=32, 33 labels" "the checker: nColumns must count the labels"
+sed '1s/.*/version/' "$TMP/ref.sto" >"$TMP/key.sto"
+refused "$TMP/key.sto" "no name line\|different lines\|Storage reads the name" \
+    "the checker: a name line that Storage takes for a key"
+sed 's/^time	/t	/' "$TMP/ref.sto" >"$TMP/t.sto"
+refused "$TMP/t.sto" "not 'time'" "the checker: the first label must be time"
+awk 'NR == 12 { print "" } { print }' "$TMP/ref.sto" >"$TMP/blank.sto"
+refused "$TMP/blank.sto" "after a blank line" "the checker: a blank line ends OpenSim's table"
+sed '1a\
+DataType=Vec3' "$TMP/ref.sto" >"$TMP/dtype.sto"
+refused "$TMP/dtype.sto" "DataType" "the checker: a DataType other than double"
+
+# ------------------------------------------ the default .sto: a round trip
+# Read back with the grammar, the table is the CSV's (labels and numbers).
+"$PY" - "$READ" "$TMP/ref.sto" "$TMP/ref.csv" >"$TMP/rt" 2>&1 <<'EOF'
+import csv, importlib.util, sys
+spec = importlib.util.spec_from_file_location("sto_read", sys.argv[1])
+m = importlib.util.module_from_spec(spec); spec.loader.exec_module(m)
+t = m.read(sys.argv[2], True)
+rows = list(csv.reader(open(sys.argv[3])))
+assert t["labels"] == ["time"] + rows[0][1:], "labels differ"
+assert len(t["rows"]) == len(rows) - 1, "row counts differ"
+for a, b in zip(t["rows"], rows[1:]):
+    assert a == [float(x) for x in b], "values differ at t = %s" % b[0]
+assert t["meta"]["inDegrees"] == "yes"
+print("ok")
+EOF
+ok $? "default .sto round trip: labels and every value equal the CSV's"
+[ "$(cat "$TMP/rt")" = ok ] || sed 's/^/# /' "$TMP/rt"
+
+# The name line is the model directory, made safe: no '=', and "dmm "
+# before a name that a reader would take for a key, a row or the end.
+mkdir -p "$TMP/m"
+for pair in '2024:dmm 2024' '1.5-3:dmm 1.5-3' 'version:dmm version' 'nRows:dmm nRows' \
+    'a=b:a_b' 'x endheader:x end_header' 'EndHeader:End_Header' '# c:dmm # c' 'Angles:dmm Angles' 'soleus:soleus'; do
+    name=${pair%%:*}
+    want=${pair#*:}
+    mkdir -p "$TMP/m/$name" && cp "$B"/* "$TMP/m/$name/"
+    (cd "$TMP/m" && "$DMM" run "$name" --format sto -o ../name.sto 2>"$TMP/err")
+    rc=$?
+    line=$(head -1 "$TMP/name.sto")
+    "$PY" "$READ" "$TMP/name.sto" --strict >/dev/null 2>"$TMP/gerr"
+    g=$?
+    [ $rc -eq 0 ] && [ $g -eq 0 ] && [ "$line" = "$want" ]
+    ok $? "a model directory named '$name': the name line is '$line' ('$want'), within the grammar"
+    [ $g -eq 0 ] || sed 's/^/# /' "$TMP/gerr"
+done
+
+finish
