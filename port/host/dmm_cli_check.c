@@ -150,6 +150,11 @@ static void dmm_check_geometry(const dmm_input *in, const dmm_instance *s)
            (double)m->muscle_len0, (double)m->lambda0,
            (double)(m->muscle_len0 < 0.0f ? -m->muscle_len0 : m->muscle_len0) /
                (double)m->lambda0);
+    if (in->p.max_isometric_force > 0.0f) {
+        printf("F0          %g N (max_isometric_force): column force_norm = "
+               "muscle_force / F0\n",
+               (double)in->p.max_isometric_force);
+    }
 }
 
 static void dmm_check_run(const dmm_input *in, const dmm_instance *s)

@@ -24,9 +24,44 @@ typedef struct {
 
 static dmm_input dmm_run_in;
 
+/* Where the rows go: dmm_csv.c's rows (the CSV, or the default .sto), and
+ * after them, when PARAMS gives max_isometric_force, the host's own column
+ * force_norm = muscle_force / F0, added at the end of each line so that
+ * without the key the output is byte for byte what it was (and what the
+ * firmware prints). */
+typedef struct {
+    FILE *f;
+    dmm_csv csv;
+    const dmm_instance *s; /* the instance of the row being written */
+    float f0;              /* N; 0: no force_norm column */
+    int header;            /* the header row is being written */
+} dmm_run_writer;
+
 static void dmm_run_put(void *ctx, const char *s, size_t n)
 {
-    fwrite(s, 1, n, (FILE *)ctx); /* errors: the stream's, checked at commit */
+    const dmm_run_writer *w = (const dmm_run_writer *)ctx;
+    /* errors: the stream's, checked at commit */
+    if (w->f0 > 0.0f && n > 0u && s[n - 1u] == '\n') { /* a line's end */
+        char buf[48];
+        size_t k = 0;
+        fwrite(s, 1, n - 1u, w->f);
+        buf[k++] = w->csv.sep;
+        if (w->header) {
+            k += (size_t)snprintf(buf + k, sizeof buf - k, "force_norm");
+        } else {
+            k += dmm_csv_float(buf + k, sizeof buf - k, w->s->out.muscle_force / w->f0);
+        }
+        buf[k++] = '\n';
+        fwrite(buf, 1, k, w->f);
+    } else {
+        fwrite(s, 1, n, w->f);
+    }
+}
+
+static void dmm_run_row(dmm_run_writer *w, const dmm_instance *s, float t)
+{
+    w->s = s;
+    dmm_csv_row(&w->csv, s, t);
 }
 
 static int dmm_run_options(char **rest, int n, dmm_run_out *o)
@@ -105,13 +140,13 @@ static void dmm_run_drift(const dmm_instance *s, float t, int *warned)
 }
 
 static int dmm_run_steps_write(const dmm_input *in, dmm_instance *s,
-                               const dmm_csv *w, const dmm_run_out *o)
+                               dmm_run_writer *w, const dmm_run_out *o)
 {
     static float drive[DMM_MAX_DOFS], load[DMM_MAX_DOFS];
     const dmm_schedule *sc = &in->p.sched;
     uint32_t k;
     int warned = 0;
-    dmm_csv_row(w, s, dmm_run_time(sc, 0));
+    dmm_run_row(w, s, dmm_run_time(sc, 0));
     for (k = 1; k <= in->p.steps; k++) {
         dmm_inputs x;
         x.excitation = dmm_run_activation(sc, k);
@@ -122,7 +157,7 @@ static int dmm_run_steps_write(const dmm_input *in, dmm_instance *s,
             dmm_run_failure(in, s, k);
             return DMM_EXIT_FAILED;
         }
-        dmm_csv_row(w, s, dmm_run_time(sc, k));
+        dmm_run_row(w, s, dmm_run_time(sc, k));
         dmm_run_drift(s, dmm_run_time(sc, k), &warned);
         dmm_run_progress(o, k, in->p.steps, dmm_run_time(sc, k));
     }
@@ -136,7 +171,7 @@ int dmm_cli_run(int argc, char **argv)
     int n_rest = 0, rc;
     dmm_run_out o;
     dmm_instance s;
-    dmm_csv w;
+    dmm_run_writer w;
     if (argc > 64) {
         fprintf(stderr, "dmm run: too many arguments\n");
         return DMM_EXIT_INPUT;
@@ -154,15 +189,20 @@ int dmm_cli_run(int argc, char **argv)
     if (rc != DMM_EXIT_OK || dmm_out_open(&o.out, "dmm run", o.dest) != 0) {
         return rc != DMM_EXIT_OK ? rc : DMM_EXIT_INPUT;
     }
-    w.put = dmm_run_put;
-    w.ctx = o.out.f;
-    w.sep = o.sto ? '\t' : ',';
-    w.time = o.sto ? "time" : "t";
+    memset(&w, 0, sizeof w);
+    w.f = o.out.f;
+    w.f0 = in->p.max_isometric_force;
+    w.csv.put = dmm_run_put;
+    w.csv.ctx = &w;
+    w.csv.sep = o.sto ? '\t' : ',';
+    w.csv.time = o.sto ? "time" : "t";
     if (o.sto) {
         dmm_sto_header(o.out.f, in->dir, (unsigned)in->p.steps + 1u,
-                       dmm_csv_columns(&in->model));
+                       dmm_csv_columns(&in->model) + (w.f0 > 0.0f ? 1u : 0u));
     }
-    dmm_csv_header(&w, &in->model);
+    w.header = 1;
+    dmm_csv_header(&w.csv, &in->model);
+    w.header = 0;
     rc = dmm_run_steps_write(in, &s, &w, &o);
     if (rc != DMM_EXIT_OK) {
         dmm_out_discard(&o.out, 1);

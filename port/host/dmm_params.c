@@ -18,7 +18,7 @@ const char *const dmm_key_name[DMM_KEY_COUNT] = {
     "force_length", "optimum_muscle_length", "origin_node", "insertion_node",
     "iterations", "jacobian", "sheath_law", "tendon_law", "sheath_toe_strain",
     "tendon_toe_strain", "passive", "activation_dynamics", "tau_act", "tau_deact",
-    "excitation_file", "motion_file", "load_file"};
+    "excitation_file", "motion_file", "load_file", "max_isometric_force"};
 
 /* Bounds of what the builder can turn into finite single-precision
  * constants (docs/file-formats.md). */
@@ -406,6 +406,21 @@ static int dmm_params_schedule(const dmm_pctx *c)
     return 0;
 }
 
+/* max_isometric_force: F0 (N) of the normalised force column force_norm =
+ * muscle_force / F0 (docs/file-formats.md); it changes nothing else. */
+static int dmm_params_outputs(const dmm_pctx *c)
+{
+    float f0 = 0.0f;
+    if (dmm_pfloat(c, DMM_KEY_MAX_ISOMETRIC_FORCE, &f0) != 0 ||
+        dmm_prange(c, DMM_KEY_MAX_ISOMETRIC_FORCE,
+                   !c->in->p.given[DMM_KEY_MAX_ISOMETRIC_FORCE] || f0 > 0.0f,
+                   "must be > 0 (N)")) {
+        return -1;
+    }
+    c->in->p.max_isometric_force = f0;
+    return 0;
+}
+
 /* ---------------------------------------------------------- activation file */
 
 /* The activation file named in PARAMS.DAT (dmm_signal: relative to the
@@ -595,6 +610,7 @@ static void dmm_params_defaults(dmm_params *p)
     p->sched.table_t = NULL;
     p->sched.table_a = NULL;
     p->sched.table_len = 0u;
+    p->max_isometric_force = 0.0f;
     memset(&p->sched.motion, 0, sizeof p->sched.motion);
     memset(&p->sched.loads, 0, sizeof p->sched.loads);
 }
@@ -612,7 +628,7 @@ int dmm_params_read(dmm_input *in, const char *const *sets, int n_sets,
     if (dmm_params_file(in, &raw, e) != 0 || dmm_params_sets(in, &raw, sets, n_sets, e) != 0 ||
         dmm_params_material(&c) != 0 || dmm_params_laws(&c) != 0 ||
         dmm_params_nodes(&c) != 0 || dmm_params_solver(&c) != 0 ||
-        dmm_params_schedule(&c) != 0) {
+        dmm_params_schedule(&c) != 0 || dmm_params_outputs(&c) != 0) {
         return -1;
     }
     return dmm_inputs_activation(in, &raw, e) != 0 || dmm_inputs_motion(in, &raw, e) != 0 ||

@@ -41,7 +41,7 @@ typedef enum {
     DMM_KEY_SHEATH_LAW, DMM_KEY_TENDON_LAW, DMM_KEY_SHEATH_TOE_STRAIN,
     DMM_KEY_TENDON_TOE_STRAIN, DMM_KEY_PASSIVE, DMM_KEY_ACTIVATION_DYNAMICS,
     DMM_KEY_TAU_ACT, DMM_KEY_TAU_DEACT, DMM_KEY_EXCITATION_FILE, DMM_KEY_MOTION_FILE,
-    DMM_KEY_LOAD_FILE, DMM_KEY_COUNT
+    DMM_KEY_LOAD_FILE, DMM_KEY_MAX_ISOMETRIC_FORCE, DMM_KEY_COUNT
 } dmm_key;
 
 /* Run parameters: PARAMS.DAT with --set on top. */
@@ -57,6 +57,8 @@ typedef struct {
                                             or excitation file, "" if none */
     char motion_file[DMM_TEXT_PATH];     /* resolved paths, "" if none */
     char load_file[DMM_TEXT_PATH];
+    float max_isometric_force; /* N: F0 of the force_norm column (host
+                                  output only); 0 when not given */
 } dmm_params;
 
 typedef struct {

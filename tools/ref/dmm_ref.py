@@ -122,11 +122,14 @@ PARAM_DEFAULTS = {
     "passive": "thesis", "activation_dynamics": "off",
     "tau_act": 0.01, "tau_deact": 0.04,
     "excitation_file": None, "motion_file": None, "load_file": None,
+    # F0 of the normalised force column force_norm = muscle_force / F0, the
+    # last column (docs/file-formats.md); it changes nothing else
+    "max_isometric_force": None,
 }
 FLOAT_KEYS = {"e_sheath", "e_tendon", "sigma_max", "vmax", "density", "activation",
               "start_time", "duration", "dt", "ramp_time", "theta", "beta", "gamma",
               "optimum_muscle_length", "sheath_toe_strain", "tendon_toe_strain",
-              "tau_act", "tau_deact"}
+              "tau_act", "tau_deact", "max_isometric_force"}
 INT_KEYS = {"origin_node", "insertion_node", "iterations"}
 WORD_KEYS = {"integrator": ("wilson", "newmark", "bdf2", "velocity", "static"),
              "velocity_dependence": ("on", "off"),
@@ -138,7 +141,8 @@ WORD_KEYS = {"integrator": ("wilson", "newmark", "bdf2", "velocity", "static"),
 FILE_KEYS = {"activation_file", "excitation_file", "motion_file", "load_file"}
 # open ranges (lo, hi) of the new keys; None: unbounded on that side
 RANGES = {"sheath_toe_strain": (0.0, 1.0), "tendon_toe_strain": (0.0, 1.0),
-          "tau_act": (0.0, None), "tau_deact": (0.0, None)}
+          "tau_act": (0.0, None), "tau_deact": (0.0, None),
+          "max_isometric_force": (0.0, None)}
 # keys of the "muscle in a limb" round: a model that gives any of them (or uses
 # bdf2 or a driven DOF) gets the round's extra CSV columns, see header()
 NEW_KEYS = {"sheath_law", "tendon_law", "sheath_toe_strain", "tendon_toe_strain",
@@ -1101,6 +1105,8 @@ def header(m):
             cols += ["tendon_force", "tendon_length", "tendon_strain"]
         cols += ["length%d" % b for b in range(1, m.nb + 1)]
         cols += ["velocity%d" % b for b in range(1, m.nb + 1)]
+    if m.params["max_isometric_force"] is not None:
+        cols += ["force_norm"]
     return cols
 
 
@@ -1137,6 +1143,8 @@ def output_row(m, t, act, u, v, lam, fv_on, rn, gn, k=0):
         if tb is not None:
             vals += [N[0, tb], l[tb], e[tb] / m.l0[tb]]
         vals += list(l) + list(rate)
+    if m.params["max_isometric_force"] is not None:
+        vals += [mf / m.params["max_isometric_force"]]
     return vals
 
 
