@@ -18,6 +18,8 @@
 typedef struct {
     const char *dest;   /* NULL or "-": stdout */
     int sto;            /* OpenSim storage format */
+    int si;             /* --units si: the muscle's outputs in SI (dmm_sto.h) */
+    const char *name;   /* --name: the muscle's name in the SI labels */
     int quiet;          /* no progress */
     dmm_out out;
 } dmm_run_out;
@@ -35,6 +37,8 @@ typedef struct {
     const dmm_instance *s; /* the instance of the row being written */
     float f0;              /* N; 0: no force_norm column */
     int header;            /* the header row is being written */
+    int si;                /* the SI .sto instead (dmm_sto.h) */
+    dmm_sto_si sto;
 } dmm_run_writer;
 
 static void dmm_run_put(void *ctx, const char *s, size_t n)
@@ -58,10 +62,22 @@ static void dmm_run_put(void *ctx, const char *s, size_t n)
     }
 }
 
+/* The header row, with force_norm at its end when F0 is given. */
+static void dmm_run_header(dmm_run_writer *w, const dmm_model *m)
+{
+    w->header = 1;
+    dmm_csv_header(&w->csv, m);
+    w->header = 0;
+}
+
 static void dmm_run_row(dmm_run_writer *w, const dmm_instance *s, float t)
 {
     w->s = s;
-    dmm_csv_row(&w->csv, s, t);
+    if (w->si) {
+        dmm_sto_si_row(w->f, &w->sto, s, t);
+    } else {
+        dmm_csv_row(&w->csv, s, t);
+    }
 }
 
 static int dmm_run_options(char **rest, int n, dmm_run_out *o)
@@ -81,12 +97,39 @@ static int dmm_run_options(char **rest, int n, dmm_run_out *o)
                 fprintf(stderr, "dmm run: --format '%s': use csv or sto\n", rest[i]);
                 return DMM_EXIT_INPUT;
             }
+        } else if (strcmp(rest[i], "--units") == 0 && i + 1 < n) {
+            i++;
+            if (strcmp(rest[i], "si") == 0 || strcmp(rest[i], "dmm") == 0) {
+                o->si = strcmp(rest[i], "si") == 0;
+            } else {
+                fprintf(stderr, "dmm run: --units '%s': use dmm (mm, N, degrees: the "
+                                "default) or si (with --format sto)\n", rest[i]);
+                return DMM_EXIT_INPUT;
+            }
+        } else if (strcmp(rest[i], "--name") == 0 && i + 1 < n) {
+            o->name = rest[++i];
+            if (!dmm_sto_name_valid(o->name)) {
+                fprintf(stderr, "dmm run: --name '%s': 1 to %d letters, digits, '_', "
+                                "'.' or '-' (it goes into every label, NAME|fiber_length)\n",
+                        o->name, DMM_STO_NAME - 1);
+                return DMM_EXIT_INPUT;
+            }
         } else if (strcmp(rest[i], "--quiet") == 0 || strcmp(rest[i], "-q") == 0) {
             o->quiet = 1;
         } else {
             fprintf(stderr, "dmm run: unknown or incomplete option '%s'\n", rest[i]);
             return DMM_EXIT_INPUT;
         }
+    }
+    if (o->si && !o->sto) {
+        fprintf(stderr, "dmm run: --units si goes with --format sto (OpenSim's storage "
+                        "file; the CSV is in DMM's units)\n");
+        return DMM_EXIT_INPUT;
+    }
+    if (o->name != NULL && !o->si) {
+        fprintf(stderr, "dmm run: --name goes with --format sto --units si (the name "
+                        "of the SI labels)\n");
+        return DMM_EXIT_INPUT;
     }
     return DMM_EXIT_OK;
 }
@@ -196,13 +239,23 @@ int dmm_cli_run(int argc, char **argv)
     w.csv.ctx = &w;
     w.csv.sep = o.sto ? '\t' : ',';
     w.csv.time = o.sto ? "time" : "t";
-    if (o.sto) {
-        dmm_sto_header(o.out.f, in->dir, (unsigned)in->p.steps + 1u,
-                       dmm_csv_columns(&in->model) + (w.f0 > 0.0f ? 1u : 0u));
+    if (o.si) {
+        w.si = 1;
+        w.sto.model = &in->model;
+        w.sto.f0 = w.f0;
+        if (o.name != NULL) {
+            snprintf(w.sto.name, sizeof w.sto.name, "%s", o.name);
+        } else {
+            dmm_sto_name_from_dir(in->dir, w.sto.name, sizeof w.sto.name);
+        }
+        dmm_sto_si_header(o.out.f, &w.sto, (unsigned)in->p.steps + 1u);
+    } else {
+        if (o.sto) {
+            dmm_sto_header(o.out.f, in->dir, (unsigned)in->p.steps + 1u,
+                           dmm_csv_columns(&in->model) + (w.f0 > 0.0f ? 1u : 0u));
+        }
+        dmm_run_header(&w, &in->model);
     }
-    w.header = 1;
-    dmm_csv_header(&w.csv, &in->model);
-    w.header = 0;
     rc = dmm_run_steps_write(in, &s, &w, &o);
     if (rc != DMM_EXIT_OK) {
         dmm_out_discard(&o.out, 1);

@@ -12,7 +12,10 @@ static void dmm_usage(FILE *f)
 {
     fputs("usage:\n"
           "  dmm run MODEL_DIR [-o FILE|-] [--format csv|sto] [--set key=value]...\n"
-          "      simulate the model; CSV (or OpenSim .sto) to FILE, default stdout\n"
+          "          [--units dmm|si [--name NAME]]\n"
+          "      simulate the model; CSV (or OpenSim .sto) to FILE, default stdout;\n"
+          "      --format sto --units si: the muscle's outputs in m, N, s, radians,\n"
+          "      labelled NAME|fiber_length ... (NAME: the model directory's name)\n"
           "  dmm check MODEL_DIR [--set key=value]...\n"
           "      validate the model and describe it\n"
           "  dmm table RESULT.csv [--node K] [--panel P] [--rows N]\n"

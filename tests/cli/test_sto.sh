@@ -107,4 +107,65 @@ for pair in '2024:dmm 2024' '1.5-3:dmm 1.5-3' 'version:dmm version' 'nRows:dmm n
     [ $g -eq 0 ] || sed 's/^/# /' "$TMP/gerr"
 done
 
+# ------------------------------------------------- the SI .sto: round trips
+# --format sto --units si: the muscle's outputs under OpenSim's names, in
+# m, N, s, m/s and radians; read back with the grammar and compared, value
+# by value, with the CSV of the same run (tests/cli/sto_si_check.py).
+
+# a truss of one tendon bar: no fibres, no panels
+mkdir -p "$TMP/truss"
+printf '1 0 0\n2 10 0\n' >"$TMP/truss/NODES.DAT"
+printf '1 2 1 3 1\n' >"$TMP/truss/CONNECT.DAT"
+printf '1 1 0\n1 2 0\n2 2 0\n' >"$TMP/truss/SUPPORT.DAT"
+printf '2 1 10\n' >"$TMP/truss/FORCE.DAT"
+printf 'integrator = static\nduration = 0.1\n' >"$TMP/truss/PARAMS.DAT"
+
+# si MODEL NAME F0 [run options...]: the SI round trip of a model
+si() {
+    model=$1 name=$2 f0=$3
+    shift 3
+    sets=""
+    [ "$f0" = 0 ] || sets="--set max_isometric_force=$f0"
+    # shellcheck disable=SC2086
+    "$DMM" run "$model" $sets -o "$TMP/si.csv" 2>"$TMP/err" &&
+        "$DMM" run "$model" $sets --format sto --units si "$@" -o "$TMP/si.sto" 2>>"$TMP/err"
+    rc=$?
+    lm0=$("$DMM" check "$model" 2>/dev/null | sed -n 's/.*L_m0 = \([^ ]*\) mm.*/\1/p')
+    "$PY" "$ROOT/tests/cli/sto_si_check.py" "$TMP/si.sto" "$TMP/si.csv" "$name" "${lm0:-0}" \
+        "$f0" >"$TMP/rt" 2>&1
+    [ $rc -eq 0 ] && [ "$(cat "$TMP/rt")" = ok ]
+    ok $? "SI .sto of $(basename "$model")${1:+ ($*)}$([ "$f0" = 0 ] || echo " with F0 = $f0 N"): grammar, labels $name|..., every value the CSV's in SI"
+    [ "$(cat "$TMP/rt")" = ok ] || { sed 's/^/# /' "$TMP/err"; tail -3 "$TMP/rt" | sed 's/^/# /'; }
+}
+si "$B" appendix-b 0
+si "$B" appendix-b 1200
+si "$ROOT/tests/models/trap3-tendon-wilson" trap3-tendon-wilson 0
+si "$ROOT/tests/models/trap3-excitation-tension-only" soleus_r 800 --name soleus_r
+si "$ROOT/tests/models/trap2-drive-bdf2-toe" trap2-drive-bdf2-toe 0
+si "$TMP/truss" truss 0
+si "$TMP/truss/" truss 10
+
+# the name: the directory's last component, sanitised; --name checked
+mkdir -p "$TMP/m/my model+1" && cp "$B"/* "$TMP/m/my model+1/"
+"$DMM" run "$TMP/m/my model+1" --format sto --units si -o "$TMP/n.sto" 2>"$TMP/err"
+sed -n '/^endheader$/{n;p;}' "$TMP/n.sto" | cut -f2 | grep -qx 'my_model_1|excitation'
+ok $? "the SI name of the directory 'my model+1' is my_model_1"
+for bad in 'a|b' 'with space' '' "$(printf '%070d' 0)"; do
+    "$DMM" run "$B" --format sto --units si --name "$bad" -o "$TMP/x.sto" 2>"$TMP/err"
+    [ $? -eq 2 ] && [ ! -e "$TMP/x.sto" ] && grep -q -- "--name" "$TMP/err"
+    ok $? "--name '$(printf '%.12s' "$bad")' is refused"
+done
+"$DMM" run "$B" --units si -o "$TMP/x.csv" 2>"$TMP/err"
+[ $? -eq 2 ] && grep -q 'goes with --format sto' "$TMP/err"
+ok $? "--units si without --format sto is refused"
+"$DMM" run "$B" --format sto --name x -o "$TMP/x.sto" 2>"$TMP/err"
+[ $? -eq 2 ] && grep -q 'goes with --format sto --units si' "$TMP/err"
+ok $? "--name without --units si is refused"
+"$DMM" run "$B" --format sto --units mm -o "$TMP/x.sto" 2>"$TMP/err"
+[ $? -eq 2 ] && grep -q "use dmm" "$TMP/err"
+ok $? "--units other than dmm or si is refused"
+"$DMM" run "$B" --format sto --units dmm -o "$TMP/dmm.sto" 2>"$TMP/err" &&
+    cmp -s "$TMP/dmm.sto" "$TMP/ref.sto"
+ok $? "--units dmm is the default .sto, byte for byte"
+
 finish
