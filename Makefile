@@ -118,8 +118,17 @@ cli: $(BUILD)/dmm
 
 # Host tools: tools/<name>.c -> $(BUILD)/<name>
 TOOL_SRC := $(wildcard tools/*.c)
+# dmm-osim, the OpenSim importer, reads XML with libexpat (Debian's
+# libexpat1-dev, which `make deps` installs): it is built only when the
+# compiler finds expat.h, so that `make` and `make demo` need gcc and make
+# alone.  Its test says so when it is missing.
+HAVE_EXPAT := $(shell printf '\043include <expat.h>\n' | $(CC) -E -x c - >/dev/null 2>&1 && echo 1)
+ifneq ($(HAVE_EXPAT),1)
+TOOL_SRC := $(filter-out tools/dmm-osim.c,$(TOOL_SRC))
+endif
 TOOL_BIN := $(patsubst tools/%.c,$(BUILD)/%,$(TOOL_SRC))
 tools: $(TOOL_BIN)
+$(BUILD)/dmm-osim: LDLIBS += -lexpat
 $(BUILD)/%: $(BUILD)/obj/tools/%.o $(HOST_LIBS)
 	@$(if $(V),,echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@

@@ -4,7 +4,9 @@
 # Runs apt-get as root (directly, or through sudo when not root).
 set -eu
 
-PKGS="libcmocka-dev python3 python3-numpy valgrind cppcheck clang clang-tidy cmake \
+# libexpat1-dev: the XML parser of dmm-osim, the OpenSim importer (built only
+# where expat.h is found, so `make` and `make demo` do not need it).
+PKGS="libcmocka-dev libexpat1-dev python3 python3-numpy valgrind cppcheck clang clang-tidy cmake \
 libclang-rt-14-dev qemu-user qemu-system-arm gcc-arm-none-eabi \
 libnewlib-arm-none-eabi gcc-arm-linux-gnueabihf libc6-dev-armhf-cross"
 

@@ -41,5 +41,16 @@ check 0 "dmm plot config" "$B/dmm" plot config "$ROOT/examples/appendix-b" "$TMP
 check 0 "dmmgen" "$B/dmmgen" "$ROOT/examples/appendix-b" --name appendix_b -o "$TMP"
 check 0 "dmm-mkmuscle" "$B/dmm-mkmuscle" --panels 4 --sheath-length 40 --fibre-length 12 \
     --pennation 25 --depth 10 -o "$TMP/mk"
+check 0 "dmm run --format sto --units si with max_isometric_force" "$B/dmm" run \
+    "$ROOT/examples/thesis-8.2-4panels" --format sto --units si \
+    --set max_isometric_force=100 -o "$TMP/si.sto"
+if [ -x "$B/dmm-osim" ]; then
+    check 0 "dmm-osim --dry-run (libexpat)" "$B/dmm-osim" "$ROOT/tests/osim/leg.osim" \
+        --muscle gasmed_r -o "$TMP/osim" --dry-run
+    check 2 "dmm-osim refusing path wrapping" "$B/dmm-osim" "$ROOT/tests/osim/leg.osim" \
+        --muscle semiten_r -o "$TMP/osim"
+    check 2 "dmm-osim refusing malformed XML" "$B/dmm-osim" "$ROOT/tests/osim/malformed.osim" \
+        --muscle soleus_r -o "$TMP/osim"
+fi
 
 finish
