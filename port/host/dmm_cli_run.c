@@ -13,19 +13,71 @@
 #include "dmm_cli.h"
 #include "dmm_csv.h"
 #include "dmm_out.h"
+#include "dmm_sto.h"
 
 typedef struct {
     const char *dest;   /* NULL or "-": stdout */
     int sto;            /* OpenSim storage format */
+    int si;             /* --units si: the muscle's outputs in SI (dmm_sto.h) */
+    const char *name;   /* --name: the muscle's name in the SI labels */
     int quiet;          /* no progress */
     dmm_out out;
 } dmm_run_out;
 
 static dmm_input dmm_run_in;
 
+/* Where the rows go: dmm_csv.c's rows (the CSV, or the default .sto), and
+ * after them, when PARAMS gives max_isometric_force, the host's own column
+ * force_norm = muscle_force / F0, added at the end of each line so that
+ * without the key the output is byte for byte what it was (and what the
+ * firmware prints). */
+typedef struct {
+    FILE *f;
+    dmm_csv csv;
+    const dmm_instance *s; /* the instance of the row being written */
+    float f0;              /* N; 0: no force_norm column */
+    int header;            /* the header row is being written */
+    int si;                /* the SI .sto instead (dmm_sto.h) */
+    dmm_sto_si sto;
+} dmm_run_writer;
+
 static void dmm_run_put(void *ctx, const char *s, size_t n)
 {
-    fwrite(s, 1, n, (FILE *)ctx); /* errors: the stream's, checked at commit */
+    const dmm_run_writer *w = (const dmm_run_writer *)ctx;
+    /* errors: the stream's, checked at commit */
+    if (w->f0 > 0.0f && n > 0u && s[n - 1u] == '\n') { /* a line's end */
+        char buf[48];
+        size_t k = 0;
+        fwrite(s, 1, n - 1u, w->f);
+        buf[k++] = w->csv.sep;
+        if (w->header) {
+            k += (size_t)snprintf(buf + k, sizeof buf - k, "force_norm");
+        } else {
+            k += dmm_csv_float(buf + k, sizeof buf - k, w->s->out.muscle_force / w->f0);
+        }
+        buf[k++] = '\n';
+        fwrite(buf, 1, k, w->f);
+    } else {
+        fwrite(s, 1, n, w->f);
+    }
+}
+
+/* The header row, with force_norm at its end when F0 is given. */
+static void dmm_run_header(dmm_run_writer *w, const dmm_model *m)
+{
+    w->header = 1;
+    dmm_csv_header(&w->csv, m);
+    w->header = 0;
+}
+
+static void dmm_run_row(dmm_run_writer *w, const dmm_instance *s, float t)
+{
+    w->s = s;
+    if (w->si) {
+        dmm_sto_si_row(w->f, &w->sto, s, t);
+    } else {
+        dmm_csv_row(&w->csv, s, t);
+    }
 }
 
 static int dmm_run_options(char **rest, int n, dmm_run_out *o)
@@ -45,6 +97,23 @@ static int dmm_run_options(char **rest, int n, dmm_run_out *o)
                 fprintf(stderr, "dmm run: --format '%s': use csv or sto\n", rest[i]);
                 return DMM_EXIT_INPUT;
             }
+        } else if (strcmp(rest[i], "--units") == 0 && i + 1 < n) {
+            i++;
+            if (strcmp(rest[i], "si") == 0 || strcmp(rest[i], "dmm") == 0) {
+                o->si = strcmp(rest[i], "si") == 0;
+            } else {
+                fprintf(stderr, "dmm run: --units '%s': use dmm (mm, N, degrees: the "
+                                "default) or si (with --format sto)\n", rest[i]);
+                return DMM_EXIT_INPUT;
+            }
+        } else if (strcmp(rest[i], "--name") == 0 && i + 1 < n) {
+            o->name = rest[++i];
+            if (!dmm_sto_name_valid(o->name)) {
+                fprintf(stderr, "dmm run: --name '%s': 1 to %d letters, digits, '_', "
+                                "'.' or '-' (it goes into every label, NAME|fiber_length)\n",
+                        o->name, DMM_STO_NAME - 1);
+                return DMM_EXIT_INPUT;
+            }
         } else if (strcmp(rest[i], "--quiet") == 0 || strcmp(rest[i], "-q") == 0) {
             o->quiet = 1;
         } else {
@@ -52,20 +121,17 @@ static int dmm_run_options(char **rest, int n, dmm_run_out *o)
             return DMM_EXIT_INPUT;
         }
     }
+    if (o->si && !o->sto) {
+        fprintf(stderr, "dmm run: --units si goes with --format sto (OpenSim's storage "
+                        "file; the CSV is in DMM's units)\n");
+        return DMM_EXIT_INPUT;
+    }
+    if (o->name != NULL && !o->si) {
+        fprintf(stderr, "dmm run: --name goes with --format sto --units si (the name "
+                        "of the SI labels)\n");
+        return DMM_EXIT_INPUT;
+    }
     return DMM_EXIT_OK;
-}
-
-/* The header's first line is the model directory, which may hold any byte
- * but '/' and NUL: sanitised, so that a newline in it cannot add header
- * lines (an "endheader" of its own). */
-static void dmm_run_sto_header(FILE *f, const dmm_input *in)
-{
-    char dir[DMM_TEXT_PATH];
-    dmm_out_sanitize(in->dir, dir, sizeof dir);
-    fprintf(f, "%s\nversion=1\nnRows=%u\nnColumns=%u\ninDegrees=yes\n", dir,
-            (unsigned)in->p.steps + 1u, dmm_csv_columns(&in->model));
-    fprintf(f, "# DMM dynamic muscle model: units mm, N, s; alpha in degrees,\n"
-               "# lambda in N/mm^2, volume = V/V0.\nendheader\n");
 }
 
 static void dmm_run_progress(const dmm_run_out *o, uint32_t k, uint32_t n, float t)
@@ -117,13 +183,13 @@ static void dmm_run_drift(const dmm_instance *s, float t, int *warned)
 }
 
 static int dmm_run_steps_write(const dmm_input *in, dmm_instance *s,
-                               const dmm_csv *w, const dmm_run_out *o)
+                               dmm_run_writer *w, const dmm_run_out *o)
 {
     static float drive[DMM_MAX_DOFS], load[DMM_MAX_DOFS];
     const dmm_schedule *sc = &in->p.sched;
     uint32_t k;
     int warned = 0;
-    dmm_csv_row(w, s, dmm_run_time(sc, 0));
+    dmm_run_row(w, s, dmm_run_time(sc, 0));
     for (k = 1; k <= in->p.steps; k++) {
         dmm_inputs x;
         x.excitation = dmm_run_activation(sc, k);
@@ -134,7 +200,7 @@ static int dmm_run_steps_write(const dmm_input *in, dmm_instance *s,
             dmm_run_failure(in, s, k);
             return DMM_EXIT_FAILED;
         }
-        dmm_csv_row(w, s, dmm_run_time(sc, k));
+        dmm_run_row(w, s, dmm_run_time(sc, k));
         dmm_run_drift(s, dmm_run_time(sc, k), &warned);
         dmm_run_progress(o, k, in->p.steps, dmm_run_time(sc, k));
     }
@@ -148,7 +214,7 @@ int dmm_cli_run(int argc, char **argv)
     int n_rest = 0, rc;
     dmm_run_out o;
     dmm_instance s;
-    dmm_csv w;
+    dmm_run_writer w;
     if (argc > 64) {
         fprintf(stderr, "dmm run: too many arguments\n");
         return DMM_EXIT_INPUT;
@@ -166,14 +232,30 @@ int dmm_cli_run(int argc, char **argv)
     if (rc != DMM_EXIT_OK || dmm_out_open(&o.out, "dmm run", o.dest) != 0) {
         return rc != DMM_EXIT_OK ? rc : DMM_EXIT_INPUT;
     }
-    w.put = dmm_run_put;
-    w.ctx = o.out.f;
-    w.sep = o.sto ? '\t' : ',';
-    w.time = o.sto ? "time" : "t";
-    if (o.sto) {
-        dmm_run_sto_header(o.out.f, in);
+    memset(&w, 0, sizeof w);
+    w.f = o.out.f;
+    w.f0 = in->p.max_isometric_force;
+    w.csv.put = dmm_run_put;
+    w.csv.ctx = &w;
+    w.csv.sep = o.sto ? '\t' : ',';
+    w.csv.time = o.sto ? "time" : "t";
+    if (o.si) {
+        w.si = 1;
+        w.sto.model = &in->model;
+        w.sto.f0 = w.f0;
+        if (o.name != NULL) {
+            snprintf(w.sto.name, sizeof w.sto.name, "%s", o.name);
+        } else {
+            dmm_sto_name_from_dir(in->dir, w.sto.name, sizeof w.sto.name);
+        }
+        dmm_sto_si_header(o.out.f, &w.sto, (unsigned)in->p.steps + 1u);
+    } else {
+        if (o.sto) {
+            dmm_sto_header(o.out.f, in->dir, (unsigned)in->p.steps + 1u,
+                           dmm_csv_columns(&in->model) + (w.f0 > 0.0f ? 1u : 0u));
+        }
+        dmm_run_header(&w, &in->model);
     }
-    dmm_csv_header(&w, &in->model);
     rc = dmm_run_steps_write(in, &s, &w, &o);
     if (rc != DMM_EXIT_OK) {
         dmm_out_discard(&o.out, 1);
