@@ -1,6 +1,7 @@
 #!/bin/sh
 # tools/validation.sh BUILD - thesis chapter 8 again (`make figures`):
-# rebuilds the example models with dmm-mkmuscle, runs every experiment,
+# rebuilds the example models with dmm-mkmuscle, runs every experiment
+# (and the standard experiments of a muscle in a limb, tools/experiments.sh),
 # draws docs/figures/*.svg and rewrites the generated blocks of
 # docs/validation.md (between "<!-- generated: NAME -->" and
 # "<!-- end: NAME -->"; the prose around them is left alone).
@@ -329,6 +330,10 @@ awk -v f0="$1" -v f1="$2" -v l0="$3" -v l1="$4" -v F="$F83" 'BEGIN {
 run "$DMM" plot config $m "$W/83.csv" -o $FIG/fig8_3.svg \
     --title "Fig. 8.3: cat medial gastrocnemius, initial and final configuration"
 
+# ------------------------------------- the standard experiments (issue 18)
+# shellcheck source=tools/experiments.sh
+. tools/experiments.sh
+
 # ------------------------------- a Hill-built human medial gastrocnemius
 # Rajagopal et al. 2016's gasmed_r (opensim-models, Models/Rajagopal/
 # Rajagopal2016.osim): F0 3115.51 N, l_opt 0.051 m, tendon slack length
@@ -364,6 +369,7 @@ hill_model() { # MT_LENGTH: the force of the Hill model (N) and its fibre length
               s = sin(a0 * pi / 180) / m; printf "%.1f %.4f\n", f0 * fl(m) * sqrt(1 - s * s), m }' "$W/ref-fl.csv"
 }
 
+# Isometric force-length: static equilibria along a slow sweep of the
 # insertion (a static run has no velocity: every row is an isometric
 # state), at full activation and nearly relaxed (activation 1e-4: the
 # tension-only passive fibres carry nothing below their slack length, so
