@@ -62,7 +62,9 @@
  * - Fibres: tension-only passive; total cross-section k F0 / sigma_max
  *   (the "pcsa" rule: the sheath width is F0 / (sigma_max LS sin alpha)),
  *   vmax = --vmax (l_opt/s, default 10 as OpenSim); activation dynamics
- *   first order with --tau-act, --tau-deact (0.01, 0.04 s).
+ *   first order with --tau-act, --tau-deact (0.01, 0.04 s);
+ *   max_isometric_force = F0 (the force_norm column; a --set of it, as
+ *   dmm-osim gives, must be the same number).
  * - Supports: origin fixed, junction held in y, the tendon's end (the
  *   insertion) driven in x by MOTION.DAT, fixed in y.
  * - The check: at full activation, the static equilibrium with the
@@ -498,6 +500,16 @@ static int mk_check_forms(void)
         if (mk_o.hill && mk_was_given(mk_arch_only[k])) {
             fprintf(stderr, "dmm-mkmuscle: %s is not taken with --max-isometric-force: "
                             "the Hill form derives it (see --help)\n", mk_arch_only[k]);
+            bad = -1;
+        }
+    }
+    if (mk_o.hill && mk_o.set_val[DMM_KEY_MAX_ISOMETRIC_FORCE] != NULL) {
+        /* the importer's spelling of F0 (the force_norm column): the same */
+        double f = NAN;
+        if (mk_number("--set max_isometric_force", mk_o.set_val[DMM_KEY_MAX_ISOMETRIC_FORCE],
+                      &f) != 0 || mk_round12(f) != mk_o.f0) {
+            fprintf(stderr, "dmm-mkmuscle: --set max_isometric_force: with "
+                            "--max-isometric-force it is that value (%.12g N)\n", mk_o.f0);
             bad = -1;
         }
     }
@@ -955,7 +967,7 @@ static int mk_write_supports(const char *dir)
  * activation ramped over 0.5 s with the drive, held to 1 s) into value. */
 static void mk_hill_params(const char **value)
 {
-    static char num[8][32];
+    static char num[9][32];
     static const struct {
         dmm_key key;
         const char *value;
@@ -973,13 +985,14 @@ static void mk_hill_params(const char **value)
                    {DMM_KEY_SIGMA_MAX, mk_o.sigma},     {DMM_KEY_VMAX, mk_o.vmax},
                    {DMM_KEY_SHEATH_TOE_STRAIN, mk_o.toe_strain},
                    {DMM_KEY_TENDON_TOE_STRAIN, mk_o.toe_strain},
-                   {DMM_KEY_TAU_ACT, mk_o.tau_act}, {DMM_KEY_TAU_DEACT, mk_o.tau_deact}};
+                   {DMM_KEY_TAU_ACT, mk_o.tau_act}, {DMM_KEY_TAU_DEACT, mk_o.tau_deact},
+                   {DMM_KEY_MAX_ISOMETRIC_FORCE, mk_o.f0}};
     size_t k;
     for (k = 0; k < sizeof fixed / sizeof fixed[0]; k++) {
         value[fixed[k].key] = fixed[k].value;
     }
     for (k = 0; k < sizeof derived / sizeof derived[0]; k++) {
-        snprintf(num[k], sizeof num[k], "%.9g", derived[k].v);
+        snprintf(num[k], sizeof num[k], "%.12g", derived[k].v);
         value[derived[k].key] = num[k];
     }
 }

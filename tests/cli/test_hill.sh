@@ -59,8 +59,9 @@ m="$TMP/m"
 [ "$(param "$m" tendon_law)" = toe ] && [ "$(param "$m" sheath_law)" = toe ] &&
     [ "$(param "$m" passive)" = tension_only ] && [ "$(param "$m" vmax)" = 10 ] &&
     [ "$(param "$m" activation_dynamics)" = first_order ] &&
-    [ "$(param "$m" tau_act)" = 0.01 ] && [ "$(param "$m" tau_deact)" = 0.04 ]
-ok $? "PARAMS.DAT: toe tendon and sheaths, tension-only passive, vmax 10 l_opt/s, tau 0.01/0.04 s"
+    [ "$(param "$m" tau_act)" = 0.01 ] && [ "$(param "$m" tau_deact)" = 0.04 ] &&
+    [ "$(param "$m" max_isometric_force)" = 1200 ] && [ -n "$(last "$TMP/m.csv" force_norm)" ]
+ok $? "PARAMS.DAT: toe tendon and sheaths, tension-only passive, vmax 10 l_opt/s, tau 0.01/0.04 s, F0 for force_norm"
 # The tendon (type 3) carries F0 at strain 0.049: E A (et c + e0 - et).
 awk -v e0=0.049 -v E="$(param "$m" e_tendon)" -v et="$(param "$m" tendon_toe_strain)" '
     /^[ \t]*#/ || NF == 0 { next } $4 == 3 { A = $3 * $5 }
@@ -318,6 +319,8 @@ refuse() { # WHAT PATTERN ARGS...
         --sheath-length 40 --pennation 30 --fibre-length 12 --depth 5
     refuse "an architecture option with F0" "derives it" $HILL --depth 5
     refuse "--set vmax with F0" "comes from --vmax" $HILL --set vmax=8
+    refuse "--set max_isometric_force other than F0" "it is that value" $HILL \
+        --set max_isometric_force=1000
     refuse "no tendon slack length" "tendon-slack-length must be given" \
         --max-isometric-force 1200 --optimal-fibre-length 60 --pennation 20
     refuse "pennation 0" "pennation must be given, between 0 and 90" \
