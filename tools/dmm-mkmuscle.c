@@ -62,9 +62,10 @@
  * - Fibres: tension-only passive; total cross-section k F0 / sigma_max
  *   (the "pcsa" rule: the sheath width is F0 / (sigma_max LS sin alpha)),
  *   vmax = --vmax (l_opt/s, default 10 as OpenSim); activation dynamics
- *   first order with --tau-act, --tau-deact (0.01, 0.04 s);
- *   max_isometric_force = F0 (the force_norm column; a --set of it, as
- *   dmm-osim gives, must be the same number).
+ *   first order with --tau-act, --tau-deact (0.01, 0.04 s).  No
+ *   max_isometric_force (a host-only output column, force_norm, that the
+ *   firmware replay of an example does not write); a --set of it, as
+ *   dmm-osim gives, must be F0.
  * - Supports: origin fixed, junction held in y, the tendon's end (the
  *   insertion) driven in x by MOTION.DAT, fixed in y.
  * - The check: at full activation, the static equilibrium with the
@@ -967,7 +968,7 @@ static int mk_write_supports(const char *dir)
  * activation ramped over 0.5 s with the drive, held to 1 s) into value. */
 static void mk_hill_params(const char **value)
 {
-    static char num[9][32];
+    static char num[8][32];
     static const struct {
         dmm_key key;
         const char *value;
@@ -985,8 +986,7 @@ static void mk_hill_params(const char **value)
                    {DMM_KEY_SIGMA_MAX, mk_o.sigma},     {DMM_KEY_VMAX, mk_o.vmax},
                    {DMM_KEY_SHEATH_TOE_STRAIN, mk_o.toe_strain},
                    {DMM_KEY_TENDON_TOE_STRAIN, mk_o.toe_strain},
-                   {DMM_KEY_TAU_ACT, mk_o.tau_act}, {DMM_KEY_TAU_DEACT, mk_o.tau_deact},
-                   {DMM_KEY_MAX_ISOMETRIC_FORCE, mk_o.f0}};
+                   {DMM_KEY_TAU_ACT, mk_o.tau_act}, {DMM_KEY_TAU_DEACT, mk_o.tau_deact}};
     size_t k;
     for (k = 0; k < sizeof fixed / sizeof fixed[0]; k++) {
         value[fixed[k].key] = fixed[k].value;

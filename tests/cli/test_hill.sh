@@ -60,8 +60,8 @@ m="$TMP/m"
     [ "$(param "$m" passive)" = tension_only ] && [ "$(param "$m" vmax)" = 10 ] &&
     [ "$(param "$m" activation_dynamics)" = first_order ] &&
     [ "$(param "$m" tau_act)" = 0.01 ] && [ "$(param "$m" tau_deact)" = 0.04 ] &&
-    [ "$(param "$m" max_isometric_force)" = 1200 ] && [ -n "$(last "$TMP/m.csv" force_norm)" ]
-ok $? "PARAMS.DAT: toe tendon and sheaths, tension-only passive, vmax 10 l_opt/s, tau 0.01/0.04 s, F0 for force_norm"
+    [ -z "$(param "$m" max_isometric_force)" ]
+ok $? "PARAMS.DAT: toe tendon and sheaths, tension-only passive, vmax 10 l_opt/s, tau 0.01/0.04 s"
 # The tendon (type 3) carries F0 at strain 0.049: E A (et c + e0 - et).
 awk -v e0=0.049 -v E="$(param "$m" e_tendon)" -v et="$(param "$m" tendon_toe_strain)" '
     /^[ \t]*#/ || NF == 0 { next } $4 == 3 { A = $3 * $5 }
