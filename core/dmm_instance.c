@@ -30,7 +30,35 @@ dmm_settings dmm_settings_default(float dt)
     c.tol_residual = 0.0f;
     c.tol_constraint = 0.0f;
     c.max_step = 0.0f;
+    c.schedule = 0u;
     return c;
+}
+
+/* A schedule the fixed count can run (dmm.h, DMM_ITER_*): no kind 3, exact
+ * Newton first, and after each exact-Newton iteration either chords or at
+ * most DMM_BROYDEN_MAX Broyden iterations, not both. */
+static int dmm_schedule_valid(uint32_t sc)
+{
+    uint32_t k, chords = 0u, updates = 0u;
+    if (DMM_SCHEDULE_KIND(sc, 0u) != DMM_ITER_NEWTON) {
+        return 0;
+    }
+    for (k = 0; k < DMM_SCHEDULE_LEN; k++) {
+        uint32_t kind = DMM_SCHEDULE_KIND(sc, k);
+        if (kind == DMM_ITER_NEWTON) {
+            chords = updates = 0u;
+        } else if (kind == DMM_ITER_CHORD) {
+            chords++;
+        } else if (kind == DMM_ITER_BROYDEN) {
+            updates++;
+        } else {
+            return 0;
+        }
+        if ((chords != 0u && updates != 0u) || updates > DMM_BROYDEN_MAX) {
+            return 0;
+        }
+    }
+    return 1;
 }
 
 static int dmm_settings_valid(const dmm_settings *c)
@@ -41,7 +69,7 @@ static int dmm_settings_valid(const dmm_settings *c)
            c->integrator <= (uint8_t)DMM_BDF2 && c->tol_residual >= 0.0f &&
            dmm_isfinite(c->tol_residual) && c->tol_constraint >= 0.0f &&
            dmm_isfinite(c->tol_constraint) && c->max_step >= 0.0f &&
-           dmm_isfinite(c->max_step);
+           dmm_isfinite(c->max_step) && dmm_schedule_valid(c->schedule);
 }
 
 /* State: u, v, a, their candidates un, vn, an, the states before up, vp
@@ -59,15 +87,18 @@ uint32_t dmm_state_len(const dmm_model *m)
 }
 
 /* Scratch: the history terms hv, ha (2 per node each), rhs, dz, the
+ * Broyden updates (the last direction and DMM_BROYDEN_MAX pairs), the
  * Jacobian; everything in it is written in a step before it is read (hv
  * also holds the constraints' share of the reactions in the outputs,
  * after the step's last use of it). */
+#define DMM_BRO_LEN (2u * DMM_BROYDEN_MAX + 1u) /* per unknown */
 uint32_t dmm_work_len(const dmm_model *m)
 {
     if (m == 0) {
         return 0u;
     }
-    return 4u * (uint32_t)m->n_nodes + 2u * (uint32_t)m->n_unknowns + m->jac_len;
+    return 4u * (uint32_t)m->n_nodes + (2u + DMM_BRO_LEN) * (uint32_t)m->n_unknowns +
+           m->jac_len;
 }
 
 /* Index: pivots, the free DOFs (at most n_unknowns), the LU's reach. */
@@ -160,6 +191,7 @@ static void dmm_carve_work(dmm_instance *s, float *cur)
     s->ha = dmm_take(&cur, nd);
     s->rhs = dmm_take(&cur, m->n_unknowns);
     s->dz = dmm_take(&cur, m->n_unknowns);
+    s->bro = dmm_take(&cur, DMM_BRO_LEN * m->n_unknowns);
     s->jac = dmm_take(&cur, m->jac_len);
 }
 

@@ -21,19 +21,15 @@ dmm_outcome dmm_newton_factor(dmm_instance *s, const dmm_lu_shape *sh)
     return DMM_ASM_OK;
 }
 
-/* Solves J dz = -[R; c] with the Jacobian just assembled, into s->dz:
- * in place in rhs, whose buffer then becomes dz (and dz's the next rhs,
- * which every assembly clears first), so nothing is copied. */
-static dmm_outcome dmm_newton_solve(dmm_instance *s)
+/* Solves with the factors in jac: J dz = -[R; c], in place in rhs, whose
+ * buffer then becomes dz (and dz's the next rhs, which every assembly
+ * clears first), so nothing is copied. */
+static dmm_outcome dmm_newton_back(dmm_instance *s, const dmm_lu_shape *sh)
 {
     const dmm_model *m = s->model;
-    dmm_lu_shape sh = dmm_asm_shape(s);
     float *x = s->rhs;
     uint32_t k;
-    if (dmm_newton_factor(s, &sh) != DMM_ASM_OK) {
-        return DMM_SINGULAR;
-    }
-    dmm_lu_solve(s->jac, &sh, s->piv, x);
+    dmm_lu_solve(s->jac, sh, s->piv, x);
     s->rhs = s->dz;
     s->dz = x;
     for (k = 0; k < m->n_unknowns; k++) {
@@ -42,6 +38,16 @@ static dmm_outcome dmm_newton_solve(dmm_instance *s)
         }
     }
     return DMM_ASM_OK;
+}
+
+/* Factors the Jacobian just assembled and solves with it, into s->dz. */
+static dmm_outcome dmm_newton_solve(dmm_instance *s)
+{
+    dmm_lu_shape sh = dmm_asm_shape(s);
+    if (dmm_newton_factor(s, &sh) != DMM_ASM_OK) {
+        return DMM_SINGULAR;
+    }
+    return dmm_newton_back(s, &sh);
 }
 
 /* z += alpha dz */
@@ -74,14 +80,99 @@ static float dmm_newton_fraction(const dmm_instance *s)
     return big > s->max_step ? s->max_step / big : 1.0f;
 }
 
-/* A Newton update with the step limit (the device's iteration). */
-static dmm_outcome dmm_newton_update(dmm_instance *s)
+static float dmm_newton_dot(const float *x, const float *y, uint32_t n)
 {
-    dmm_outcome o = dmm_newton_solve(s);
-    if (o == DMM_ASM_OK) {
-        dmm_newton_move(s, dmm_newton_fraction(s));
+    float sum = 0.0f;
+    uint32_t k;
+    for (k = 0; k < n; k++) {
+        sum = fmaf(x[k], y[k], sum);
     }
-    return o;
+    return sum;
+}
+
+/* y += c x */
+static void dmm_newton_axpy(float *y, float c, const float *x, uint32_t n)
+{
+    uint32_t k;
+    for (k = 0; k < n; k++) {
+        y[k] = fmaf(c, x[k], y[k]);
+    }
+}
+
+/* The Broyden iterations of a fixed count (good Broyden, Sherman-Morrison
+ * form on the factors of J0, after C. T. Kelley, Iterative Methods for
+ * Linear and Nonlinear Equations, SIAM 1995, ch. 7).  With H_j the inverse
+ * the j-th iteration since the factorisation used (H_0 = J0^-1), its
+ * direction p_j and step s_j = alpha_j p_j (alpha_j the step limit's
+ * fraction), the secant update of B_j = H_j^-1 that makes B_{j+1} s_j =
+ * y_j = F_{j+1} - F_j is, in inverse form,
+ *   H_{j+1} = (I + c_j s_j') H_j,
+ *   c_j = -(w + (1 - alpha_j) p_j) / (s_j' (w + p_j)),  w = H_j F_{j+1},
+ * so H_j is J0^-1 followed by the pairs (c, s) of the updates so far:
+ * 2 n multiply-adds a pair and a solve with the factors.  bro holds the
+ * last direction p, then the pairs.  With -F in rhs (the assembly's sign),
+ * z = H_j (-F_{j+1}) = -w.  An update whose denominator is not safely
+ * away from 0 is made with c = 0 (the same work): H stays as it was. */
+static void dmm_newton_broyden(dmm_instance *s, uint32_t updates, float alpha)
+{
+    const uint32_t n = s->model->n_unknowns;
+    float *p = s->bro, *z = s->dz;
+    float *c = s->bro + (1u + 2u * updates) * n, *sv = c + n;
+    float den, pp, inv;
+    uint32_t j, k;
+    for (j = 0; j < updates; j++) { /* z = H_j (-F) */
+        const float *cj = s->bro + (1u + 2u * j) * n;
+        dmm_newton_axpy(z, dmm_newton_dot(cj + n, z, n), cj, n);
+    }
+    /* den = s' (w + p) = alpha p' (p - z); c = (z - (1 - alpha) p) / den */
+    den = 0.0f;
+    pp = 0.0f;
+    for (k = 0; k < n; k++) {
+        den = fmaf(p[k], p[k] - z[k], den);
+        pp = fmaf(p[k], p[k], pp);
+    }
+    den *= alpha;
+    inv = dmm_absf(den) > 1.0e-6f * alpha * pp && dmm_isfinite(den) ? 1.0f / den : 0.0f;
+    for (k = 0; k < n; k++) {
+        c[k] = (z[k] - (1.0f - alpha) * p[k]) * inv;
+        sv[k] = alpha * p[k];
+    }
+    /* the direction: H_{j+1} (-F) = z + c (s' z) */
+    dmm_newton_axpy(z, dmm_newton_dot(sv, z, n), c, n);
+}
+
+/* One iteration of a fixed count: kind (DMM_ITER_*), with *updates Broyden
+ * updates of the current factorisation made and *alpha the fraction the
+ * last update took; a limited move by the direction. */
+static dmm_outcome dmm_newton_iterate(dmm_instance *s, float act, uint32_t kind,
+                                      uint32_t *updates, float *alpha, dmm_asm_norms *n)
+{
+    dmm_lu_shape sh = dmm_asm_shape(s);
+    const uint32_t nu = s->model->n_unknowns;
+    dmm_outcome o = dmm_asm_eval(s, act, kind == DMM_ITER_NEWTON, n);
+    uint32_t k;
+    if (o != DMM_ASM_OK) {
+        return o;
+    }
+    if (kind == DMM_ITER_NEWTON) {
+        o = dmm_newton_solve(s);
+        *updates = 0u;
+    } else {
+        o = dmm_newton_back(s, &sh);
+        if (o == DMM_ASM_OK && kind == DMM_ITER_BROYDEN) {
+            dmm_newton_broyden(s, *updates, *alpha);
+            (*updates)++;
+        }
+    }
+    if (o != DMM_ASM_OK) {
+        return o;
+    }
+    *alpha = dmm_newton_fraction(s);
+    for (k = 0; k < nu; k++) {
+        s->bro[k] = s->dz[k]; /* the direction, for a Broyden update next */
+    }
+    dmm_newton_move(s, *alpha);
+    return DMM_ASM_OK;
 }
 
 static dmm_outcome dmm_newton_classify(const dmm_instance *s, const dmm_asm_norms *n)
@@ -95,16 +186,17 @@ static dmm_outcome dmm_newton_classify(const dmm_instance *s, const dmm_asm_norm
     return DMM_NOT_CONVERGED;
 }
 
-/* Exactly cfg.iterations updates (the device's fixed schedule), then the residual at the last iterate. */
+/* Exactly cfg.iterations updates, each as the schedule says (the device's
+ * fixed schedule: the same work every step), then the residual at the
+ * last iterate. */
 static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n)
 {
-    uint32_t k;
+    uint32_t k, updates = 0u;
+    float alpha = 1.0f;
     dmm_outcome o;
     for (k = 0; k < s->cfg.iterations; k++) {
-        o = dmm_asm_eval(s, act, 1, n);
-        if (o == DMM_ASM_OK) {
-            o = dmm_newton_update(s);
-        }
+        o = dmm_newton_iterate(s, act, DMM_SCHEDULE_KIND(s->cfg.schedule, k), &updates,
+                               &alpha, n);
         if (o != DMM_ASM_OK) {
             return o;
         }

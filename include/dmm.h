@@ -224,7 +224,30 @@ typedef struct {
     float max_step;          /* mm: largest displacement change of one
                                 Newton update; 0 -> 0.1 x the mean bar
                                 length (see docs/model.md) */
+    uint32_t schedule;       /* a fixed count's schedule (SPEC.md s. 7):
+                                what iteration k (0-based) does, in bits
+                                2k and 2k + 1 (DMM_ITER_*); iterations past
+                                DMM_SCHEDULE_LEN are exact Newton.  0:
+                                exact Newton every iteration */
 } dmm_settings;
+
+/* What one iteration of a fixed count does (dmm_settings.schedule).
+ * Every kind solves with the residual at the iterate, so the fixed point
+ * is the converged solution whatever the schedule; they differ in the
+ * matrix it is solved with.  Within the iterations that follow one
+ * exact-Newton iteration, all are chord or all are Broyden, and the first
+ * iteration of a step is exact Newton (the factors are scratch, not kept
+ * from the step before). */
+#define DMM_ITER_NEWTON 0u  /* assemble the exact Jacobian, factor it, solve */
+#define DMM_ITER_CHORD 1u   /* solve with the last factorisation */
+#define DMM_ITER_BROYDEN 2u /* solve with the last factorisation and the
+                               Broyden ("good") rank-one updates of it made
+                               by the iterations since, one more each */
+#define DMM_SCHEDULE_LEN 16u   /* iterations a schedule describes */
+#define DMM_BROYDEN_MAX 3u     /* Broyden updates of one factorisation */
+/* The kind of iteration k of schedule sc. */
+#define DMM_SCHEDULE_KIND(sc, k)                                               \
+    ((k) < DMM_SCHEDULE_LEN ? (((uint32_t)(sc) >> (2u * (k))) & 3u) : DMM_ITER_NEWTON)
 
 /* The SPEC.md defaults for time step dt (converging Newton). */
 dmm_settings dmm_settings_default(float dt);
@@ -358,6 +381,8 @@ typedef struct {
     float *jac;           /* [model->jac_len] */
     float *rhs;           /* [n_unknowns] */
     float *dz;            /* [n_unknowns] Newton correction */
+    float *bro;           /* [(2 DMM_BROYDEN_MAX + 1) n_unknowns] Broyden
+                             updates: the last direction, then pairs */
     /* index tables (dmm_storage.index) */
     uint16_t *piv;        /* [n_unknowns] LU pivots (scratch) */
     uint16_t *free_dof;   /* [n_free] the free DOFs, in unknown order */

@@ -185,10 +185,11 @@ static void gen_run(gen_out *o, const dmm_params *p)
             p->cfg.velocity_dependence, o->up);
     fprintf(o->f,
             "        .max_iterations = %u,\n        .tol_residual = %s,\n"
-            "        .tol_constraint = %s,\n        .max_step = %s,\n    },\n"
+            "        .tol_constraint = %s,\n        .max_step = %s,\n"
+            "        .schedule = %s_SCHEDULE,\n    },\n"
             "    .fault_after = 0,\n};\n\n",
             (unsigned)p->cfg.max_iterations, gen_float(p->cfg.tol_residual, b[0]),
-            gen_float(p->cfg.tol_constraint, b[1]), gen_float(p->cfg.max_step, b[2]));
+            gen_float(p->cfg.tol_constraint, b[1]), gen_float(p->cfg.max_step, b[2]), o->up);
     fprintf(o->f,
             "const dmm_schedule %s_schedule = {\n"
             "    .start_time = %s,\n    .duration = %s,\n    .dt = %s,\n"
@@ -253,6 +254,20 @@ static void gen_banner(gen_out *o, const char *what, const char *model_name,
             o->name, what, model_name, (unsigned long long)hash);
 }
 
+/* NAME_SCHEDULE: dmm_settings.schedule, with its letters (PARAMS.DAT's
+ * schedule key: N exact Newton, C chord, B Broyden) in a comment. */
+static void gen_schedule_macro(gen_out *o, const dmm_settings *c, unsigned iters)
+{
+    char word[DMM_SCHEDULE_LEN + 1u];
+    unsigned k, n = iters < DMM_SCHEDULE_LEN ? iters : DMM_SCHEDULE_LEN;
+    for (k = 0; k < n; k++) {
+        word[k] = "NCB?"[DMM_SCHEDULE_KIND(c->schedule, k)];
+    }
+    word[n] = '\0';
+    fprintf(o->f, "/* schedule = %s%s */\n#define %s_SCHEDULE 0x%08lxu\n", word,
+            iters > n ? " (then N)" : "", o->up, (unsigned long)c->schedule);
+}
+
 static void gen_header(gen_out *o, const dmm_input *in, const char *model_name,
                        uint64_t hash)
 {
@@ -276,6 +291,7 @@ static void gen_header(gen_out *o, const dmm_input *in, const char *model_name,
             (unsigned)m->n_panels, o->up, (unsigned)m->n_unknowns, o->up,
             (unsigned)m->n_driven, o->up, (unsigned)m->n_loads, o->up,
             (unsigned long)m->jac_len, o->up, iters, o->up, (unsigned long)in->p.steps);
+    gen_schedule_macro(o, &in->p.cfg, iters);
     fprintf(o->f,
             "/* Caller storage (dmm_storage), as dmm_state_len(), dmm_work_len() and\n"
             " * dmm_index_len() of this model give it:\n"

@@ -41,6 +41,7 @@ static int dmm_tick_config_intact(const dmm_tick *t)
            k->max_iterations == c->max_iterations &&
            k->tol_residual == c->tol_residual &&
            k->tol_constraint == c->tol_constraint && k->max_step == c->max_step &&
+           k->schedule == c->schedule &&
            t->core.model != 0;
 }
 

@@ -17,7 +17,7 @@ const char *const dmm_key_name[DMM_KEY_COUNT] = {
     "force_length", "optimum_muscle_length", "origin_node", "insertion_node",
     "iterations", "jacobian", "sheath_law", "tendon_law", "sheath_toe_strain",
     "tendon_toe_strain", "passive", "activation_dynamics", "tau_act", "tau_deact",
-    "excitation_file", "motion_file", "load_file"};
+    "excitation_file", "motion_file", "load_file", "schedule"};
 
 static const char *const dmm_integrators[5] = {"wilson", "newmark", "velocity",
                                                "static", "bdf2"};
@@ -303,6 +303,55 @@ static int dmm_params_nodes(const dmm_pctx *c)
     return 0;
 }
 
+/* schedule = a word of one letter per fixed iteration (SPEC.md s. 7,
+ * dmm.h DMM_ITER_*): N exact Newton, C chord, B Broyden; iterations is
+ * its length when not given, and must equal it when given. */
+static int dmm_params_iteration_schedule(const dmm_pctx *c)
+{
+    dmm_settings *cfg = &c->in->p.cfg;
+    const char *w = c->raw->value[DMM_KEY_SCHEDULE];
+    uint32_t k, n, sc = 0u, run_b = 0u, run_c = 0u;
+    if (!c->in->p.given[DMM_KEY_SCHEDULE]) {
+        return 0;
+    }
+    n = (uint32_t)strlen(w);
+    if (dmm_prange(c, DMM_KEY_SCHEDULE, n >= 1u && n <= DMM_SCHEDULE_LEN,
+                   "must be 1 to 16 letters, one per iteration: N (exact Newton), "
+                   "C (chord), B (Broyden)")) {
+        return -1;
+    }
+    for (k = 0; k < n; k++) {
+        int ch = toupper((unsigned char)w[k]);
+        uint32_t kind = ch == 'N' ? DMM_ITER_NEWTON
+                                  : (ch == 'C' ? DMM_ITER_CHORD
+                                               : (ch == 'B' ? DMM_ITER_BROYDEN : 3u));
+        if (dmm_prange(c, DMM_KEY_SCHEDULE, kind != 3u,
+                       "letters N (exact Newton), C (chord), B (Broyden) only") ||
+            dmm_prange(c, DMM_KEY_SCHEDULE, k > 0u || kind == DMM_ITER_NEWTON,
+                       "the first iteration must be N: a step starts with no "
+                       "factorisation")) {
+            return -1;
+        }
+        run_b = kind == DMM_ITER_NEWTON ? 0u : run_b + (kind == DMM_ITER_BROYDEN);
+        run_c = kind == DMM_ITER_NEWTON ? 0u : run_c + (kind == DMM_ITER_CHORD);
+        if (dmm_prange(c, DMM_KEY_SCHEDULE, run_b == 0u || run_c == 0u,
+                       "after an N, all C or all B, not both") ||
+            dmm_prange(c, DMM_KEY_SCHEDULE, run_b <= DMM_BROYDEN_MAX,
+                       "at most 3 B after an N")) {
+            return -1;
+        }
+        sc |= kind << (2u * k);
+    }
+    if (!c->in->p.given[DMM_KEY_ITERATIONS]) {
+        cfg->iterations = (uint16_t)n;
+    } else if (dmm_prange(c, DMM_KEY_SCHEDULE, cfg->iterations == n,
+                          "needs one letter per iteration (iterations)")) {
+        return -1;
+    }
+    cfg->schedule = sc;
+    return 0;
+}
+
 static int dmm_params_solver(const dmm_pctx *c)
 {
     dmm_settings *cfg = &c->in->p.cfg;
@@ -339,7 +388,7 @@ static int dmm_params_solver(const dmm_pctx *c)
         c->in->p.jacobian = (uint8_t)jk;
     }
     cfg->iterations = (uint16_t)it; /* a fixed count: the device's commit rule */
-    return 0;
+    return dmm_params_iteration_schedule(c);
 }
 
 static int dmm_params_schedule(const dmm_pctx *c)

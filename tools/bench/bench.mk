@@ -8,12 +8,15 @@
 BENCH_DIR := $(BUILD)/bench
 BENCH_HOST := $(BENCH_DIR)/bench_host
 
+BENCH_SHARED := tools/bench/bench_classes.c tools/bench/bench_proof.c
+BENCH_SHARED_H := tools/bench/bench_classes.h tools/bench/bench_proof.h
+
 $(BENCH_HOST): tools/bench/bench_host.c tools/bench/dmm_baseline.c \
-               tools/bench/dmm_baseline.h $(HOST_LIBS)
+               tools/bench/dmm_baseline.h $(BENCH_SHARED) $(BENCH_SHARED_H) $(HOST_LIBS)
 	@mkdir -p $(dir $@)
 	@$(if $(V),,echo "  LD      $@")
 	$(Q)$(CC) $(CPPFLAGS) -Itools/bench $(HOST_CFLAGS) tools/bench/bench_host.c \
-	    tools/bench/dmm_baseline.c $(HOST_LIBS) $(LDLIBS) -o $@
+	    tools/bench/dmm_baseline.c $(BENCH_SHARED) $(HOST_LIBS) $(LDLIBS) -o $@
 
 .PHONY: bench
 bench: deps $(BENCH_HOST) $(BUILD)/dmm-mkmuscle $(BUILD)/dmmgen \

@@ -6,6 +6,17 @@
  * nanoseconds per tick.
  *
  *   bench_host MODEL_DIR [--set key=value]...
+ *   bench_host MODEL_DIR --classes [--limb DIR] [--release DIR] [--set key=value]...
+ *
+ * The second form runs the input classes (bench_classes.h) at the
+ * model's fixed count and schedule (iterations, schedule), each from rest
+ * and held, against the converged run: one line a class and start,
+ * "class NAME START refused R peak P rms Q back B ticks N meets 0|1"; the
+ * LIMB and RELEASE classes need those variants of the model (same
+ * unknowns; bench.sh makes them) and are left out without them.  For
+ * experiments: BENCH_MAX_STEP=MM sets the Newton step limit (max_step),
+ * BENCH_TRACE=1 prints every tick of the fixed run to stderr (tick, F,
+ * F converged, force and displacement deviations, outcome, residual).
  *
  * Prints "key value" lines (tools/bench/bench.sh reads them).  The
  * deviation of a run is the larger of max_t |F - F_c| / max_t |F_c| (the
@@ -19,6 +30,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_proof.h"
 #include "dmm_baseline.h"
 #include "dmm_tick.h"
 #include "dmm_cli.h"
@@ -144,6 +156,76 @@ static uint32_t bh_sweep(const char *name, uint32_t max, int base)
     return found;
 }
 
+static dmm_input bh_var;
+
+/* The classes of one variant's model, with the fixed count cfg. */
+static int bh_classes_of(const dmm_model *m, int variant, const dmm_settings *cfg, float f_iso)
+{
+    int cls, held, bad = 0;
+    for (cls = 0; cls < BENCH_CLASS_COUNT; cls++) {
+        if (bench_class_variant(cls) != variant) {
+            continue;
+        }
+        for (held = 0; held < BENCH_STARTS; held++) {
+            bench_case c = {m, cls, held, f_iso};
+            bench_dev d;
+            bench_ref *r = bench_proof_reference(&c, cfg);
+            if (r == NULL || bench_proof_fixed(r, cfg, &d) != 0) {
+                printf("class %s %s failed to set up\n", bench_class_name(cls),
+                       held ? "held" : "rest");
+                bench_proof_free(r);
+                bad = 1;
+                continue;
+            }
+            printf("class %s %s refused %u ref_refused %u peak %.3g rms %.3g back %u worst %u "
+                   "ticks %u meets %d\n",
+                   bench_class_name(cls), held ? "held" : "rest", (unsigned)d.refused,
+                   (unsigned)d.ref_refused, d.peak, d.rms, (unsigned)d.back,
+                   (unsigned)d.worst_tick, (unsigned)d.ticks, bench_proof_meets(cls, &d));
+            bench_proof_free(r);
+        }
+    }
+    return bad;
+}
+
+/* bench_host MODEL_DIR --classes [--limb DIR] [--release DIR] [--set ...] */
+static int bh_classes(int n_rest, char **rest)
+{
+    dmm_settings cfg = bh_in.p.cfg;
+    float f_iso;
+    int i, bad = 0;
+    if (cfg.iterations == 0u) {
+        fprintf(stderr, "bench_host: --classes needs a fixed count (iterations)\n");
+        return 2;
+    }
+    if (getenv("BENCH_MAX_STEP") != NULL) {
+        cfg.max_step = (float)atof(getenv("BENCH_MAX_STEP"));
+    }
+    f_iso = bench_proof_f_iso(&bh_in.model, &cfg);
+    printf("f_iso %.6g\n", (double)f_iso);
+    bad |= bh_classes_of(&bh_in.model, BENCH_VAR_BASE, &cfg, f_iso);
+    for (i = 1; i < n_rest; i++) {
+        int variant = strcmp(rest[i], "--limb") == 0      ? BENCH_VAR_LIMB
+                      : strcmp(rest[i], "--release") == 0 ? BENCH_VAR_RELEASE
+                                                          : -1;
+        char *argv2[2];
+        int n2 = 0;
+        char *rest2[4];
+        dmm_settings vcfg;
+        if (variant < 0 || i + 1 >= n_rest) {
+            fprintf(stderr, "bench_host: unknown option %s\n", rest[i]);
+            return 2;
+        }
+        argv2[0] = rest[++i];
+        if (dmm_cli_load(1, argv2, "bench", &bh_var, rest2, &n2) != 0) {
+            return 2;
+        }
+        vcfg = cfg; /* the base model's schedule, on the variant */
+        bad |= bh_classes_of(&bh_var.model, variant, &vcfg, f_iso);
+    }
+    return bad;
+}
+
 int main(int argc, char **argv)
 {
     char *rest[64];
@@ -151,8 +233,11 @@ int main(int argc, char **argv)
     const dmm_model *m = &bh_in.model;
     uint32_t k_ours, k_base;
     bh_result conv;
-    if (argc < 2 || dmm_cli_load(argc - 1, argv + 1, "bench", &bh_in, rest, &n_rest) != 0 ||
-        n_rest != 0) {
+    if (argc >= 2 && dmm_cli_load(argc - 1, argv + 1, "bench", &bh_in, rest, &n_rest) == 0 &&
+        n_rest >= 1 && strcmp(rest[0], "--classes") == 0) {
+        return bh_classes(n_rest, rest);
+    }
+    if (argc < 2 || n_rest != 0) {
         fprintf(stderr, "usage: bench_host MODEL_DIR [--set key=value]...\n");
         return 2;
     }

@@ -14,8 +14,8 @@ the residual (the multiplier columns, in which the residual is linear, are the
 volume gradients).  A step that this plain iteration does not solve is solved
 again from the same start with an Armijo backtracking line search on the
 scaled residual.  The PARAMS key `iterations` (the device's fixed Newton
-count) and `jacobian` (the C implementation's storage of J, docs/file-formats.md)
-are accepted and ignored: the reference always converges, with a dense J.
+count), `schedule` (what each of those iterations does) and `jacobian` (the C
+implementation's storage of J, docs/file-formats.md) are accepted and ignored: the reference always converges, with a dense J.
 
 Only the standard library and numpy are used.  See docs/reference.md.
 """
@@ -115,7 +115,7 @@ PARAM_DEFAULTS = {
     "integrator": "wilson", "theta": 1.4, "beta": 0.25, "gamma": 0.5,
     "velocity_dependence": "on", "force_length": "parabola",
     "optimum_muscle_length": None, "origin_node": None, "insertion_node": None,
-    "iterations": None, "jacobian": "auto",
+    "iterations": None, "jacobian": "auto", "schedule": None,
     # SPEC sections 3 and 6a (the contract's ranges and defaults)
     "sheath_law": "linear", "tendon_law": "linear",
     "sheath_toe_strain": 0.02, "tendon_toe_strain": 0.02,

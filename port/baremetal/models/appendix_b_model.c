@@ -95,6 +95,7 @@ const dmm_tick_config appendix_b_config = {
         .tol_residual = 0.0f,
         .tol_constraint = 0.0f,
         .max_step = 0.0f,
+        .schedule = APPENDIX_B_SCHEDULE,
     },
     .fault_after = 0,
 };

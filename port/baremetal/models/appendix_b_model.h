@@ -27,12 +27,14 @@ extern "C" {
 #define APPENDIX_B_JAC_LEN 25u
 #define APPENDIX_B_ITERATIONS 3u
 #define APPENDIX_B_STEPS 40u
+/* schedule = NNN */
+#define APPENDIX_B_SCHEDULE 0x00000000u
 /* Caller storage (dmm_storage), as dmm_state_len(), dmm_work_len() and
  * dmm_index_len() of this model give it:
  *   float appendix_b_state[APPENDIX_B_STATE_LEN], appendix_b_work[APPENDIX_B_WORK_LEN];
  *   uint16_t appendix_b_index[APPENDIX_B_INDEX_LEN]; */
 #define APPENDIX_B_STATE_LEN 150u
-#define APPENDIX_B_WORK_LEN 51u
+#define APPENDIX_B_WORK_LEN 86u
 #define APPENDIX_B_INDEX_LEN 25u
 
 extern const dmm_model appendix_b_model;
