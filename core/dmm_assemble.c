@@ -13,7 +13,7 @@
  * locals first: a store through one float pointer could otherwise alias
  * every other one, and the compiler would reload them all each time round
  * (this runs in every Newton iteration). */
-static void dmm_asm_trial_velocity(dmm_instance *inst)
+void dmm_asm_trial_velocity(dmm_instance *inst)
 {
     const uint16_t *free_dof = inst->free_dof;
     const float *u = inst->u, *dus = inst->dus, *hv = inst->hv;
@@ -43,6 +43,11 @@ DMM_NOINLINE void dmm_asm_clear(dmm_instance *inst, int want_jac)
         dmm_lu_shape sh = dmm_asm_shape(inst);
         dmm_lu_zero(inst->jac, &sh); /* all the LU will read */
     }
+}
+
+void dmm_asm_clear_rhs(dmm_instance *inst)
+{
+    dmm_asm_clear(inst, 0);
 }
 
 /* Jacobian row r (an unknown index), addressed by column. */
@@ -120,6 +125,16 @@ static inline void dmm_asm_bar_jac_fast(dmm_instance *inst, const dmm_bar *b,
     }
 }
 
+void dmm_asm_bar_force(dmm_instance *inst, const dmm_bar *b, const dmm_bar_state *s)
+{
+    float fx = s->force * s->n[0];
+    float fy = s->force * s->n[1];
+    if (b->unk[0] >= 0) inst->rhs[b->unk[0]] += fx;
+    if (b->unk[1] >= 0) inst->rhs[b->unk[1]] += fy;
+    if (b->unk[2] >= 0) inst->rhs[b->unk[2]] -= fx;
+    if (b->unk[3] >= 0) inst->rhs[b->unk[3]] -= fy;
+}
+
 static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
 {
     const dmm_model *m = inst->model;
@@ -127,18 +142,12 @@ static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
     for (k = 0; k < m->n_bars; k++) {
         const dmm_bar *b = &m->bar[k];
         dmm_bar_state s;
-        float fx, fy;
         int bad = dmm_bar_eval(b, (dmm_force_length)m->force_length, inst->us,
                                inst->vs, act, inst->use_fv, &s);
         if (bad != 0) {
             return dmm_asm_fault(bad);
         }
-        fx = s.force * s.n[0];
-        fy = s.force * s.n[1];
-        if (b->unk[0] >= 0) inst->rhs[b->unk[0]] += fx;
-        if (b->unk[1] >= 0) inst->rhs[b->unk[1]] += fy;
-        if (b->unk[2] >= 0) inst->rhs[b->unk[2]] -= fx;
-        if (b->unk[3] >= 0) inst->rhs[b->unk[3]] -= fy;
+        dmm_asm_bar_force(inst, b, &s);
         if (want_jac) {
             float kb[4];
             dmm_bar_tangent(&s, inst->ic.c_v, kb);
@@ -151,7 +160,7 @@ static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
 /* Inertia M a_s and the external load F (at the solve point, set by
  * dmm_inputs_loads) on every free DOF (locals as in
  * dmm_asm_trial_velocity). */
-static void dmm_asm_nodes(dmm_instance *inst, int want_jac)
+void dmm_asm_nodes(dmm_instance *inst, int want_jac)
 {
     const dmm_model *m = inst->model;
     const uint16_t *free_dof = inst->free_dof;
@@ -186,18 +195,29 @@ static void dmm_asm_panel_sink(dmm_instance *inst, const dmm_panel *p,
     }
 }
 
-/* lambda grad V and the constraint row into -rhs; the Jacobian's grad V
- * column and grad V' row (the lambda Hessian of V is already in). */
-static void dmm_asm_panel_add(dmm_instance *inst, const dmm_panel *p, float lam,
-                              const dmm_panel_geom *g, const dmm_panel_sink *k)
+dmm_outcome dmm_asm_panel_force(dmm_instance *inst, const dmm_panel *p, float lam,
+                                const dmm_panel_geom *g)
 {
+    float sine = g->sine * p->orient;
     int r;
+    if (!(sine > 0.0f) || !(sine < DMM_ASM_SINE_MAX)) {
+        return DMM_COLLAPSED;
+    }
     for (r = 0; r < 8; r++) {
         if (p->unk[r] >= 0) {
             inst->rhs[p->unk[r]] -= lam * g->grad[r];
         }
     }
     inst->rhs[p->lam] = -(g->vol - p->vol0);
+    return DMM_ASM_OK;
+}
+
+/* The Jacobian's grad V column and grad V' row (the lambda Hessian of V
+ * is already in). */
+static void dmm_asm_panel_add(dmm_instance *inst, const dmm_panel *p,
+                              const dmm_panel_geom *g, const dmm_panel_sink *k)
+{
+    int r;
     if (k == 0) {
         return;
     }
@@ -221,7 +241,7 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
     for (k = 0; k < m->n_panels; k++) {
         const dmm_panel *p = &m->panel[k];
         float lam = inst->lams[k];
-        float x[8], sine;
+        float x[8];
         dmm_panel_sink sink;
         dmm_panel_geom g;
         int bad;
@@ -233,17 +253,16 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
         if (bad != 0) {
             return dmm_asm_fault(bad);
         }
-        sine = g.sine * p->orient;
-        if (!(sine > 0.0f) || !(sine < DMM_ASM_SINE_MAX)) {
+        if (dmm_asm_panel_force(inst, p, lam, &g) != DMM_ASM_OK) {
             return DMM_COLLAPSED;
         }
-        dmm_asm_panel_add(inst, p, lam, &g, want_jac ? &sink : 0);
+        dmm_asm_panel_add(inst, p, &g, want_jac ? &sink : 0);
         *constraint = dmm_maxf(*constraint, dmm_absf(g.vol / p->vol0 - 1.0f));
     }
     return DMM_ASM_OK;
 }
 
-static float dmm_asm_residual_norm(const dmm_instance *inst)
+float dmm_asm_residual_norm(const dmm_instance *inst)
 {
     const dmm_model *m = inst->model;
     float big = 0.0f;

@@ -15,7 +15,9 @@
 #define DMM_ASSEMBLE_H
 
 #include "dmm.h"
+#include "dmm_bar.h"
 #include "dmm_lu.h"
+#include "dmm_panel.h"
 
 /* What an evaluation returns when everything evaluated (the outcome enum's
  * 0, which for a whole step means converged). */
@@ -32,6 +34,22 @@ typedef struct {
  * everything evaluated, DMM_COLLAPSED or DMM_NONFINITE otherwise. */
 dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
                          dmm_asm_norms *norms);
+
+/* The pieces of dmm_asm_eval that the outputs reuse where a step commits
+ * its solve point (dmm_outputs_eval with a residual: the final residual
+ * of a fixed count is evaluated there, in the same order of sums, instead
+ * of in an assembly of its own).  us, vs from dus (and the integrator's
+ * history terms); a bar's force N n into rhs; a panel's lambda grad V and
+ * constraint row (DMM_COLLAPSED when its sine has left (0, 1)); the
+ * inertia and loads of the free DOFs (and, with want_jac, their mass
+ * terms in the Jacobian); max |R| over the free DOFs. */
+void dmm_asm_trial_velocity(dmm_instance *inst);
+void dmm_asm_clear_rhs(dmm_instance *inst);
+void dmm_asm_bar_force(dmm_instance *inst, const dmm_bar *b, const dmm_bar_state *s);
+dmm_outcome dmm_asm_panel_force(dmm_instance *inst, const dmm_panel *p, float lam,
+                                const dmm_panel_geom *g);
+void dmm_asm_nodes(dmm_instance *inst, int want_jac);
+float dmm_asm_residual_norm(const dmm_instance *inst);
 
 /* The rigidity matrix of the structure at the iterate: every bar a spring
  * of its axial stiffness at rest (sheath and tendon E A / l0, fibre

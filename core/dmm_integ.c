@@ -111,7 +111,9 @@ static void dmm_integ_driven(dmm_instance *s, const float *drive_next)
     for (k = 0; k < m->n_driven; k++) {
         uint32_t d = m->driven[k];
         float slope = (drive_next[k] - s->drive[k]) / s->cfg.dt;
-        s->us[d] = s->drive[k] + s->ic.h * slope;
+        /* at t + dt (every integrator but Wilson) exactly the input, so
+           that the solve point is the committed state to the bit */
+        s->us[d] = s->ic.w == 1.0f ? drive_next[k] : s->drive[k] + s->ic.h * slope;
         s->dus[d] = s->us[d] - s->u[d];
         s->vs[d] = slope;
     }
@@ -178,20 +180,24 @@ static void dmm_integ_finish_free(dmm_instance *s)
             s->un[d] = s->u[d] + dt * s->v[d] +
                        (dt * dt / 6.0f) * (an + 2.0f * s->a[d]);
             s->vn[d] = s->v[d] + 0.5f * dt * (an + s->a[d]);
-        } else if (c->integrator == (uint8_t)DMM_NEWMARK) {
-            s->an[d] = acc;
-            s->un[d] = s->us[d];
-            s->vn[d] = s->v[d] + dt * ((1.0f - c->gamma) * s->a[d] + c->gamma * acc);
-        } else if (c->integrator == (uint8_t)DMM_BDF2) {
-            s->an[d] = acc;
-            s->un[d] = s->us[d];
-            s->vn[d] = dmm_integ_velocity(&s->ic, du, s->hv[d]);
         } else {
-            s->an[d] = 0.0f;
+            /* Newmark's v + dt ((1 - gamma) a + gamma a_s), BDF2's, the
+               velocity method's du / dt and static's 0 are all the solve
+               point's own velocity (dmm_integ_coefs): the solve point is
+               committed as it is, to the bit */
+            s->an[d] = c->integrator == (uint8_t)DMM_NEWMARK ||
+                               c->integrator == (uint8_t)DMM_BDF2
+                           ? acc
+                           : 0.0f;
             s->un[d] = s->us[d];
-            s->vn[d] = c->integrator == (uint8_t)DMM_VELOCITY ? du / dt : 0.0f;
+            s->vn[d] = s->vs[d];
         }
     }
+}
+
+int dmm_integ_commits_solve(const dmm_instance *s)
+{
+    return s->cfg.integrator != (uint8_t)DMM_WILSON;
 }
 
 void dmm_integ_finish(dmm_instance *s, const float *drive_next)

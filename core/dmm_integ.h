@@ -27,6 +27,11 @@ float dmm_integ_prepare(dmm_instance *inst, float act_next,
  * free and driven DOF; a fixed DOF stays 0). */
 void dmm_integ_finish(dmm_instance *inst, const float *drive_next);
 
+/* Whether the state at t + dt is the solve point itself, u and v to the
+ * bit (every integrator but Wilson-theta, whose solve point is at
+ * t + theta dt). */
+int dmm_integ_commits_solve(const dmm_instance *inst);
+
 /* The solve point's velocity of a free DOF from its increment: inline,
  * the assembly's innermost use of the integrator. */
 static inline float dmm_integ_velocity(const dmm_integ_coef *c, float du, float hv)

@@ -124,7 +124,7 @@ DMM_ALWAYS_INLINE void dmm_lu_group(float *first, uint32_t stride, const float *
     for (j = 1; j <= m; j++) {
         float x = pivot_row[j - 1u];
         for (i = 0; i < count; i++) {
-            r[i][j] -= l[i] * x;
+            r[i][j] = fmaf(-l[i], x, r[i][j]); /* one VFMS: a load, it, a store */
         }
     }
 }
@@ -262,7 +262,7 @@ DMM_ALWAYS_INLINE void dmm_lu_solve_fixed(const float *lu, const uint16_t *piv, 
         b[p] = b[k];
         b[k] = bk;
         for (i = k + 1u; i < n; i++) {
-            b[i] -= lu[i * n + k] * bk;
+            b[i] = fmaf(-lu[i * n + k], bk, b[i]);
         }
     }
 #pragma GCC unroll 8
@@ -270,7 +270,7 @@ DMM_ALWAYS_INLINE void dmm_lu_solve_fixed(const float *lu, const uint16_t *piv, 
         const float *rk = lu + k * n;
         float sum = b[k];
         for (j = k + 1u; j < n; j++) {
-            sum -= rk[j] * b[j];
+            sum = fmaf(-rk[j], b[j], sum);
         }
         b[k] = sum / rk[k];
     }
@@ -305,7 +305,7 @@ void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv, f
         b[p] = b[k];
         b[k] = bk;
         for (i = k + 1u; i <= rows; i++) {
-            b[i] -= lu[i * s->stride + s->offset + k] * bk;
+            b[i] = fmaf(-lu[i * s->stride + s->offset + k], bk, b[i]);
         }
     }
     for (k = s->n; k-- > 0;) {
@@ -314,7 +314,7 @@ void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv, f
         dmm_lu_limits(s, k, &rows, &last);
         sum = b[k];
         for (j = k + 1u; j <= last; j++) {
-            sum -= rk[j] * b[j];
+            sum = fmaf(-rk[j], b[j], sum);
         }
         b[k] = sum / rk[k];
     }

@@ -5,6 +5,7 @@
  */
 #include "dmm_newton.h"
 
+#include "dmm_integ.h"
 #include "dmm_lu.h"
 #include "dmm_math.h"
 
@@ -186,9 +187,19 @@ static dmm_outcome dmm_newton_classify(const dmm_instance *s, const dmm_asm_norm
     return DMM_NOT_CONVERGED;
 }
 
+dmm_outcome dmm_newton_judge(const dmm_instance *s, const dmm_asm_norms *n)
+{
+    if (n->residual > DMM_DIVERGE_RESIDUAL * s->model->force_scale ||
+        n->constraint > DMM_DIVERGE_CONSTRAINT) {
+        return DMM_DIVERGED; /* running away: refused, the state held */
+    }
+    return dmm_newton_classify(s, n);
+}
+
 /* Exactly cfg.iterations updates, each as the schedule says (the device's
  * fixed schedule: the same work every step), then the residual at the
- * last iterate. */
+ * last iterate: here for Wilson, in the outputs of the committed state
+ * for the others (DMM_NEWTON_PENDING; dmm_step.c). */
 static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n)
 {
     uint32_t k, updates = 0u;
@@ -202,15 +213,15 @@ static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n
         }
         s->info.iterations = (uint16_t)(k + 1u);
     }
+    if (dmm_integ_commits_solve(s)) {
+        dmm_asm_trial_velocity(s); /* us, vs of the last iterate */
+        return DMM_NEWTON_PENDING;
+    }
     o = dmm_asm_eval(s, act, 0, n);
     if (o != DMM_ASM_OK) {
         return o;
     }
-    if (n->residual > DMM_DIVERGE_RESIDUAL * s->model->force_scale ||
-        n->constraint > DMM_DIVERGE_CONSTRAINT) {
-        return DMM_DIVERGED; /* running away: refused, the state held */
-    }
-    return dmm_newton_classify(s, n);
+    return dmm_newton_judge(s, n);
 }
 
 /* The size of an iterate's error: the residual in units of the model's

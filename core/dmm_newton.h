@@ -18,6 +18,18 @@
  * evaluated (DMM_SINGULAR, DMM_NONFINITE, DMM_COLLAPSED). */
 dmm_outcome dmm_newton(dmm_instance *inst, float act, dmm_asm_norms *n);
 
+/* What dmm_newton returns for a fixed count whose step commits its solve
+ * point (dmm_integ_commits_solve): the iterate is final, and its residual
+ * is evaluated with the outputs of the committed state
+ * (dmm_outputs_eval_residual), then judged by dmm_newton_judge.  Not a
+ * dmm_outcome: never reported. */
+#define DMM_NEWTON_PENDING ((dmm_outcome)0x7F)
+
+/* A fixed count's outcome from the residual at its final iterate: the
+ * divergence bound (DMM_DIVERGED), else converged, inaccurate or not
+ * converged. */
+dmm_outcome dmm_newton_judge(const dmm_instance *inst, const dmm_asm_norms *n);
+
 /* Factors the assembled Jacobian in place; DMM_SINGULAR sets
  * info.failed_unknown. */
 dmm_outcome dmm_newton_factor(dmm_instance *inst, const dmm_lu_shape *sh);

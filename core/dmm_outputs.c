@@ -84,8 +84,9 @@ static void dmm_outputs_fibres(const dmm_model *m, dmm_outputs *o)
 }
 
 /* Bar outputs at the candidate state; the bars' x force on the insertion
- * and their share of the reactions. */
-static dmm_outcome dmm_outputs_bars(dmm_instance *s, float act, float *fx)
+ * and their share of the reactions; with res, their forces into the
+ * residual (the candidate state being the solve point). */
+static dmm_outcome dmm_outputs_bars(dmm_instance *s, float act, float *fx, int res)
 {
     const dmm_model *m = s->model;
     dmm_outputs *o = &s->next;
@@ -98,6 +99,9 @@ static dmm_outcome dmm_outputs_bars(dmm_instance *s, float act, float *fx)
                                act, s->use_fv, &st);
         if (bad != 0) {
             return dmm_asm_fault(bad);
+        }
+        if (res) {
+            dmm_asm_bar_force(s, b, &st);
         }
         o->bar_force[k] = st.force;
         o->bar_length[k] = st.len;
@@ -133,7 +137,7 @@ static void dmm_outputs_panel_reactions(const dmm_model *m, const dmm_panel *p,
 
 /* Panel outputs at the candidate state; adds the constraints' x force on
  * the insertion, lambda grad V, and their share of the reactions. */
-static dmm_outcome dmm_outputs_panels(dmm_instance *s, float *fx, float *rp)
+static dmm_outcome dmm_outputs_panels(dmm_instance *s, float *fx, float *rp, int res)
 {
     const dmm_model *m = s->model;
     dmm_outputs *o = &s->next;
@@ -149,6 +153,9 @@ static dmm_outcome dmm_outputs_panels(dmm_instance *s, float *fx, float *rp)
         bad = dmm_panel_eval_into(x, &g, 0.0f, 0);
         if (bad != 0) {
             return dmm_asm_fault(bad);
+        }
+        if (res && dmm_asm_panel_force(s, p, s->lams[k], &g) != DMM_ASM_OK) {
+            return DMM_COLLAPSED;
         }
         o->panel_volume[k] = g.vol / p->vol0;
         o->panel_alpha[k] = dmm_outputs_angle(g.sine);
@@ -180,7 +187,7 @@ static int dmm_outputs_finite(const dmm_outputs *o, uint32_t n_driven)
  * there (SPEC.md 6a; the model carries no load on a driven DOF), bars and
  * constraints summed apart and then added, as the muscle force.  Returns
  * DMM_CONVERGED or the fault that prevents them. */
-dmm_outcome dmm_outputs_eval(dmm_instance *s, float act)
+static dmm_outcome dmm_outputs_at(dmm_instance *s, float act, int res)
 {
     const dmm_model *m = s->model;
     dmm_outputs *o = &s->next;
@@ -195,9 +202,15 @@ dmm_outcome dmm_outputs_eval(dmm_instance *s, float act)
         o->reaction[k] = 0.0f;
         rp[k] = 0.0f;
     }
-    r = dmm_outputs_bars(s, act, &fx);
+    if (res) {
+        dmm_asm_clear_rhs(s);
+    }
+    r = dmm_outputs_bars(s, act, &fx, res);
+    if (r == DMM_CONVERGED && res) {
+        dmm_asm_nodes(s, 0); /* the order of dmm_asm_eval's sums */
+    }
     if (r == DMM_CONVERGED) {
-        r = dmm_outputs_panels(s, &fp, rp);
+        r = dmm_outputs_panels(s, &fp, rp, res);
     }
     if (r != DMM_CONVERGED) {
         return r;
@@ -210,6 +223,22 @@ dmm_outcome dmm_outputs_eval(dmm_instance *s, float act)
     o->muscle_length = ((m->x0[ins] + s->un[ins]) - (m->x0[org] + s->un[org])) /
                        m->muscle_len0;
     return dmm_outputs_finite(o, m->n_driven) ? DMM_CONVERGED : DMM_NONFINITE;
+}
+
+dmm_outcome dmm_outputs_eval(dmm_instance *s, float act)
+{
+    return dmm_outputs_at(s, act, 0);
+}
+
+dmm_outcome dmm_outputs_eval_residual(dmm_instance *s, float act, dmm_asm_norms *n)
+{
+    dmm_outcome r = dmm_outputs_at(s, act, 1);
+    if (r != DMM_CONVERGED) {
+        return r;
+    }
+    n->residual = dmm_asm_residual_norm(s);
+    n->constraint = s->next.constraint;
+    return dmm_isfinite(n->residual) ? DMM_CONVERGED : DMM_NONFINITE;
 }
 
 void dmm_outputs_rest(const dmm_model *m, dmm_outputs *o)

@@ -7,6 +7,7 @@
 #define DMM_OUTPUTS_H
 
 #include "dmm.h"
+#include "dmm_assemble.h"
 
 /* The next n floats of *cursor (carving caller storage). */
 static inline float *dmm_take(float **cursor, uint32_t n)
@@ -26,5 +27,13 @@ uint32_t dmm_outputs_len(const dmm_model *m);
  * into inst->next.  Returns DMM_CONVERGED or the fault that prevents
  * them. */
 dmm_outcome dmm_outputs_eval(dmm_instance *inst, float act);
+
+/* The same, where the candidate state is the solve point of the step's
+ * last iterate (every integrator but Wilson's, dmm_integ_commits_solve):
+ * and the residual there, into inst->rhs and *n, as dmm_asm_eval would
+ * have computed it (the same sums in the same order).  A fixed count's
+ * final residual so costs the scatter of forces already evaluated, not
+ * an assembly. */
+dmm_outcome dmm_outputs_eval_residual(dmm_instance *inst, float act, dmm_asm_norms *n);
 
 #endif /* DMM_OUTPUTS_H */

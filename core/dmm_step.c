@@ -79,8 +79,26 @@ static void dmm_step_commit(dmm_instance *s, const dmm_inputs *in, float act)
 /* After Newton ended with outcome o and norms n: the candidate state and
  * its outputs, then the commit, or the failure with the state untouched. */
 static dmm_status dmm_step_end(dmm_instance *s, const dmm_inputs *in, float act,
-                               dmm_outcome o, const dmm_asm_norms *n)
+                               dmm_outcome o, dmm_asm_norms *n)
 {
+    if (o == DMM_NEWTON_PENDING) {
+        /* a fixed count that commits its solve point: the residual of
+           its last iterate with the outputs of the candidate state */
+        dmm_integ_finish(s, in->drive);
+        o = dmm_outputs_eval_residual(s, act, n);
+        if (o == DMM_CONVERGED) {
+            o = dmm_newton_judge(s, n);
+        }
+        s->info.residual = n->residual;
+        s->info.constraint = n->constraint;
+        s->info.outcome = (uint8_t)o;
+        if (!dmm_step_commit_allowed(s, o)) {
+            s->info.failed_steps++;
+            return DMM_ERR_STEP_FAILED;
+        }
+        dmm_step_commit(s, in, act);
+        return DMM_OK;
+    }
     s->info.residual = n->residual;
     s->info.constraint = n->constraint;
     if (dmm_step_commit_allowed(s, o)) {

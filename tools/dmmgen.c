@@ -259,13 +259,13 @@ static void gen_banner(gen_out *o, const char *what, const char *model_name,
 static void gen_schedule_macro(gen_out *o, const dmm_settings *c, unsigned iters)
 {
     char word[DMM_SCHEDULE_LEN + 1u];
-    unsigned k, n = iters < DMM_SCHEDULE_LEN ? iters : DMM_SCHEDULE_LEN;
-    for (k = 0; k < n; k++) {
+    unsigned k;
+    for (k = 0; k < DMM_SCHEDULE_LEN && k < iters; k++) {
         word[k] = "NCB?"[DMM_SCHEDULE_KIND(c->schedule, k)];
     }
-    word[n] = '\0';
+    word[k] = '\0';
     fprintf(o->f, "/* schedule = %s%s */\n#define %s_SCHEDULE 0x%08lxu\n", word,
-            iters > n ? " (then N)" : "", o->up, (unsigned long)c->schedule);
+            iters > DMM_SCHEDULE_LEN ? " (then N)" : "", o->up, (unsigned long)c->schedule);
 }
 
 static void gen_header(gen_out *o, const dmm_input *in, const char *model_name,

@@ -215,7 +215,7 @@ static void test_random_dense(void **state)
 }
 
 /* The textbook elimination, one row at a time, in float: a_ik *= 1/a_kk,
- * then a_ij -= a_ik a_kj, row by row.  The core eliminates up to eight
+ * then a_ij -= a_ik a_kj (one fused multiply-add, as the core), row by row.  The core eliminates up to eight
  * rows in one pass over the pivot row, and up to DMM_LU_SMALL rows with
  * code unrolled for the size; both must do the same operations on every
  * entry in the same order, so their factors equal these exactly. */
@@ -238,7 +238,7 @@ static void plain_factor(float *a, int n, uint16_t *piv)
         for (i = k + 1; i < n; i++) {
             float l = a[i * n + k] * inv;
             a[i * n + k] = l;
-            for (j = k + 1; j < n; j++) a[i * n + j] -= l * a[k * n + j];
+            for (j = k + 1; j < n; j++) a[i * n + j] = fmaf(-l, a[k * n + j], a[i * n + j]);
         }
     }
 }
@@ -252,11 +252,11 @@ static void plain_solve(const float *lu, int n, const uint16_t *piv, float *b)
         float t = b[piv[k]];
         b[piv[k]] = b[k];
         b[k] = t;
-        for (j = k + 1; j < n; j++) b[j] -= lu[j * n + k] * b[k];
+        for (j = k + 1; j < n; j++) b[j] = fmaf(-lu[j * n + k], b[k], b[j]);
     }
     for (k = n - 1; k >= 0; k--) {
         float sum = b[k];
-        for (j = k + 1; j < n; j++) sum -= lu[k * n + j] * b[j];
+        for (j = k + 1; j < n; j++) sum = fmaf(-lu[k * n + j], b[j], sum);
         b[k] = sum / lu[k * n + k];
     }
 }
