@@ -18,12 +18,135 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "bench/bench_proof.h"
 #include "dmm_reader.h"
 #include "dmm_tick.h"
 
 #define DMMGEN_VERSION "1.0"
 
 static dmm_input gen_in;
+
+/* ---------------------------------------------------- the schedule
+ * (SPEC.md s. 7, docs/benchmarks.md): when PARAMS.DAT names neither
+ * iterations nor schedule, the cheapest of gen_candidates that refuses
+ * no tick of the benchmark's base classes (ramp, activation steps 0 -> 1,
+ * 1 -> 0, 0.5 -> 0.8, a random activation every tick; from rest and
+ * held) and stays within 1e-4 of the converged run on the ramp, run on
+ * the host with the model's own settings; the deviations of every class
+ * go into the header as the proof.  None passes: exact Newton at
+ * DMM_TICK_ITERATIONS, said so. */
+static const char *const gen_candidates[] = {
+    "NC", "NB", "NCC", "NBB", "NN", "NCCC", "NBBB", "NNC", "NNB", "NNCC", "NNBB",
+    "NBNB", "NNN", "NNNB", "NNNN", "NNNNN", "NNNNNN", "NNNNNNNN"};
+#define GEN_CANDIDATES ((int)(sizeof gen_candidates / sizeof gen_candidates[0]))
+#define GEN_CASES (2 * BENCH_CLASS_COUNT)
+
+typedef struct {
+    char word[DMM_SCHEDULE_LEN + 1u];
+    int chosen;           /* 1: by the rule; 0: given in PARAMS.DAT or none passed */
+    int cases;            /* cases run */
+    bench_dev dev[GEN_CASES];
+    int cls[GEN_CASES], held[GEN_CASES];
+} gen_proof;
+
+static gen_proof gen_pf;
+
+static uint32_t gen_word_schedule(const char *w)
+{
+    uint32_t k, sc = 0u;
+    for (k = 0; w[k] != '\0'; k++) {
+        sc |= (w[k] == 'C' ? DMM_ITER_CHORD : (w[k] == 'B' ? DMM_ITER_BROYDEN : 0u)) << (2u * k);
+    }
+    return sc;
+}
+
+/* Runs the base classes with cfg into pf; returns whether all pass. */
+static int gen_prove(const dmm_model *m, const dmm_settings *cfg, bench_ref **refs,
+                     gen_proof *pf)
+{
+    int cls, held, all = 1;
+    pf->cases = 0;
+    for (cls = 0; cls < BENCH_CLASS_COUNT; cls++) {
+        for (held = 0; held < BENCH_STARTS && bench_class_variant(cls) == BENCH_VAR_BASE;
+             held++) {
+            int i = pf->cases++;
+            bench_case c = {m, cls, held, 0.0f};
+            if (refs[i] == NULL) {
+                refs[i] = bench_proof_reference(&c, cfg);
+            }
+            pf->cls[i] = cls;
+            pf->held[i] = held;
+            if (refs[i] == NULL || bench_proof_fixed(refs[i], cfg, &pf->dev[i]) != 0) {
+                memset(&pf->dev[i], 0, sizeof pf->dev[i]);
+                pf->dev[i].refused = 1u;
+                all = 0;
+                continue;
+            }
+            all &= pf->dev[i].refused == 0u && pf->dev[i].ref_refused == 0u &&
+                   (cls != BENCH_RAMP || pf->dev[i].peak <= BENCH_RAMP_MAX);
+        }
+    }
+    return all;
+}
+
+/* Sets cfg->iterations and cfg->schedule (unless PARAMS.DAT gives them)
+ * and the proof. */
+static void gen_choose(const dmm_model *m, dmm_settings *cfg, int given)
+{
+    bench_ref *refs[GEN_CASES] = {0};
+    int i, k;
+    if (given) {
+        for (k = 0; k < (int)cfg->iterations && k < (int)DMM_SCHEDULE_LEN; k++) {
+            gen_pf.word[k] = "NCB?"[DMM_SCHEDULE_KIND(cfg->schedule, (uint32_t)k)];
+        }
+        gen_pf.word[k] = '\0';
+        (void)gen_prove(m, cfg, refs, &gen_pf);
+    } else {
+        for (i = 0; i < GEN_CANDIDATES; i++) {
+            dmm_settings c = *cfg;
+            c.iterations = (uint16_t)strlen(gen_candidates[i]);
+            c.schedule = gen_word_schedule(gen_candidates[i]);
+            if (gen_prove(m, &c, refs, &gen_pf)) {
+                *cfg = c;
+                snprintf(gen_pf.word, sizeof gen_pf.word, "%s", gen_candidates[i]);
+                gen_pf.chosen = 1;
+                break;
+            }
+        }
+        if (!gen_pf.chosen) {
+            cfg->iterations = (uint16_t)DMM_TICK_ITERATIONS;
+            cfg->schedule = 0u;
+            snprintf(gen_pf.word, sizeof gen_pf.word, "NNN");
+            (void)gen_prove(m, cfg, refs, &gen_pf);
+            fprintf(stderr, "dmmgen: no schedule refuses no tick of the base classes and "
+                            "stays within 1e-4 on the ramp: exact Newton, K = %u\n",
+                    (unsigned)DMM_TICK_ITERATIONS);
+        }
+    }
+    for (i = 0; i < GEN_CASES; i++) {
+        bench_proof_free(refs[i]);
+    }
+}
+
+/* The proof as a comment of the header. */
+static void gen_proof_comment(FILE *f, const dmm_settings *cfg)
+{
+    int i;
+    fprintf(f, "/* The schedule %s (%s) at dt = %g s, %s, against the run to convergence\n"
+               " * (tools/bench/bench_proof.h; docs/benchmarks.md):\n"
+               " *   class      start  refused  peak deviation  longest run > 1e-3 (ticks)\n",
+            gen_pf.word,
+            gen_pf.chosen ? "the cheapest that refuses no tick and is within 1e-4 on the ramp"
+                          : "as given, or the fallback",
+            (double)cfg->dt, dmm_integrator_name(cfg->integrator));
+    for (i = 0; i < gen_pf.cases; i++) {
+        const bench_dev *d = &gen_pf.dev[i];
+        fprintf(f, " *   %-10s %-5s  %7u  %14.3g  %u\n", bench_class_name(gen_pf.cls[i]),
+                gen_pf.held[i] ? "held" : "rest", (unsigned)(d->refused + d->ref_refused),
+                d->peak, (unsigned)d->back);
+    }
+    fprintf(f, " */\n");
+}
 
 typedef struct {
     FILE *f;
@@ -291,6 +414,7 @@ static void gen_header(gen_out *o, const dmm_input *in, const char *model_name,
             (unsigned)m->n_panels, o->up, (unsigned)m->n_unknowns, o->up,
             (unsigned)m->n_driven, o->up, (unsigned)m->n_loads, o->up,
             (unsigned long)m->jac_len, o->up, iters, o->up, (unsigned long)in->p.steps);
+    gen_proof_comment(o->f, &in->p.cfg);
     gen_schedule_macro(o, &in->p.cfg, iters);
     fprintf(o->f,
             "/* Caller storage (dmm_storage), as dmm_state_len(), dmm_work_len() and\n"
@@ -421,6 +545,11 @@ int main(int argc, char **argv)
         fprintf(stderr, "dmmgen: %s\n", e.msg);
         return 2;
     }
+    if (!gen_in.p.given[DMM_KEY_INTEGRATOR]) {
+        gen_in.p.cfg.integrator = (uint8_t)DMM_BDF2; /* the controller's (SPEC.md 6) */
+    }
+    gen_choose(&gen_in.model, &gen_in.p.cfg,
+               gen_in.p.given[DMM_KEY_ITERATIONS] || gen_in.p.given[DMM_KEY_SCHEDULE]);
     base = strrchr(dir, '/');
     base = base != NULL && base[1] != '\0' ? base + 1 : dir;
     hash = gen_hash(&gen_in);

@@ -2,8 +2,9 @@
 # The Cortex-M4F firmware under QEMU (mps2-an386, semihosting):
 #  - it runs the appendix-B schedule through the tick API and exits 0;
 #  - its CSV is byte-identical to the host CLI's for the same model and
-#    the same fixed Newton count (`dmm run examples/appendix-b --set
-#    iterations=APPENDIX_B_ITERATIONS`): both are built with
+#    the same fixed Newton count and schedule (`dmm run examples/appendix-b
+#    --set iterations=APPENDIX_B_ITERATIONS --set schedule=...`, the
+#    letters of the header's "schedule =" comment): both are built with
 #    -ffp-contract=off, use the core's own expf/asinf and IEEE sqrtf, and
 #    print through the same dmm_csv code, so every float must agree to the
 #    bit (a difference is reported column by column);
@@ -61,17 +62,19 @@ ok $? "firmware runs the appendix-B schedule under QEMU and exits 0 (status $rc)
 sed 's/^/# /' "$TMP/fw.err"
 
 iters=$(sed -n 's/^#define APPENDIX_B_ITERATIONS \([0-9]*\)u$/\1/p' "$ROOT/port/baremetal/models/appendix_b_model.h")
+sched=$(sed -n 's|^/\* schedule = \([NCB]*\) \*/$|\1|p' "$ROOT/port/baremetal/models/appendix_b_model.h")
 steps=$(sed -n 's/^#define APPENDIX_B_STEPS \([0-9]*\)u$/\1/p' "$ROOT/port/baremetal/models/appendix_b_model.h")
 lines=$(wc -l <"$TMP/fw.csv")
 [ -n "$steps" ] && [ "$lines" -eq $((steps + 2)) ]
 ok $? "firmware prints the header and APPENDIX_B_STEPS + 1 = $((${steps:-0} + 1)) rows ($lines lines)"
 
 if [ -x "$BUILD/dmm" ] && [ -n "$iters" ]; then
-    "$BUILD/dmm" run "$ROOT/examples/appendix-b" --set "iterations=$iters" -o "$TMP/host.csv" 2>"$TMP/host.err"
-    ok $? "host CLI runs examples/appendix-b with iterations=$iters"
+    "$BUILD/dmm" run "$ROOT/examples/appendix-b" --set "iterations=$iters" --set "schedule=$sched" \
+        -o "$TMP/host.csv" 2>"$TMP/host.err"
+    ok $? "host CLI runs examples/appendix-b with iterations=$iters, schedule=$sched"
     cmp -s "$TMP/host.csv" "$TMP/fw.csv"
     r=$?
-    ok $r "firmware CSV is byte-identical to the host CLI's (iterations=$iters)"
+    ok $r "firmware CSV is byte-identical to the host CLI's (iterations=$iters, schedule=$sched)"
     [ $r -eq 0 ] || explain_diff "$TMP/host.csv" "$TMP/fw.csv"
 else
     ok 1 "host CLI $BUILD/dmm not built, or APPENDIX_B_ITERATIONS not found"

@@ -28,3 +28,10 @@ bench: deps $(BENCH_HOST) $(BUILD)/dmm-mkmuscle $(BUILD)/dmmgen \
 
 # tests/cli/test_bench.sh runs bench_host on small models in make check.
 test-bins: $(BENCH_HOST)
+
+# dmmgen proves the schedule it chooses with the benchmark's classes on
+# the host (tools/dmmgen.c, tools/bench/bench_proof.h).
+$(BUILD)/dmmgen: $(BUILD)/obj/tools/dmmgen.o $(BUILD)/obj/tools/bench/bench_classes.o \
+                 $(BUILD)/obj/tools/bench/bench_proof.o $(HOST_LIBS)
+	@$(if $(V),,echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS) $^ $(LDLIBS) -o $@
