@@ -109,6 +109,29 @@ $(FW_COUNT_ELF): tools/bench/bench_fw.c $(FW_COUNT_GEN)/bench_model.c \
 	    $(FW_COUNT_GEN)/bench_model.c $(FW_DIR)/obj/port/baremetal/dmm_tick.o \
 	    $(FW_DIR)/obj/port/baremetal/cm4/startup.o $(FW_LIBCORE) -lm -o $@
 
+# The input-class firmware of tests/cross/test_tick_count.sh (issue 13):
+# tools/bench/bench_fw.c with -DBENCH_CLASS on the appendix-B tables at a
+# controller's 1 kHz with bdf2 and the schedule dmmgen chooses there; one
+# program per class (1 step 0 -> 1, 2 relaxation 1 -> 0, 7 random every
+# tick, bench_classes.h), from rest.
+FW_CLASS_GEN := $(FW_DIR)/class
+FW_CLASS_IDS := 1 2 7
+FW_CLASS_ELF := $(patsubst %,$(FW_DIR)/dmm-class-%.elf,$(FW_CLASS_IDS))
+$(FW_CLASS_GEN)/bench_model.c: $(BUILD)/dmmgen $(wildcard examples/appendix-b/*)
+	@mkdir -p $(dir $@)
+	$(Q)./$(BUILD)/dmmgen examples/appendix-b --name bench -o $(FW_CLASS_GEN) \
+	    --set dt=0.001 --set integrator=bdf2 --set duration=0.2 >/dev/null
+$(FW_CLASS_GEN)/bench_model.h: $(FW_CLASS_GEN)/bench_model.c
+$(FW_DIR)/dmm-class-%.elf: tools/bench/bench_fw.c tools/bench/bench_classes.c \
+                           $(FW_CLASS_GEN)/bench_model.c $(FW_DIR)/obj/port/baremetal/dmm_tick.o \
+                           $(FW_DIR)/obj/port/baremetal/cm4/startup.o $(FW_LIBCORE) $(FW_HEADERS)
+	$(Q)$(FW_CC) $(FW_CPPFLAGS) -I$(FW_CLASS_GEN) -Itools/bench -DBENCH_CLASS=$* $(FW_ARCH) \
+	    $(FW_OPT) -g -ffp-contract=off -ffunction-sections -fdata-sections $(FW_WARN) \
+	    --specs=rdimon.specs -T $(FW_LD_SCRIPT) -Wl,--gc-sections tools/bench/bench_fw.c \
+	    tools/bench/bench_classes.c $(FW_CLASS_GEN)/bench_model.c \
+	    $(FW_DIR)/obj/port/baremetal/dmm_tick.o $(FW_DIR)/obj/port/baremetal/cm4/startup.o \
+	    $(FW_LIBCORE) -lm -o $@
+
 # stdin from /dev/null: QEMU's -nographic console must not take the terminal.
 run-firmware: $(FW_ELF)
 	@$(FW_QEMU) -kernel $(FW_ELF) >$(FW_CSV) </dev/null || \
@@ -174,11 +197,11 @@ cross-unit-list:
 have_tool = $(shell command -v $(1) >/dev/null 2>&1 && echo yes)
 cross-bins:
 	@rm -f $(CROSS_UNIT_BIN) $(CROSS_DIR)/libdmm.a $(FW_ELF) $(FW_LIBCORE) \
-	    $(FW_FAULT_ELF) $(FW_STACK_ELF) $(FW_COUNT_ELF)
+	    $(FW_FAULT_ELF) $(FW_STACK_ELF) $(FW_COUNT_ELF) $(FW_CLASS_ELF)
 	-@$(MAKE) --no-print-directory -k cross-bins-build
 cross-bins-build: \
     $(if $(call have_tool,$(FW_CC)),$(FW_ELF) $(FW_LIBCORE) $(FW_FAULT_ELF) $(FW_STACK_ELF) \
-        $(FW_COUNT_ELF)) \
+        $(FW_COUNT_ELF) $(FW_CLASS_ELF)) \
     $(if $(and $(call have_tool,$(CROSS_CC)),$(wildcard $(CROSS_CMOCKA_LIB))),cross-unit-bins,cross-unit-list)
 
 # The cross suites, in the normal configuration only (not under SAN=1):

@@ -17,15 +17,15 @@ awk -F, '
     function f(row, name,   x) { split(row, x, ","); return x[c[name]] }
     function th(v) { return sprintf("%\047d", v) }
     END {
-        print "| model | unknowns | Jacobian (half-bandwidth) | K | deviation | M4F instructions per tick: min / median / max | spread | host ns per tick | RAM (bytes) | model tables in flash (bytes) |"
-        print "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|"
+        print "| model | unknowns | Jacobian (half-bandwidth) | schedule | deviation | M4F instructions per tick: min / median / max | spread | estimated cycles: median / max | host ns per tick | RAM (bytes) | model tables in flash (bytes) |"
+        print "|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|"
         for (i = 1; i <= n; i++) {
             r = o[order[i]]
-            printf "| %s | %s | %s (%s) | %s | %s | %s / %s / %s | %s %% | %s | %s | %s |\n",
+            printf "| %s | %s | %s (%s) | %s | %s | %s / %s / %s | %s %% | %s / %s | %s | %s | %s |\n",
                 order[i], f(r, "unknowns"), f(r, "jacobian"), f(r, "half_bandwidth"),
-                f(r, "iterations"), f(r, "deviation"), f(r, "instr_min"), f(r, "instr_median"),
-                f(r, "instr_max"), f(r, "variation_pct"), f(r, "host_ns_median"),
-                f(r, "ram_bytes"), f(r, "flash_table_bytes")
+                f(r, "schedule"), f(r, "deviation"), f(r, "instr_min"), f(r, "instr_median"),
+                f(r, "instr_max"), f(r, "variation_pct"), f(r, "cycles_median"), f(r, "cycles_max"),
+                f(r, "host_ns_median"), f(r, "ram_bytes"), f(r, "flash_table_bytes")
         }
     }' "$CSV" >"$BLK/results"
 
@@ -63,39 +63,65 @@ awk -F, '
     done
 } >"$BLK/iterations"
 
+# ------------------------------------------------------------ classes
+CCSV="$W/classes.csv"
+awk -F, '
+    NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    function f(name) { return $c[name] }
+    BEGIN {
+        print "| model | class | start | refused (host / M4F) | peak deviation | RMS | longest run beyond 1e-3 (ticks) | rule | M4F instructions: min / median / max | spread | estimated cycles: median / max |"
+        print "|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|"
+    }
+    {
+        fw = f("fw_refused") == "" ? "-" : f("fw_refused")
+        ins = f("instr_median") == "" ? "-" : f("instr_min") " / " f("instr_median") " / " f("instr_max")
+        sp = f("spread_pct") == "" ? "-" : f("spread_pct") " %"
+        cy = f("cycles_median") == "" ? "-" : f("cycles_median") " / " f("cycles_max")
+        printf "| %s | %s | %s | %s / %s | %s | %s | %s | %s | %s | %s | %s |\n", f("model"), f("class"),
+            f("start"), f("refused"), fw, f("peak"), f("rms"), f("back_ticks"),
+            f("meets") == 1 ? "met" : "**not met**", ins, sp, cy
+    }' "$CCSV" >"$BLK/classes"
+
 # ------------------------------------------------------------ targets
 awk -F, '
     NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
     $c["method"] != "ours" { next }
     { med[$c["model"]] = $c["instr_median"]; mx[$c["model"]] = $c["instr_max"]
+      cmx[$c["model"]] = $c["cycles_max"]; sc[$c["model"]] = $c["schedule"]
+      ratio[$c["model"]] = $c["baseline_instr_over_ours"]
       var = $c["variation_pct"] + 0; if (var > worst) { worst = var; wm = $c["model"] }
+      d = $c["deviation"] + 0; if (d >= wdev) { wdev = d; wdm = $c["model"] }
       kd = $c["iterations"] }
     function verdict(ok) { return ok ? "met" : "**not met**" }
     END {
         print "| target | measured | |"
         print "|---|---|---|"
-        printf "| appendix-B: at most 10,000 instructions per tick at the default K | %s | %s |\n", "max " mx["appendix-b"], verdict(mx["appendix-b"] <= 10000)
-        if ("pinnate-8" in mx)
-            printf "| 8 panels with a tendon: at most 100,000 per tick | max %s | %s |\n", mx["pinnate-8"], verdict(mx["pinnate-8"] <= 100000)
-        else
-            print "| 8 panels with a tendon: at most 100,000 per tick | not measured (BENCH_PANELS) | |"
+        printf "| appendix-B: at most 9,000 instructions per tick at the default schedule (%s) | max %s | %s |\n", sc["appendix-b"], mx["appendix-b"], verdict(mx["appendix-b"] <= 9000)
+        if ("pinnate-8" in mx) {
+            printf "| 8 panels with a tendon: at most 100,000 per tick (%s) | max %s | %s |\n", sc["pinnate-8"], mx["pinnate-8"], verdict(mx["pinnate-8"] <= 100000)
+            printf "| 8 panels with a tendon: at most 150,000 estimated cycles | max %s | %s |\n", cmx["pinnate-8"], verdict(cmx["pinnate-8"] <= 150000)
+            printf "| at least 20 times fewer instructions than the thesis'"'"'s solver at 8 panels | %.1f times | %s |\n", ratio["pinnate-8"], verdict(ratio["pinnate-8"] >= 20)
+        } else
+            print "| 8 panels with a tendon | not measured (BENCH_PANELS) | |"
         if (("pinnate-8" in med) && ("pinnate-32" in med)) {
             g = med["pinnate-32"] / med["pinnate-8"]
             printf "| 8 to 32 panels: at most 4.5 times | %.2f times | %s |\n", g, verdict(g <= 4.5)
         } else
             print "| 8 to 32 panels: at most 4.5 times | not measured (BENCH_PANELS) | |"
-        printf "| cheapest to dearest tick: at most 1 %% | worst %.3f %% (%s) | %s |\n", worst, wm, verdict(worst <= 1)
-        printf "| default K = the smallest within 1e-4 on every model | K = %s | see below |\n", kd
+        printf "| cheapest to dearest tick of the ramp: at most 1 %% | worst %.3f %% (%s) | %s |\n", worst, wm, verdict(worst <= 1)
+        printf "| the ramp within 1e-4 of the converged run at the default schedule | worst %s (%s) | %s |\n", wdev, wdm, verdict(wdev <= 1e-4)
     }' "$CSV" >"$BLK/targets"
-kmax=$(cat "$W"/runs/*.host | awk '$1 == "k_ours" { if ($2 == 0) z = 1; if ($2 > k) k = $2 } END { print z ? "none" : k }')
-kdef=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-    $c["method"] == "ours" { print $c["iterations"]; exit }' "$CSV")
-echo >>"$BLK/targets"
-if [ "$kmax" = "$kdef" ]; then
-    echo "The smallest count within 1e-4 on every model is $kmax; the default (DMM_TICK_ITERATIONS) is $kdef: met." >>"$BLK/targets"
-else
-    echo "The smallest count within 1e-4 on every model is $kmax; the default (DMM_TICK_ITERATIONS) is $kdef: **not met**." >>"$BLK/targets"
-fi
+awk -F, '
+    NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+    { ref += $c["refused"] + ($c["fw_refused"] == "" ? 0 : $c["fw_refused"]); n++
+      if ($c["meets"] != 1) { bad++; if ($c["class"] != "ramp") dis++ }
+      if ($c["spread_pct"] != "" && $c["spread_pct"] + 0 > sw) { sw = $c["spread_pct"] + 0; swm = $c["model"] " " $c["class"] " " $c["start"] } }
+    function verdict(ok) { return ok ? "met" : "**not met**" }
+    END {
+        printf "| zero refused ticks on every model, class and start (host and M4F) | %d refused in %d runs | %s |\n", ref, n, verdict(ref == 0)
+        printf "| every class: peak within 1e-2 and back within 1e-3 in 20 ticks (the ramp: 1e-4) | %d of %d runs miss it | %s |\n", bad, n, verdict(bad == 0)
+        printf "| spread at most 1 %% within every class (M4F) | worst %.3f %% (%s) | %s |\n", sw, swm, verdict(sw <= 1)
+    }' "$CCSV" >>"$BLK/targets"
 
 # ------------------------------------------------------------ machine
 {
@@ -107,7 +133,7 @@ fi
 } >"$BLK/machine"
 
 # ------------------------------------------------------------ splice
-for b in results baseline iterations targets machine; do
+for b in results baseline iterations classes targets machine; do
     grep -q "^<!-- generated: $b -->$" "$DOC" || { echo "bench-doc: $DOC has no block '$b'" >&2; exit 1; }
 done
 awk -v dir="$BLK" '

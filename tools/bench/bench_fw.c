@@ -9,6 +9,11 @@
  * iterations a step, called through dmm_step_with on the tick's core
  * instance (the tick API's own checks are a few hundred instructions).
  * -DBENCH_TICKS=N: only the first N ticks (the baseline's are long).
+ * -DBENCH_CLASS=C: the input class C of bench_classes.h instead of the
+ * model's own schedule (its variant's tables; -DBENCH_HELD=1 starts it
+ * in the equilibrium of its first inputs, dmm_reset_equilibrium;
+ * -DBENCH_F_ISO=F the isometric force of the release).  Prints the class's
+ * refused ticks.
  *
  * Prints the instance's RAM and the run's outcome; exit status 0, or 1 if
  * a tick failed (the count would be meaningless).
@@ -17,6 +22,9 @@
 
 #include "bench_model.h"
 #include "dmm_run.h"
+#ifdef BENCH_CLASS
+#include "bench_classes.h"
+#endif
 #include "dmm_tick.h"
 #ifdef BENCH_BASELINE
 #include "dmm_baseline.h"
@@ -55,6 +63,58 @@ void __attribute__((noinline)) bench_tick_end(void)
     __asm__ volatile("" ::: "memory");
 }
 
+#ifdef BENCH_CLASS
+#ifndef BENCH_HELD
+#define BENCH_HELD 0
+#endif
+#ifndef BENCH_F_ISO
+#define BENCH_F_ISO 0.0f
+#endif
+/* The class's inputs at tick k (bench_classes.h; the drive and load
+ * only where the variant has them). */
+static dmm_inputs bench_class_at(uint32_t k, float *drive, float *load)
+{
+    dmm_inputs in;
+    float x;
+    bench_class_input(BENCH_CLASS, k, bench_config.core.dt, bench_model.muscle_len0,
+                      BENCH_F_ISO, &x, drive, load);
+    in.excitation = x;
+    in.drive = bench_model.n_driven == 1u ? drive : 0;
+    in.load = bench_model.n_loads == 1u ? load : 0;
+    return in;
+}
+
+int main(void)
+{
+    uint32_t k, failed = 0u, ticks;
+    float drive = 0.0f, load = 0.0f;
+    dmm_inputs in;
+    dmm_status st;
+    ticks = (uint32_t)(bench_class_seconds(BENCH_CLASS) / bench_config.core.dt + 0.5f);
+    in = bench_class_at(0u, &drive, &load);
+    if (dmm_tick_init(&bench_tick, &bench_model, &bench_config, &bench_mem) != DMM_OK ||
+        dmm_tick_reset(&bench_tick, 0.0f) != DMM_OK) {
+        return 1;
+    }
+    st = BENCH_HELD ? dmm_reset_equilibrium(&bench_tick.core, &in)
+                    : dmm_reset_inputs(&bench_tick.core, &in);
+    if (st != DMM_OK) {
+        printf("class %s: the start failed\n", bench_class_name(BENCH_CLASS));
+        return 1;
+    }
+    for (k = 1u; k <= ticks; k++) {
+        in = bench_class_at(k, &drive, &load);
+        bench_tick_begin();
+        st = dmm_tick_step_inputs(&bench_tick, &in);
+        bench_tick_end();
+        failed += st != DMM_OK;
+    }
+    printf("class %s %s ticks %u refused %u force %.6g\n", bench_class_name(BENCH_CLASS),
+           BENCH_HELD ? "held" : "rest", (unsigned)ticks, (unsigned)failed,
+           (double)bench_tick.core.out.muscle_force);
+    return 0;
+}
+#else
 static dmm_status bench_step(float a)
 {
 #ifdef BENCH_BASELINE
@@ -96,3 +156,4 @@ int main(void)
            (double)bench_tick.core.out.muscle_force);
     return failed != 0u;
 }
+#endif /* BENCH_CLASS */

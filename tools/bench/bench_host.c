@@ -76,6 +76,8 @@ static int bh_cmp(const void *a, const void *b)
 /* One run: iterations 0 (converged), or K with our Newton (base 0) or
  * the baseline's (base 1).  record: keep the trajectory as the reference;
  * else measure the deviation from it.  Times every tick into bh_tick_ns. */
+static uint32_t bh_schedule; /* of bh_run's fixed counts (0: exact Newton) */
+
 static bh_result bh_run(uint32_t iterations, int base, int record)
 {
     const dmm_model *m = &bh_in.model;
@@ -86,6 +88,7 @@ static bh_result bh_run(uint32_t iterations, int base, int record)
     double fmax = 0.0, umax = 0.0, fdev = 0.0, udev = 0.0;
     uint32_t k, d, nd = 2u * m->n_nodes, steps = bh_in.p.steps;
     c.iterations = (uint16_t)iterations; /* the baseline: for the commit rule */
+    c.schedule = base ? 0u : bh_schedule;
     if (dmm_init(&s, m, &c, &bh_mem) != DMM_OK ||
         dmm_reset(&s, dmm_run_activation(&bh_in.p.sched, 0u)) != DMM_OK ||
         dmm_baseline_init(&b, &s, iterations, bh_base_mem,
@@ -171,10 +174,12 @@ static int bh_classes_of(const dmm_model *m, int variant, const dmm_settings *cf
             bench_dev d;
             bench_ref *r = bench_proof_reference(&c, cfg);
             if (r == NULL || bench_proof_fixed(r, cfg, &d) != 0) {
-                printf("class %s %s failed to set up\n", bench_class_name(cls),
-                       held ? "held" : "rest");
+                /* the start was not found (dmm_reset_equilibrium), or the
+                   model could not be set up: said as a run that misses */
+                printf("class %s %s refused 0 ref_refused 0 peak nan rms nan back 0 worst 0 "
+                       "ticks 0 meets 0 (no start)\n",
+                       bench_class_name(cls), held ? "held" : "rest");
                 bench_proof_free(r);
-                bad = 1;
                 continue;
             }
             printf("class %s %s refused %u ref_refused %u peak %.3g rms %.3g back %u worst %u "
@@ -231,7 +236,7 @@ int main(int argc, char **argv)
     char *rest[64];
     int n_rest = 0;
     const dmm_model *m = &bh_in.model;
-    uint32_t k_ours, k_base;
+    uint32_t k_ours, k_base, k_def;
     bh_result conv;
     if (argc >= 2 && dmm_cli_load(argc - 1, argv + 1, "bench", &bh_in, rest, &n_rest) == 0 &&
         n_rest >= 1 && strcmp(rest[0], "--classes") == 0) {
@@ -258,10 +263,14 @@ int main(int argc, char **argv)
                 (unsigned)conv.failed);
         return 1;
     }
-    k_ours = bh_sweep("ours", BH_MAX_K_OURS, 0);
-    printf("dev_ours_default %.3g\n", bh_run(DMM_TICK_ITERATIONS, 0, 0).dev);
+    k_ours = bh_sweep("ours", BH_MAX_K_OURS, 0); /* exact Newton */
+    /* the model's own fixed count and schedule (PARAMS.DAT, --set), or
+       the old default of exact Newton at DMM_TICK_ITERATIONS */
+    k_def = bh_in.p.cfg.iterations != 0u ? bh_in.p.cfg.iterations : DMM_TICK_ITERATIONS;
+    bh_schedule = bh_in.p.cfg.iterations != 0u ? bh_in.p.cfg.schedule : 0u;
+    printf("dev_ours_default %.3g\n", bh_run(k_def, 0, 0).dev);
     k_base = bh_sweep("base", BH_MAX_K_BASE, 1);
-    printf("ns_ours %.0f\n", bh_time(DMM_TICK_ITERATIONS, 0));
+    printf("ns_ours %.0f\n", bh_time(k_def, 0));
     printf("ns_base %.0f\n", bh_time(k_base != 0u ? k_base : BH_MAX_K_BASE, 1));
     (void)k_ours;
     return 0;
