@@ -162,22 +162,25 @@ static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
  * dmm_asm_trial_velocity). */
 void dmm_asm_nodes(dmm_instance *inst, int want_jac)
 {
-    const dmm_model *m = inst->model;
-    const uint16_t *free_dof = inst->free_dof;
-    const int16_t *unk = m->unk;
-    const float *mass = m->mass, *force = inst->fs;
+    const uint16_t *free_dof = inst->free_dof, *free_unk = inst->free_unk;
+    const float *mass = inst->model->mass, *force = inst->fs;
     const float *dus = inst->dus, *ha = inst->ha;
     float *rhs = inst->rhs;
     const dmm_integ_coef c = inst->ic;
     uint32_t i, n = inst->n_free;
     for (i = 0; i < n; i++) {
         uint32_t d = free_dof[i];
-        uint32_t q = (uint32_t)unk[d];
+        uint32_t q = free_unk[i];
         float md = mass[d >> 1];
         float acc = dmm_integ_accel(&c, dus[d], ha[d]);
         rhs[q] -= md * acc - force[d];
-        if (want_jac) {
-            dmm_asm_row(inst, (int16_t)q)[q] += c.c_a * md;
+    }
+    if (want_jac) { /* the mass terms on the diagonal, apart: no test a DOF */
+        float *jac = inst->jac + inst->jac_off;
+        const uint32_t step = inst->jac_row + 1u;
+        for (i = 0; i < n; i++) {
+            uint32_t q = free_unk[i];
+            jac[q * step] += c.c_a * mass[free_dof[i] >> 1];
         }
     }
 }
@@ -223,12 +226,15 @@ static void dmm_asm_panel_add(dmm_instance *inst, const dmm_panel *p,
     }
     {
         float *lrow = dmm_asm_row(inst, p->lam);
+        float big = inst->jac_scale;
         for (r = 0; r < 8; r++) {
             if (k->row[r] != 0) {
                 k->row[r][p->lam] += g->grad[r];
                 lrow[p->unk[r]] += g->grad[r];
+                big = dmm_maxf(big, dmm_absf(g->grad[r]));
             }
         }
+        inst->jac_scale = big;
     }
 }
 
@@ -264,11 +270,12 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
 
 float dmm_asm_residual_norm(const dmm_instance *inst)
 {
-    const dmm_model *m = inst->model;
+    const uint16_t *free_unk = inst->free_unk;
+    const float *rhs = inst->rhs;
     float big = 0.0f;
-    uint32_t i;
-    for (i = 0; i < inst->n_free; i++) {
-        float x = dmm_absf(inst->rhs[m->unk[inst->free_dof[i]]]);
+    uint32_t i, n = inst->n_free;
+    for (i = 0; i < n; i++) {
+        float x = dmm_absf(rhs[free_unk[i]]);
         if (!(x <= big)) {
             big = x; /* keeps a NaN */
         }
@@ -276,10 +283,35 @@ float dmm_asm_residual_norm(const dmm_instance *inst)
     return big;
 }
 
+/* The pivot scale of the assembled Jacobian (dmm_lu_factor_at): the
+ * largest of its diagonal (stiffness, damping and mass terms) and of the
+ * constraint gradients (the multipliers' rows and columns, the largest
+ * entries of a muscle's Jacobian: mm^2 against N/mm), which the panels'
+ * assembly kept in jac_scale.  Instead of a scan of every stored entry
+ * (a fifth of a factorisation's instructions at 8 panels); an
+ * off-diagonal stiffness entry beyond both does not occur in a truss
+ * whose diagonal sums its bars' blocks (tests/unit/test_schedule.c holds
+ * the two within a factor of two along runs of the test models). */
+static void dmm_asm_jac_scale(dmm_instance *inst)
+{
+    const float *a = inst->jac + inst->jac_off;
+    const uint32_t step = inst->jac_row + 1u, n = inst->model->n_unknowns;
+    float big = inst->jac_scale;
+    uint32_t i;
+    for (i = 0; i < n; i++) {
+        float x = dmm_absf(a[i * step]);
+        if (!(x <= big)) {
+            big = x; /* keeps a NaN */
+        }
+    }
+    inst->jac_scale = big;
+}
+
 dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
                          dmm_asm_norms *norms)
 {
     dmm_outcome o;
+    inst->jac_scale = 0.0f;
     dmm_asm_trial_velocity(inst);
     dmm_asm_clear(inst, want_jac);
     o = dmm_asm_bars(inst, act, want_jac);
@@ -290,6 +322,9 @@ dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
     o = dmm_asm_panels(inst, want_jac, &norms->constraint);
     if (o != DMM_ASM_OK) {
         return o;
+    }
+    if (want_jac) {
+        dmm_asm_jac_scale(inst);
     }
     norms->residual = dmm_asm_residual_norm(inst);
     if (!dmm_isfinite(norms->residual) || !dmm_isfinite(norms->constraint)) {

@@ -80,10 +80,13 @@ static inline dmm_lu_shape dmm_asm_model_shape(const dmm_model *m,
     return dmm_lu_dense(m->n_unknowns, reach);
 }
 
-/* The instance's Jacobian storage, with its reach table. */
+/* The instance's Jacobian storage, with its reach table and the inverse
+ * pivots' array. */
 static inline dmm_lu_shape dmm_asm_shape(const dmm_instance *inst)
 {
-    return dmm_asm_model_shape(inst->model, inst->reach);
+    dmm_lu_shape sh = dmm_asm_model_shape(inst->model, inst->reach);
+    sh.inv_diag = inst->inv_diag;
+    return sh;
 }
 
 /* The lowest and highest of the unknown indices idx[0..count-1] that are

@@ -12,6 +12,7 @@
 typedef struct {
     float n[2];   /* unit vector from node i to node j */
     float len;    /* current length l (mm) */
+    float inv;    /* 1 / l, for the tangent (one division a bar) */
     float rate;   /* elongation rate n . (v_j - v_i) (mm/s) */
     float dv[2];  /* v_j - v_i (mm/s) */
     float force;  /* axial force N, tension positive (N) */
@@ -67,6 +68,7 @@ static inline int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const floa
     float dy = b->d0[1] + uy;
     float len = sqrtf(dx * dx + dy * dy);
     float inv, elong;
+    int is_fibre;
 
     if (!dmm_isfinite(len)) {
         return 2;
@@ -76,17 +78,28 @@ static inline int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const floa
     }
     /* e = l - l0 = (2 d0.du + du.du) / (l + l0) (thesis eq. 2.19 with
      * SPEC's factor 2): no cancellation between l and l0, so a stiff bar's
-     * force is not swamped by the rounding of its length. */
-    elong = (2.0f * (b->d0[0] * ux + b->d0[1] * uy) + (ux * ux + uy * uy)) /
-            (len + b->len0);
-    inv = 1.0f / len;
+     * force is not swamped by the rounding of its length.  A sheath or
+     * tendon needs 1 / l and 1 / (l + l0): both from one division,
+     * 1 / (l (l + l0)) (a VDIV is 14 cycles on the M4F); a fibre only the
+     * first (its force is of l itself). */
+    is_fibre = b->type == (uint8_t)DMM_BAR_FIBRE;
+    if (is_fibre) {
+        inv = 1.0f / len;
+        elong = 0.0f;
+    } else {
+        float sum = len + b->len0;
+        float t = 1.0f / (len * sum);
+        inv = t * sum;
+        elong = (2.0f * (b->d0[0] * ux + b->d0[1] * uy) + (ux * ux + uy * uy)) * (t * len);
+    }
     s->len = len;
+    s->inv = inv;
     s->n[0] = dx * inv;
     s->n[1] = dy * inv;
     s->dv[0] = v[j] - v[i];
     s->dv[1] = v[j + 1] - v[i + 1];
     s->rate = s->n[0] * s->dv[0] + s->n[1] * s->dv[1];
-    if (b->type == (uint8_t)DMM_BAR_FIBRE) {
+    if (is_fibre) {
         dmm_bar_fibre(b, fl, act, use_fv, s);
     } else if (b->law == (uint8_t)DMM_LAW_TOE) {
         float slope;
@@ -105,7 +118,7 @@ static inline void dmm_bar_tangent(const dmm_bar_state *s, float c_v, float kb[4
 {
     float nx = s->n[0];
     float ny = s->n[1];
-    float inv = 1.0f / s->len;
+    float inv = s->inv;
     float geo = s->force * inv;
     float wx = (s->dv[0] - nx * s->rate) * inv + c_v * nx;
     float wy = (s->dv[1] - ny * s->rate) * inv + c_v * ny;

@@ -87,7 +87,7 @@ uint32_t dmm_state_len(const dmm_model *m)
 }
 
 /* Scratch: the history terms hv, ha (2 per node each), rhs, dz, the
- * Broyden updates (the last direction and DMM_BROYDEN_MAX pairs), the
+ * inverse pivots, the Broyden updates (the last direction and DMM_BROYDEN_MAX pairs), the
  * Jacobian; everything in it is written in a step before it is read (hv
  * also holds the constraints' share of the reactions in the outputs,
  * after the step's last use of it). */
@@ -97,14 +97,15 @@ uint32_t dmm_work_len(const dmm_model *m)
     if (m == 0) {
         return 0u;
     }
-    return 4u * (uint32_t)m->n_nodes + (2u + DMM_BRO_LEN) * (uint32_t)m->n_unknowns +
+    return 4u * (uint32_t)m->n_nodes + (3u + DMM_BRO_LEN) * (uint32_t)m->n_unknowns +
            m->jac_len;
 }
 
-/* Index: pivots, the free DOFs (at most n_unknowns), the LU's reach. */
+/* Index: pivots, the free DOFs and their unknowns (at most n_unknowns
+ * each), the LU's reach. */
 uint32_t dmm_index_len(const dmm_model *m)
 {
-    return m == 0 ? 0u : 5u * (uint32_t)m->n_unknowns;
+    return m == 0 ? 0u : 6u * (uint32_t)m->n_unknowns;
 }
 
 static float dmm_mean_bar_length(const dmm_model *m)
@@ -192,15 +193,21 @@ static void dmm_carve_work(dmm_instance *s, float *cur)
     s->rhs = dmm_take(&cur, m->n_unknowns);
     s->dz = dmm_take(&cur, m->n_unknowns);
     s->bro = dmm_take(&cur, DMM_BRO_LEN * m->n_unknowns);
+    s->inv_diag = dmm_take(&cur, m->n_unknowns);
     s->jac = dmm_take(&cur, m->jac_len);
 }
 
 static void dmm_carve_index(dmm_instance *s, uint16_t *index)
 {
     const dmm_model *m = s->model;
+    uint32_t k;
     s->piv = index;
     dmm_carve_free(s, index + m->n_unknowns);
-    s->reach = index + 2u * m->n_unknowns;
+    s->free_unk = index + 2u * m->n_unknowns;
+    for (k = 0; k < s->n_free; k++) {
+        s->free_unk[k] = (uint16_t)m->unk[s->free_dof[k]];
+    }
+    s->reach = index + 3u * m->n_unknowns;
     dmm_asm_profile(m, s->reach);
     dmm_lu_reach(s->reach, m->n_unknowns,
                  m->jac_kind == (uint8_t)DMM_JAC_BAND ? m->band : m->n_unknowns - 1u);

@@ -72,17 +72,20 @@ static void dmm_integ_history_bdf2(dmm_instance *s)
     float *hv = s->hv, *ha = s->ha;
     const float dt = s->cfg.dt;
     const float inv2 = 0.5f / dt;
-    int first = s->info.steps == 0u;
     uint32_t i, n = s->n_free;
-    for (i = 0; i < n; i++) {
-        uint32_t d = free_dof[i];
-        if (first) {
+    if (s->info.steps == 0u) {
+        for (i = 0; i < n; i++) {
+            uint32_t d = free_dof[i];
             hv[d] = 0.0f;
             ha[d] = -v[d] / dt;
-        } else {
-            hv[d] = (up[d] - u[d]) * inv2;
-            ha[d] = (3.0f * hv[d] + vp[d] - 4.0f * v[d]) * inv2;
         }
+        return;
+    }
+    for (i = 0; i < n; i++) { /* the case of every step but the first */
+        uint32_t d = free_dof[i];
+        float h = (up[d] - u[d]) * inv2;
+        hv[d] = h;
+        ha[d] = (3.0f * h + vp[d] - 4.0f * v[d]) * inv2;
     }
 }
 
@@ -113,7 +116,7 @@ static void dmm_integ_driven(dmm_instance *s, const float *drive_next)
         float slope = (drive_next[k] - s->drive[k]) / s->cfg.dt;
         /* at t + dt (every integrator but Wilson) exactly the input, so
            that the solve point is the committed state to the bit */
-        s->us[d] = s->ic.w == 1.0f ? drive_next[k] : s->drive[k] + s->ic.h * slope;
+        s->us[d] = dmm_integ_commits_solve(s) ? drive_next[k] : s->drive[k] + s->ic.h * slope;
         s->dus[d] = s->us[d] - s->u[d];
         s->vs[d] = slope;
     }
@@ -129,22 +132,26 @@ static void dmm_integ_driven(dmm_instance *s, const float *drive_next)
  * Static steps start from the last state. */
 static void dmm_integ_predict(dmm_instance *s)
 {
+    const uint16_t *free_dof = s->free_dof;
+    const float *v = s->v, *u = s->u, *lambda = s->lambda;
+    float *dus = s->dus, *us = s->us, *lams = s->lams;
     float hv = s->cfg.integrator == (uint8_t)DMM_STATIC ? 0.0f : s->ic.h;
     float big = 0.0f;
-    uint32_t k;
-    for (k = 0; k < s->n_free; k++) {
-        big = dmm_maxf(big, dmm_absf(hv * s->v[s->free_dof[k]]));
+    uint32_t k, n = s->n_free;
+    for (k = 0; k < n; k++) {
+        big = dmm_maxf(big, dmm_absf(hv * v[free_dof[k]]));
     }
     if (big > s->max_step) {
         hv *= s->max_step / big; /* the step limit applies to it too */
     }
-    for (k = 0; k < s->n_free; k++) {
-        uint32_t d = s->free_dof[k];
-        s->dus[d] = hv * s->v[d];
-        s->us[d] = s->u[d] + s->dus[d];
+    for (k = 0; k < n; k++) {
+        uint32_t d = free_dof[k];
+        float du = hv * v[d];
+        dus[d] = du;
+        us[d] = u[d] + du;
     }
     for (k = 0; k < s->model->n_panels; k++) {
-        s->lams[k] = s->lambda[k];
+        lams[k] = lambda[k];
     }
 }
 
@@ -180,15 +187,19 @@ static void dmm_integ_finish_free(dmm_instance *s)
             s->un[d] = s->u[d] + dt * s->v[d] +
                        (dt * dt / 6.0f) * (an + 2.0f * s->a[d]);
             s->vn[d] = s->v[d] + 0.5f * dt * (an + s->a[d]);
+        } else if (c->integrator == (uint8_t)DMM_NEWMARK) {
+            s->an[d] = acc;
+            s->un[d] = s->us[d];
+            s->vn[d] = s->v[d] + dt * ((1.0f - c->gamma) * s->a[d] + c->gamma * acc);
+        } else if (c->integrator == (uint8_t)DMM_VELOCITY) {
+            s->an[d] = 0.0f;
+            s->un[d] = s->us[d];
+            s->vn[d] = du / dt;
         } else {
-            /* Newmark's v + dt ((1 - gamma) a + gamma a_s), BDF2's, the
-               velocity method's du / dt and static's 0 are all the solve
-               point's own velocity (dmm_integ_coefs): the solve point is
-               committed as it is, to the bit */
-            s->an[d] = c->integrator == (uint8_t)DMM_NEWMARK ||
-                               c->integrator == (uint8_t)DMM_BDF2
-                           ? acc
-                           : 0.0f;
+            /* BDF2's velocity is the solve point's own (dmm_integ_coefs),
+               static's 0 too: the solve point is committed as it is, to
+               the bit */
+            s->an[d] = c->integrator == (uint8_t)DMM_BDF2 ? acc : 0.0f;
             s->un[d] = s->us[d];
             s->vn[d] = s->vs[d];
         }
@@ -197,7 +208,8 @@ static void dmm_integ_finish_free(dmm_instance *s)
 
 int dmm_integ_commits_solve(const dmm_instance *s)
 {
-    return s->cfg.integrator != (uint8_t)DMM_WILSON;
+    return s->cfg.integrator == (uint8_t)DMM_BDF2 ||
+           s->cfg.integrator == (uint8_t)DMM_STATIC;
 }
 
 void dmm_integ_finish(dmm_instance *s, const float *drive_next)

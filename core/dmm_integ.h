@@ -28,8 +28,11 @@ float dmm_integ_prepare(dmm_instance *inst, float act_next,
 void dmm_integ_finish(dmm_instance *inst, const float *drive_next);
 
 /* Whether the state at t + dt is the solve point itself, u and v to the
- * bit (every integrator but Wilson-theta, whose solve point is at
- * t + theta dt). */
+ * bit: BDF2 (the device's) and static.  Newmark's and the velocity
+ * method's committed velocities are the solve point's by their formulas
+ * but not to the bit (their own expressions are kept: an undamped Newmark
+ * run's velocities amplify any rounding change, tests/golden); Wilson's
+ * solve point is at t + theta dt. */
 int dmm_integ_commits_solve(const dmm_instance *inst);
 
 /* The solve point's velocity of a free DOF from its increment: inline,

@@ -45,6 +45,11 @@ typedef struct {
     uint32_t kl, ku;
     uint32_t small; /* dense, at most DMM_LU_SMALL rows: the unrolled path */
     const uint16_t *reach;
+    float *inv_diag; /* [n] or NULL: where the general path's factorisation
+                        keeps 1 / u_kk (it computes them for the
+                        multipliers anyway), so that its solve multiplies
+                        instead of dividing (a VDIV is 14 cycles on the
+                        M4F); NULL: the solve divides by u_kk */
 } dmm_lu_shape;
 
 /* Band storage, row-major: row i holds columns i - kl .. i + kl + ku (the
@@ -69,6 +74,7 @@ static inline dmm_lu_shape dmm_lu_dense(uint32_t n, const uint16_t *reach)
     s.ku = s.kl;
     s.small = n <= DMM_LU_SMALL;
     s.reach = reach;
+    s.inv_diag = 0;
     return s;
 }
 
@@ -84,6 +90,7 @@ static inline dmm_lu_shape dmm_lu_band(uint32_t n, uint32_t kl, uint32_t ku,
     s.ku = kl + ku; /* U's bandwidth once partial pivoting has filled it */
     s.small = 0u;
     s.reach = reach;
+    s.inv_diag = 0;
     return s;
 }
 
@@ -95,6 +102,12 @@ void dmm_lu_zero(float *a, const dmm_lu_shape *s);
  * Returns 0, or k + 1 when the pivot of column k fails the test (then a
  * holds a partial factorisation). */
 uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv);
+
+/* The same with the pivot test's scale given (the largest magnitude the
+ * caller knows the matrix to have; a NaN or Inf fails at column 0) instead
+ * of scanned: a Newton step's Jacobian, whose assembly knows it
+ * (dmm_assemble.h).  The unrolled small path scans all the same. */
+uint32_t dmm_lu_factor_at(float *a, const dmm_lu_shape *s, uint16_t *piv, float scale);
 
 /* Solves A x = b in place (b becomes x) from dmm_lu_factor's output. */
 void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv,

@@ -41,11 +41,14 @@ static dmm_outcome dmm_newton_back(dmm_instance *s, const dmm_lu_shape *sh)
     return DMM_ASM_OK;
 }
 
-/* Factors the Jacobian just assembled and solves with it, into s->dz. */
+/* Factors the Jacobian just assembled (the pivot test at the scale its
+ * assembly found) and solves with it, into s->dz. */
 static dmm_outcome dmm_newton_solve(dmm_instance *s)
 {
     dmm_lu_shape sh = dmm_asm_shape(s);
-    if (dmm_newton_factor(s, &sh) != DMM_ASM_OK) {
+    uint32_t bad = dmm_lu_factor_at(s->jac, &sh, s->piv, s->jac_scale);
+    if (bad != 0u) {
+        s->info.failed_unknown = (int16_t)(bad - 1u);
         return DMM_SINGULAR;
     }
     return dmm_newton_back(s, &sh);
@@ -55,13 +58,15 @@ static dmm_outcome dmm_newton_solve(dmm_instance *s)
 static void dmm_newton_move(dmm_instance *s, float alpha)
 {
     const dmm_model *m = s->model;
-    uint32_t k;
-    for (k = 0; k < s->n_free; k++) {
-        uint32_t d = s->free_dof[k];
-        s->dus[d] += alpha * s->dz[m->unk[d]];
+    const uint16_t *free_dof = s->free_dof, *free_unk = s->free_unk;
+    const float *dz = s->dz;
+    float *dus = s->dus, *lams = s->lams;
+    uint32_t k, n = s->n_free;
+    for (k = 0; k < n; k++) {
+        dus[free_dof[k]] += alpha * dz[free_unk[k]];
     }
     for (k = 0; k < m->n_panels; k++) {
-        s->lams[k] += alpha * s->dz[m->panel[k].lam];
+        lams[k] += alpha * dz[m->panel[k].lam];
     }
 }
 
@@ -72,11 +77,12 @@ static void dmm_newton_move(dmm_instance *s, float alpha)
  * quadratic.  The cost is the same every iteration. */
 static float dmm_newton_fraction(const dmm_instance *s)
 {
-    const dmm_model *m = s->model;
+    const uint16_t *free_unk = s->free_unk;
+    const float *dz = s->dz;
     float big = 0.0f;
-    uint32_t k;
-    for (k = 0; k < s->n_free; k++) {
-        big = dmm_maxf(big, dmm_absf(s->dz[m->unk[s->free_dof[k]]]));
+    uint32_t k, n = s->n_free;
+    for (k = 0; k < n; k++) {
+        big = dmm_maxf(big, dmm_absf(dz[free_unk[k]]));
     }
     return big > s->max_step ? s->max_step / big : 1.0f;
 }
@@ -111,19 +117,23 @@ static void dmm_newton_axpy(float *y, float c, const float *x, uint32_t n)
  *   c_j = -(w + (1 - alpha_j) p_j) / (s_j' (w + p_j)),  w = H_j F_{j+1},
  * so H_j is J0^-1 followed by the pairs (c, s) of the updates so far:
  * 2 n multiply-adds a pair and a solve with the factors.  bro holds the
- * last direction p, then the pairs.  With -F in rhs (the assembly's sign),
- * z = H_j (-F_{j+1}) = -w.  An update whose denominator is not safely
- * away from 0 is made with c = 0 (the same work): H stays as it was. */
-static void dmm_newton_broyden(dmm_instance *s, uint32_t updates, float alpha)
+ * directions p_0 .. p_3 of the iterations since the factorisation (their
+ * alpha in s->bro_alpha), then c_0 .. c_2.  With -F in rhs (the
+ * assembly's sign), z = H_j (-F_{j+1}) = -w.  An update whose denominator
+ * is not safely away from 0 is made with c = 0 (the same work): H stays
+ * as it was. */
+static void dmm_newton_broyden(dmm_instance *s, uint32_t updates)
 {
     const uint32_t n = s->model->n_unknowns;
-    float *p = s->bro, *z = s->dz;
-    float *c = s->bro + (1u + 2u * updates) * n, *sv = c + n;
+    const float *p = s->bro + updates * n; /* the last direction */
+    float *z = s->dz, *c = s->bro + (1u + DMM_BROYDEN_MAX + updates) * n;
+    float alpha = s->bro_alpha[updates];
     float den, pp, inv;
     uint32_t j, k;
     for (j = 0; j < updates; j++) { /* z = H_j (-F) */
-        const float *cj = s->bro + (1u + 2u * j) * n;
-        dmm_newton_axpy(z, dmm_newton_dot(cj + n, z, n), cj, n);
+        const float *cj = s->bro + (1u + DMM_BROYDEN_MAX + j) * n;
+        const float *pj = s->bro + j * n;
+        dmm_newton_axpy(z, s->bro_alpha[j] * dmm_newton_dot(pj, z, n), cj, n);
     }
     /* den = s' (w + p) = alpha p' (p - z); c = (z - (1 - alpha) p) / den */
     den = 0.0f;
@@ -136,10 +146,9 @@ static void dmm_newton_broyden(dmm_instance *s, uint32_t updates, float alpha)
     inv = dmm_absf(den) > 1.0e-6f * alpha * pp && dmm_isfinite(den) ? 1.0f / den : 0.0f;
     for (k = 0; k < n; k++) {
         c[k] = (z[k] - (1.0f - alpha) * p[k]) * inv;
-        sv[k] = alpha * p[k];
     }
-    /* the direction: H_{j+1} (-F) = z + c (s' z) */
-    dmm_newton_axpy(z, dmm_newton_dot(sv, z, n), c, n);
+    /* the direction: H_{j+1} (-F) = z + c (s' z), s = alpha p */
+    dmm_newton_axpy(z, alpha * dmm_newton_dot(p, z, n), c, n);
 }
 
 /* One iteration of a fixed count: kind (DMM_ITER_*), with *updates Broyden
@@ -161,7 +170,7 @@ static dmm_outcome dmm_newton_iterate(dmm_instance *s, float act, uint32_t kind,
     } else {
         o = dmm_newton_back(s, &sh);
         if (o == DMM_ASM_OK && kind == DMM_ITER_BROYDEN) {
-            dmm_newton_broyden(s, *updates, *alpha);
+            dmm_newton_broyden(s, *updates);
             (*updates)++;
         }
     }
@@ -169,8 +178,13 @@ static dmm_outcome dmm_newton_iterate(dmm_instance *s, float act, uint32_t kind,
         return o;
     }
     *alpha = dmm_newton_fraction(s);
-    for (k = 0; k < nu; k++) {
-        s->bro[k] = s->dz[k]; /* the direction, for a Broyden update next */
+    if (kind != DMM_ITER_CHORD && *updates < DMM_BROYDEN_MAX) {
+        /* the direction and its fraction, for a Broyden update next */
+        float *p = s->bro + *updates * nu;
+        for (k = 0; k < nu; k++) {
+            p[k] = s->dz[k];
+        }
+        s->bro_alpha[*updates] = *alpha;
     }
     dmm_newton_move(s, *alpha);
     return DMM_ASM_OK;

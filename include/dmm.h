@@ -381,11 +381,17 @@ typedef struct {
     float *jac;           /* [model->jac_len] */
     float *rhs;           /* [n_unknowns] */
     float *dz;            /* [n_unknowns] Newton correction */
+    float *inv_diag;      /* [n_unknowns] 1 / U's diagonal (dmm_lu.h) */
+    float jac_scale;      /* the assembled Jacobian's pivot scale: max |a_ii|
+                             and |grad V| (scratch of an iteration) */
     float *bro;           /* [(2 DMM_BROYDEN_MAX + 1) n_unknowns] Broyden
-                             updates: the last direction, then pairs */
+                             updates: the directions since the last
+                             factorisation, then the update vectors */
+    float bro_alpha[DMM_BROYDEN_MAX + 1u]; /* those directions' fractions */
     /* index tables (dmm_storage.index) */
     uint16_t *piv;        /* [n_unknowns] LU pivots (scratch) */
     uint16_t *free_dof;   /* [n_free] the free DOFs, in unknown order */
+    uint16_t *free_unk;   /* [n_free] their unknowns, unk[free_dof[k]] */
     uint32_t n_free;
     uint16_t *reach;      /* [3 n_unknowns] where each LU step can find
                              nonzeros, from the Jacobian's sparsity

@@ -31,14 +31,14 @@
  * and tests keep one static instance of this size): at least
  * dmm_state_len(), dmm_work_len() and dmm_index_len() of such a model, the
  * Jacobian taken dense (tests/unit/test_storage.c holds these bounds to
- * the functions; the 9 per unknown of the work are rhs, dz and
- * 2 DMM_BROYDEN_MAX + 1 for Broyden's updates). */
+ * the functions; the 10 per unknown of the work are rhs, dz, the inverse
+ * pivots and 2 DMM_BROYDEN_MAX + 1 for Broyden's updates). */
 #define DMM_MAX_STATE_LEN                                                      \
     (18 * DMM_MAX_NODES + 2 * DMM_MAX_PANELS + DMM_MAX_DOFS + 6 * DMM_MAX_BARS + \
      4 * DMM_MAX_PANELS)
 #define DMM_MAX_WORK_LEN                                                       \
-    (4 * DMM_MAX_NODES + 9 * DMM_MAX_UNKNOWNS + DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)
-#define DMM_MAX_INDEX_LEN (5 * DMM_MAX_UNKNOWNS)
+    (4 * DMM_MAX_NODES + 10 * DMM_MAX_UNKNOWNS + DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)
+#define DMM_MAX_INDEX_LEN (6 * DMM_MAX_UNKNOWNS)
 
 #if DMM_MAX_UNKNOWNS > 32000
 #error "DMM_MAX_UNKNOWNS must fit the core's 16-bit indices"

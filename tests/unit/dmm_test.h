@@ -65,7 +65,7 @@ void dmm_test_init(dmm_instance *inst, const dmm_model *model,
 int dmm_panel_eval(const float p[8], dmm_panel_geom *g, float *hess, float hscale);
 
 /* An all-zero bar state, for suites that read one after a failed eval. */
-#define DMM_BAR_STATE_ZERO {{0.0f, 0.0f}, 0.0f, 0.0f, {0.0f, 0.0f}, 0.0f, 0.0f, 0.0f}
+#define DMM_BAR_STATE_ZERO {{0.0f, 0.0f}, 0.0f, 0.0f, 0.0f, {0.0f, 0.0f}, 0.0f, 0.0f, 0.0f}
 
 /* Index of Jacobian entry (row r, column c) in inst->jac. */
 uint32_t dmm_test_jac_index(const dmm_model *m, uint32_t r, uint32_t c);

@@ -39,7 +39,7 @@ extern "C" {
  *   step-mid   rest         0         0.00755  7
  *   step-mid   held         0         0.00107  1
  *   random     rest         0          0.0323  8
- *   random     held         0         0.00491  5
+ *   random     held         0         0.00499  5
  */
 /* schedule = NBB */
 #define APPENDIX_B_SCHEDULE 0x00000028u
@@ -48,8 +48,8 @@ extern "C" {
  *   float appendix_b_state[APPENDIX_B_STATE_LEN], appendix_b_work[APPENDIX_B_WORK_LEN];
  *   uint16_t appendix_b_index[APPENDIX_B_INDEX_LEN]; */
 #define APPENDIX_B_STATE_LEN 150u
-#define APPENDIX_B_WORK_LEN 86u
-#define APPENDIX_B_INDEX_LEN 25u
+#define APPENDIX_B_WORK_LEN 91u
+#define APPENDIX_B_INDEX_LEN 30u
 
 extern const dmm_model appendix_b_model;
 extern const dmm_tick_config appendix_b_config;

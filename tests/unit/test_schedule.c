@@ -1,0 +1,166 @@
+/*
+ * test_schedule.c - the fixed count's schedules (SPEC.md s. 7, dmm.h
+ * DMM_ITER_*): which are refused, that every kind of iteration has the
+ * converged solution as its fixed point, and that the pivot scale the
+ * assembly keeps (dmm_asm_jac_scale) is the Jacobian's largest magnitude
+ * within a factor of two along runs of the test models.
+ */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <cmocka.h>
+
+#include "dmm.h"
+#include "dmm_assemble.h"
+#include "dmm_lu.h"
+#include "dmm_reader.h"
+#include "dmm_test.h"
+
+static dmm_input sc_in;
+static dmm_test_storage sc_mem;
+
+#define SC(a, b, c, d) ((a) | ((b) << 2) | ((c) << 4) | ((d) << 6))
+#define N DMM_ITER_NEWTON
+#define C DMM_ITER_CHORD
+#define B DMM_ITER_BROYDEN
+
+static void sc_load(const char *dir)
+{
+    dmm_err e;
+    const char *sets[2] = {"integrator=bdf2", "dt=0.001"};
+    assert_int_equal(dmm_read_model(dir, sets, 2, &sc_in, &e), 0);
+}
+
+static void test_invalid_schedules(void **state)
+{
+    static const uint32_t bad[] = {
+        SC(C, N, N, N),          /* no factorisation to reuse */
+        SC(B, N, N, N),
+        SC(N, C, B, N),          /* chord and Broyden after one N */
+        SC(N, B, B, B) | (B << 8), /* four Broyden updates */
+        SC(N, 3u, N, N),         /* no such kind */
+    };
+    static const uint32_t good[] = {SC(N, C, C, C) | (C << 8), SC(N, B, B, B),
+                                    SC(N, B, N, C), 0u};
+    dmm_instance s;
+    dmm_settings c;
+    size_t k;
+    dmm_storage mem = dmm_test_mem(&sc_mem);
+    (void)state;
+    sc_load("examples/appendix-b");
+    c = sc_in.p.cfg;
+    c.iterations = 5;
+    for (k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        c.schedule = bad[k];
+        assert_int_equal(dmm_init(&s, &sc_in.model, &c, &mem), DMM_ERR_ARGUMENT);
+    }
+    for (k = 0; k < sizeof good / sizeof good[0]; k++) {
+        c.schedule = good[k];
+        assert_int_equal(dmm_init(&s, &sc_in.model, &c, &mem), DMM_OK);
+    }
+}
+
+/* 20 converged steps of a ramp to 0.6, then the 21st converged and with
+ * 12 iterations of schedule sc from the same state: the same state within
+ * 1e-5 of its largest displacement, the fixed count within tolerance (a
+ * chord or Broyden iteration converges from near the solution, as a fixed
+ * count goes on along a trajectory; from rest at a jump of activation a
+ * chord need not). */
+static void sc_run(dmm_instance *s, uint32_t sc, float *u)
+{
+    dmm_settings c = sc_in.p.cfg;
+    dmm_storage mem = dmm_test_mem(&sc_mem);
+    uint32_t k;
+    c.iterations = 0;
+    c.schedule = 0;
+    assert_int_equal(dmm_init(s, &sc_in.model, &c, &mem), DMM_OK);
+    for (k = 1; k <= 20u; k++) {
+        assert_int_equal(dmm_step(s, 0.03f * (float)k), DMM_OK);
+    }
+    s->cfg.iterations = (uint16_t)(sc != 0xFFFFFFFFu ? 12u : 0u);
+    s->cfg.schedule = sc != 0xFFFFFFFFu ? sc : 0u;
+    assert_int_equal(dmm_step(s, 0.65f), DMM_OK);
+    for (k = 0; k < 2u * sc_in.model.n_nodes; k++) {
+        u[k] = s->u[k];
+    }
+}
+
+static void sc_fixed_point(const char *dir, uint32_t sc)
+{
+    float ref[DMM_MAX_DOFS], u[DMM_MAX_DOFS];
+    double big = 0.0;
+    dmm_instance s;
+    uint32_t k, nd;
+    sc_load(dir);
+    nd = 2u * sc_in.model.n_nodes;
+    sc_run(&s, 0xFFFFFFFFu, ref); /* converged */
+    for (k = 0; k < nd; k++) {
+        big = fmax(big, fabs((double)ref[k]));
+    }
+    sc_run(&s, sc, u);
+    if (!(s.info.outcome == DMM_CONVERGED || s.info.outcome == DMM_INACCURATE)) {
+        print_message("%s schedule %08x: outcome %u residual %g\n", dir, (unsigned)sc,
+                      (unsigned)s.info.outcome, (double)s.info.residual);
+    }
+    assert_true(s.info.outcome == DMM_CONVERGED || s.info.outcome == DMM_INACCURATE);
+    for (k = 0; k < nd; k++) {
+        assert_true(fabs((double)u[k] - (double)ref[k]) <= 1e-5 * big + 1e-9);
+    }
+}
+
+static void test_fixed_point(void **state)
+{
+    /* N x 12; N then chords; Broyden segments N B B B three times */
+    static const uint32_t scheds[] = {
+        0u, 0x55555554u, SC(N, B, B, B) | (SC(N, B, B, B) << 8) | (SC(N, B, B, B) << 16)};
+    static const char *const dirs[] = {"examples/appendix-b", "tests/models/trap3-tendon-wilson"};
+    size_t i, j;
+    (void)state;
+    for (i = 0; i < sizeof dirs / sizeof dirs[0]; i++) {
+        for (j = 0; j < sizeof scheds / sizeof scheds[0]; j++) {
+            sc_fixed_point(dirs[i], scheds[j]);
+        }
+    }
+}
+
+/* Along 60 ticks of a fast activation ramp at the fixed count NBB, the
+ * assembly's pivot scale against a scan of every stored entry. */
+static void test_pivot_scale(void **state)
+{
+    static const char *const dirs[] = {"examples/appendix-b", "tests/models/trap3-tendon-wilson",
+                                       "tests/models/trap4-isotonic-newmark"};
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof dirs / sizeof dirs[0]; i++) {
+        dmm_instance s;
+        dmm_settings c;
+        dmm_storage mem = dmm_test_mem(&sc_mem);
+        uint32_t k;
+        sc_load(dirs[i]);
+        c = sc_in.p.cfg;
+        c.iterations = 3;
+        c.schedule = SC(N, B, B, N);
+        assert_int_equal(dmm_init(&s, &sc_in.model, &c, &mem), DMM_OK);
+        for (k = 1; k <= 60u; k++) {
+            dmm_asm_norms n;
+            float full, act = k < 30u ? (float)k / 30.0f : 1.0f;
+            assert_int_equal(dmm_step(&s, act), DMM_OK);
+            assert_int_equal(dmm_asm_eval(&s, act, 1, &n), DMM_ASM_OK);
+            full = dmm_lu_scale(s.jac, sc_in.model.jac_len);
+            assert_true(s.jac_scale <= full && s.jac_scale >= 0.5f * full);
+        }
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_invalid_schedules),
+        cmocka_unit_test(test_fixed_point),
+        cmocka_unit_test(test_pivot_scale),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
