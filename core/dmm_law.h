@@ -23,8 +23,9 @@
 static inline float dmm_law_parabola(float lambda, float *deriv)
 {
     float f = (-6.25f * lambda + 12.5f) * lambda - 5.25f;
+    float d = -12.5f * lambda + 12.5f; /* on both sides: the same cost */
     if (f > 0.0f) {
-        *deriv = -12.5f * lambda + 12.5f;
+        *deriv = d;
         return f;
     }
     *deriv = 0.0f;
@@ -126,26 +127,28 @@ static inline float dmm_law_toe(float e, float toe, float *deriv)
 }
 
 /* Hill's hyperbola for shortening (r < 0), its mirror for lengthening,
- * saturating at 0 and 2; continuous slope 5 at r = 0. */
+ * saturating at 0 and 2; continuous slope 5 at r = 0.  With den =
+ * 1 + 4 |r| (1 - 4r for r <= 0, 1 + 4r above: the same float), the value
+ * is (1 + r) / den or 2 - (1 - r) / den.  Both divisions are made on every
+ * branch and the saturated ends selected after, so that a fibre costs the
+ * same whichever part of the law it is on (a tick's spread, docs/
+ * benchmarks.md); the results are those of the branch by branch form. */
 static inline float dmm_law_velocity(float r, float *deriv)
 {
-    float den;
+    int neg = r <= 0.0f;
+    float den = 1.0f + 4.0f * (neg ? -r : r);
+    float d = 5.0f / (den * den);
+    float q = (neg ? 1.0f + r : 1.0f - r) / den;
+    float f = neg ? q : 2.0f - q;
     if (r <= -1.0f) {
-        *deriv = 0.0f;
-        return 0.0f;
+        d = 0.0f;
+        f = 0.0f;
+    } else if (r > 1.0f) {
+        d = 0.0f;
+        f = 2.0f;
     }
-    if (r <= 0.0f) {
-        den = 1.0f - 4.0f * r;
-        *deriv = 5.0f / (den * den);
-        return (1.0f + r) / den;
-    }
-    if (r <= 1.0f) {
-        den = 1.0f + 4.0f * r;
-        *deriv = 5.0f / (den * den);
-        return 2.0f - (1.0f - r) / den;
-    }
-    *deriv = 0.0f;
-    return 2.0f;
+    *deriv = d;
+    return f;
 }
 
 #endif /* DMM_LAW_H */

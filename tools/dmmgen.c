@@ -82,7 +82,10 @@ static int gen_prove(const dmm_model *m, const dmm_settings *cfg, bench_ref **re
                 all = 0;
                 continue;
             }
-            all &= pf->dev[i].refused == 0u && pf->dev[i].ref_refused == 0u &&
+            /* a tick the converged run refuses (a slack many-panel muscle
+               relaxing) is no measure of the schedule: only the fixed
+               count's refusals count */
+            all &= pf->dev[i].refused == 0u &&
                    (cls != BENCH_RAMP || pf->dev[i].peak <= BENCH_RAMP_MAX);
         }
     }
@@ -134,16 +137,16 @@ static void gen_proof_comment(FILE *f, const dmm_settings *cfg)
     int i;
     fprintf(f, "/* The schedule %s (%s) at dt = %g s, %s, against the run to convergence\n"
                " * (tools/bench/bench_proof.h; docs/benchmarks.md):\n"
-               " *   class      start  refused  peak deviation  longest run > 1e-3 (ticks)\n",
+               " *   class      start  refused (converged run's)  peak deviation  longest run > 1e-3 (ticks)\n",
             gen_pf.word,
             gen_pf.chosen ? "the cheapest that refuses no tick and is within 1e-4 on the ramp"
                           : "as given, or the fallback",
             (double)cfg->dt, dmm_integrator_name(cfg->integrator));
     for (i = 0; i < gen_pf.cases; i++) {
         const bench_dev *d = &gen_pf.dev[i];
-        fprintf(f, " *   %-10s %-5s  %7u  %14.3g  %u\n", bench_class_name(gen_pf.cls[i]),
-                gen_pf.held[i] ? "held" : "rest", (unsigned)(d->refused + d->ref_refused),
-                d->peak, (unsigned)d->back);
+        fprintf(f, " *   %-10s %-5s  %7u (%u)  %14.3g  %u\n", bench_class_name(gen_pf.cls[i]),
+                gen_pf.held[i] ? "held" : "rest", (unsigned)d->refused,
+                (unsigned)d->ref_refused, d->peak, (unsigned)d->back);
     }
     fprintf(f, " */\n");
 }

@@ -69,7 +69,7 @@ awk -F, '
     NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
     function f(name) { return $c[name] }
     BEGIN {
-        print "| model | class | start | refused (host / M4F) | peak deviation | RMS | longest run beyond 1e-3 (ticks) | rule | M4F instructions: min / median / max | spread | estimated cycles: median / max |"
+        print "| model | class | start | refused: host / M4F (converged run) | peak deviation | RMS | longest run beyond 1e-3 (ticks) | rule | M4F instructions: min / median / max | spread | estimated cycles: median / max |"
         print "|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|"
     }
     {
@@ -77,8 +77,8 @@ awk -F, '
         ins = f("instr_median") == "" ? "-" : f("instr_min") " / " f("instr_median") " / " f("instr_max")
         sp = f("spread_pct") == "" ? "-" : f("spread_pct") " %"
         cy = f("cycles_median") == "" ? "-" : f("cycles_median") " / " f("cycles_max")
-        printf "| %s | %s | %s | %s / %s | %s | %s | %s | %s | %s | %s | %s |\n", f("model"), f("class"),
-            f("start"), f("refused"), fw, f("peak"), f("rms"), f("back_ticks"),
+        printf "| %s | %s | %s | %s / %s (%s) | %s | %s | %s | %s | %s | %s | %s |\n", f("model"), f("class"),
+            f("start"), f("refused"), fw, f("ref_refused"), f("peak"), f("rms"), f("back_ticks"),
             f("meets") == 1 ? "met" : "**not met**", ins, sp, cy
     }' "$CCSV" >"$BLK/classes"
 

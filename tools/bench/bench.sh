@@ -166,7 +166,7 @@ echo "bench: wrote $CSV" >&2
 # On the host: every model, every class, from rest and held, at the
 # default schedule.  Under QEMU: the models of BENCH_CLASS_MODELS.
 CCSV="$W/classes.csv"
-echo "model,class,start,schedule,refused,peak,rms,back_ticks,ticks,meets,fw_refused,instr_min,instr_median,instr_max,spread_pct,cycles_median,cycles_max" >"$CCSV"
+echo "model,class,start,schedule,refused,ref_refused,peak,rms,back_ticks,ticks,meets,fw_refused,instr_min,instr_median,instr_max,spread_pct,cycles_median,cycles_max" >"$CCSV"
 for m in $MODELS; do
     dir="$W/models/$m"
     variants "$dir"
@@ -207,7 +207,7 @@ for m in $MODELS; do
             fi
             ;;
         esac
-        echo "$m,$cls,$start,$word,$((ref + rref)),$peak,$rms,$back,$ticks,$meets,$fw,$imin,$imed,$imax,$spread,$cmed,$cmax" >>"$CCSV"
+        echo "$m,$cls,$start,$word,$ref,$rref,$peak,$rms,$back,$ticks,$meets,$fw,$imin,$imed,$imax,$spread,$cmed,$cmax" >>"$CCSV"
     done
 done
 echo "bench: wrote $CCSV" >&2

@@ -29,17 +29,17 @@ extern "C" {
 #define APPENDIX_B_STEPS 40u
 /* The schedule NBB (the cheapest that refuses no tick and is within 1e-4 on the ramp) at dt = 0.025 s, wilson, against the run to convergence
  * (tools/bench/bench_proof.h; docs/benchmarks.md):
- *   class      start  refused  peak deviation  longest run > 1e-3 (ticks)
- *   ramp       rest         0        6.33e-05  0
- *   ramp       held         0        6.32e-05  0
- *   step-up    rest         0          0.0498  5
- *   step-up    held         0          0.0498  5
- *   step-down  rest         0           0.583  8
- *   step-down  held         0           0.309  5
- *   step-mid   rest         0         0.00755  7
- *   step-mid   held         0         0.00107  1
- *   random     rest         0          0.0323  8
- *   random     held         0         0.00499  5
+ *   class      start  refused (converged run's)  peak deviation  longest run > 1e-3 (ticks)
+ *   ramp       rest         0 (0)        6.33e-05  0
+ *   ramp       held         0 (0)        6.32e-05  0
+ *   step-up    rest         0 (0)          0.0498  5
+ *   step-up    held         0 (0)          0.0498  5
+ *   step-down  rest         0 (0)           0.583  8
+ *   step-down  held         0 (0)           0.309  5
+ *   step-mid   rest         0 (0)         0.00755  7
+ *   step-mid   held         0 (0)         0.00107  1
+ *   random     rest         0 (0)          0.0323  8
+ *   random     held         0 (0)         0.00499  5
  */
 /* schedule = NBB */
 #define APPENDIX_B_SCHEDULE 0x00000028u
