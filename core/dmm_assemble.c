@@ -25,7 +25,7 @@ void dmm_asm_trial_velocity(dmm_instance *inst)
         uint32_t d = free_dof[i];
         float du = dus[d];
         us[d] = u[d] + du;
-        vs[d] = dmm_integ_velocity(&c, du, hv[d]);
+        vs[d] = dmm_integ_velocity(&c, du, hv[i]);
     }
 }
 
@@ -163,7 +163,7 @@ static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
 void dmm_asm_nodes(dmm_instance *inst, int want_jac)
 {
     const uint16_t *free_dof = inst->free_dof, *free_unk = inst->free_unk;
-    const float *mass = inst->model->mass, *force = inst->fs;
+    const float *mass = inst->fmass, *force = inst->fs;
     const float *dus = inst->dus, *ha = inst->ha;
     float *rhs = inst->rhs;
     const dmm_integ_coef c = inst->ic;
@@ -171,16 +171,14 @@ void dmm_asm_nodes(dmm_instance *inst, int want_jac)
     for (i = 0; i < n; i++) {
         uint32_t d = free_dof[i];
         uint32_t q = free_unk[i];
-        float md = mass[d >> 1];
-        float acc = dmm_integ_accel(&c, dus[d], ha[d]);
-        rhs[q] -= md * acc - force[d];
+        float acc = dmm_integ_accel(&c, dus[d], ha[i]);
+        rhs[q] -= mass[i] * acc - force[d];
     }
     if (want_jac) { /* the mass terms on the diagonal, apart: no test a DOF */
         float *jac = inst->jac + inst->jac_off;
         const uint32_t step = inst->jac_row + 1u;
         for (i = 0; i < n; i++) {
-            uint32_t q = free_unk[i];
-            jac[q * step] += c.c_a * mass[free_dof[i] >> 1];
+            jac[free_unk[i] * step] += c.c_a * mass[i];
         }
     }
 }

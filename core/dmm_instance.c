@@ -75,14 +75,15 @@ static int dmm_settings_valid(const dmm_settings *c)
 /* State: u, v, a, their candidates un, vn, an, the states before up, vp
  * (BDF2), the solve-point iterate dus, us, vs and loads fs (2 per node
  * each: the iterate is not needed between steps, but its fixed DOFs'
- * zeros are, and a shared scratch would not keep them), lambda and lams,
+ * zeros are, and a shared scratch would not keep them), the free DOFs'
+ * masses (a per-model constant, in the free DOFs' order), lambda and lams,
  * the driven displacements and loads at t, two output banks. */
 uint32_t dmm_state_len(const dmm_model *m)
 {
     if (m == 0) {
         return 0u;
     }
-    return 24u * (uint32_t)m->n_nodes + 2u * (uint32_t)m->n_panels +
+    return 26u * (uint32_t)m->n_nodes + 2u * (uint32_t)m->n_panels +
            (uint32_t)m->n_driven + (uint32_t)m->n_loads + 2u * dmm_outputs_len(m);
 }
 
@@ -176,6 +177,7 @@ static void dmm_carve_state(dmm_instance *s, float *cur)
     s->dus = dmm_take(&cur, nd);
     s->us = dmm_take(&cur, nd);
     s->vs = dmm_take(&cur, nd);
+    s->fmass = dmm_take(&cur, nd);
     s->lambda = dmm_take(&cur, m->n_panels);
     s->lams = dmm_take(&cur, m->n_panels);
     s->drive = dmm_take(&cur, m->n_driven);
@@ -206,6 +208,7 @@ static void dmm_carve_index(dmm_instance *s, uint16_t *index)
     s->free_unk = index + 2u * m->n_unknowns;
     for (k = 0; k < s->n_free; k++) {
         s->free_unk[k] = (uint16_t)m->unk[s->free_dof[k]];
+        s->fmass[k] = m->mass[s->free_dof[k] >> 1];
     }
     s->reach = index + 3u * m->n_unknowns;
     dmm_asm_profile(m, s->reach);

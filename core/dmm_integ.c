@@ -76,16 +76,16 @@ static void dmm_integ_history_bdf2(dmm_instance *s)
     if (s->info.steps == 0u) {
         for (i = 0; i < n; i++) {
             uint32_t d = free_dof[i];
-            hv[d] = 0.0f;
-            ha[d] = -v[d] / dt;
+            hv[i] = 0.0f;
+            ha[i] = -v[d] / dt;
         }
         return;
     }
     for (i = 0; i < n; i++) { /* the case of every step but the first */
         uint32_t d = free_dof[i];
         float h = (up[d] - u[d]) * inv2;
-        hv[d] = h;
-        ha[d] = (3.0f * h + vp[d] - 4.0f * v[d]) * inv2;
+        hv[i] = h;
+        ha[i] = (3.0f * h + vp[d] - 4.0f * v[d]) * inv2;
     }
 }
 
@@ -100,8 +100,8 @@ static void dmm_integ_history(dmm_instance *s)
     uint32_t i, n = s->n_free;
     for (i = 0; i < n; i++) {
         uint32_t d = free_dof[i];
-        hv[d] = c.kv_v * v[d] + c.kv_a * a[d];
-        ha[d] = c.ka_v * v[d] + c.ka_a * a[d];
+        hv[i] = c.kv_v * v[d] + c.kv_a * a[d];
+        ha[i] = c.ka_v * v[d] + c.ka_a * a[d];
     }
 }
 
@@ -180,7 +180,7 @@ static void dmm_integ_finish_free(dmm_instance *s)
     for (i = 0; i < s->n_free; i++) {
         uint32_t d = s->free_dof[i];
         float du = s->dus[d];
-        float acc = dmm_integ_accel(&s->ic, du, s->ha[d]);
+        float acc = dmm_integ_accel(&s->ic, du, s->ha[i]);
         if (c->integrator == (uint8_t)DMM_WILSON) {
             float an = s->a[d] + (acc - s->a[d]) / c->theta;
             s->an[d] = an;

@@ -151,11 +151,14 @@ static void dmm_newton_broyden(dmm_instance *s, uint32_t updates)
     dmm_newton_axpy(z, alpha * dmm_newton_dot(p, z, n), c, n);
 }
 
-/* One iteration of a fixed count: kind (DMM_ITER_*), with *updates Broyden
- * updates of the current factorisation made and *alpha the fraction the
- * last update took; a limited move by the direction. */
+/* One iteration of a fixed count: kind (DMM_ITER_*), next the kind of the
+ * one after it (it keeps its direction only for a Broyden iteration
+ * next), with *updates Broyden updates of the current factorisation made
+ * and *alpha the fraction the last update took; a limited move by the
+ * direction. */
 static dmm_outcome dmm_newton_iterate(dmm_instance *s, float act, uint32_t kind,
-                                      uint32_t *updates, float *alpha, dmm_asm_norms *n)
+                                      uint32_t next, uint32_t *updates, float *alpha,
+                                      dmm_asm_norms *n)
 {
     dmm_lu_shape sh = dmm_asm_shape(s);
     const uint32_t nu = s->model->n_unknowns;
@@ -178,8 +181,8 @@ static dmm_outcome dmm_newton_iterate(dmm_instance *s, float act, uint32_t kind,
         return o;
     }
     *alpha = dmm_newton_fraction(s);
-    if (kind != DMM_ITER_CHORD && *updates < DMM_BROYDEN_MAX) {
-        /* the direction and its fraction, for a Broyden update next */
+    if (next == DMM_ITER_BROYDEN && *updates < DMM_BROYDEN_MAX) {
+        /* the direction and its fraction, for the Broyden update next */
         float *p = s->bro + *updates * nu;
         for (k = 0; k < nu; k++) {
             p[k] = s->dz[k];
@@ -220,7 +223,10 @@ static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n
     float alpha = 1.0f;
     dmm_outcome o;
     for (k = 0; k < s->cfg.iterations; k++) {
-        o = dmm_newton_iterate(s, act, DMM_SCHEDULE_KIND(s->cfg.schedule, k), &updates,
+        uint32_t next = k + 1u < s->cfg.iterations
+                            ? DMM_SCHEDULE_KIND(s->cfg.schedule, k + 1u)
+                            : DMM_ITER_NEWTON;
+        o = dmm_newton_iterate(s, act, DMM_SCHEDULE_KIND(s->cfg.schedule, k), next, &updates,
                                &alpha, n);
         if (o != DMM_ASM_OK) {
             return o;

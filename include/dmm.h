@@ -376,8 +376,11 @@ typedef struct {
        the fixed DOFs' zeros, which no step writes */
     float *dus;           /* [2 n_nodes] */
     float *us, *vs;       /* [2 n_nodes] */
+    float *fmass;         /* [n_free] each free DOF's lumped mass (t), set
+                             at init */
     /* scratch (dmm_storage.work), written in a step before it is read */
-    float *hv, *ha;       /* [2 n_nodes] history terms of the step */
+    float *hv, *ha;       /* [2 n_nodes] history terms of the step, by the
+                             free DOFs' order (hv[k] is free_dof[k]'s) */
     float *jac;           /* [model->jac_len] */
     float *rhs;           /* [n_unknowns] */
     float *dz;            /* [n_unknowns] Newton correction */

@@ -34,7 +34,7 @@
  * the functions; the 10 per unknown of the work are rhs, dz, the inverse
  * pivots and 2 DMM_BROYDEN_MAX + 1 for Broyden's updates). */
 #define DMM_MAX_STATE_LEN                                                      \
-    (18 * DMM_MAX_NODES + 2 * DMM_MAX_PANELS + DMM_MAX_DOFS + 6 * DMM_MAX_BARS + \
+    (20 * DMM_MAX_NODES + 2 * DMM_MAX_PANELS + DMM_MAX_DOFS + 6 * DMM_MAX_BARS + \
      4 * DMM_MAX_PANELS)
 #define DMM_MAX_WORK_LEN                                                       \
     (4 * DMM_MAX_NODES + 10 * DMM_MAX_UNKNOWNS + DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS)

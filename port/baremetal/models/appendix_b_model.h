@@ -47,7 +47,7 @@ extern "C" {
  * dmm_index_len() of this model give it:
  *   float appendix_b_state[APPENDIX_B_STATE_LEN], appendix_b_work[APPENDIX_B_WORK_LEN];
  *   uint16_t appendix_b_index[APPENDIX_B_INDEX_LEN]; */
-#define APPENDIX_B_STATE_LEN 150u
+#define APPENDIX_B_STATE_LEN 158u
 #define APPENDIX_B_WORK_LEN 91u
 #define APPENDIX_B_INDEX_LEN 30u
 
