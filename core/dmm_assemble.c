@@ -34,11 +34,7 @@ void dmm_asm_trial_velocity(dmm_instance *inst)
  * (docs/firmware-size.md), to save 8 instructions a call. */
 DMM_NOINLINE void dmm_asm_clear(dmm_instance *inst, int want_jac)
 {
-    const dmm_model *m = inst->model;
-    uint32_t k;
-    for (k = 0; k < m->n_unknowns; k++) {
-        inst->rhs[k] = 0.0f;
-    }
+    dmm_lu_clear(inst->rhs, inst->model->n_unknowns);
     if (want_jac) {
         dmm_lu_shape sh = dmm_asm_shape(inst);
         dmm_lu_zero(inst->jac, &sh); /* all the LU will read */

@@ -65,12 +65,17 @@ static void dmm_lu_limits(const dmm_lu_shape *s, uint32_t k, uint32_t *row,
  * instructions of loop on the M4F, 400 fewer a tick than newlib's memset
  * for the two clears of an 8-panel tick.  Kept a loop (not turned back
  * into a memset call) by GCC's no-tree-loop-distribute-patterns. */
+void dmm_lu_zero(float *a, const dmm_lu_shape *s)
+{
+    dmm_lu_clear(a, s->len);
+}
+
 #if defined(__GNUC__) && !defined(__clang__)
 __attribute__((optimize("no-tree-loop-distribute-patterns")))
 #endif
-void dmm_lu_zero(float *a, const dmm_lu_shape *s)
+void dmm_lu_clear(float *a, uint32_t n)
 {
-    uint32_t k, n = s->len;
+    uint32_t k;
     for (k = 0; k + 8u <= n; k += 8u) {
         a[k] = 0.0f;
         a[k + 1u] = 0.0f;
@@ -383,12 +388,42 @@ DMM_ALWAYS_INLINE float dmm_lu_dot_sub(float sum, const float *r, const float *x
     return sum;
 }
 
+/* The general solve with the reach table (every Newton step's): the same
+ * operations as dmm_lu_solve's loops, the reach read straight from the
+ * table and the inverse pivots multiplied, with no test of either in the
+ * loops. */
+static void dmm_lu_solve_reach(const float *lu, const dmm_lu_shape *s, const uint16_t *piv,
+                               float *b)
+{
+    const uint32_t n = s->n, stride = s->stride;
+    const uint16_t *reach = s->reach;
+    const float *inv = s->inv_diag;
+    const float *diag = lu + s->offset; /* diag[k (stride + 1)] is (k, k) */
+    uint32_t k;
+    for (k = 0; k < n; k++) {
+        uint32_t p = piv[k], rows = reach[DMM_LU_REACH_STRIDE * k];
+        float bk = b[p]; /* the exchange, unconditional as in the factorisation */
+        b[p] = b[k];
+        b[k] = bk;
+        dmm_lu_axpy_col(b + k + 1u, diag + k * (stride + 1u) + stride, stride, bk, rows - k);
+    }
+    for (k = n; k-- > 0;) {
+        const float *rk = diag + k * (stride + 1u); /* rk[0] is (k, k) */
+        uint32_t last = reach[DMM_LU_REACH_STRIDE * k + 1u];
+        b[k] = dmm_lu_dot_sub(b[k], rk + 1, b + k + 1u, last - k) * inv[k];
+    }
+}
+
 void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv, float *b)
 {
     const uint32_t n = s->n, stride = s->stride;
     uint32_t k, rows, last;
     if (s->small) {
         dmm_lu_solve_small(lu, n, piv, b);
+        return;
+    }
+    if (s->reach != 0 && s->inv_diag != 0) {
+        dmm_lu_solve_reach(lu, s, piv, b);
         return;
     }
     /* forward: each step's row exchange and multipliers in turn */
@@ -402,19 +437,12 @@ void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv, f
         dmm_lu_axpy_col(b + k + 1u, lu + (k + 1u) * stride + s->offset + k, stride, bk,
                         rows - k);
     }
-    if (s->inv_diag != 0) {
-        const float *inv = s->inv_diag;
-        for (k = n; k-- > 0;) {
-            const float *rk = lu + k * stride + s->offset;
-            dmm_lu_limits(s, k, &rows, &last);
-            b[k] = dmm_lu_dot_sub(b[k], rk + k + 1u, b + k + 1u, last - k) * inv[k];
-        }
-        return;
-    }
     for (k = n; k-- > 0;) {
         const float *rk = lu + k * stride + s->offset;
         dmm_lu_limits(s, k, &rows, &last);
-        b[k] = dmm_lu_dot_sub(b[k], rk + k + 1u, b + k + 1u, last - k) / rk[k];
+        b[k] = s->inv_diag != 0
+                   ? dmm_lu_dot_sub(b[k], rk + k + 1u, b + k + 1u, last - k) * s->inv_diag[k]
+                   : dmm_lu_dot_sub(b[k], rk + k + 1u, b + k + 1u, last - k) / rk[k];
     }
 }
 

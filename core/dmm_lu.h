@@ -97,6 +97,9 @@ static inline dmm_lu_shape dmm_lu_band(uint32_t n, uint32_t kl, uint32_t ku,
 /* Zeroes the storage (all s->len floats): the Jacobian before assembly. */
 void dmm_lu_zero(float *a, const dmm_lu_shape *s);
 
+/* a[0..n-1] = 0, eight a pass (dmm_lu_zero's loop; the residual's clear). */
+void dmm_lu_clear(float *a, uint32_t n);
+
 /* Factors the matrix in place: L (unit diagonal) below, U on and above
  * the diagonal; piv[k] is the row exchanged with row k at step k.
  * Returns 0, or k + 1 when the pivot of column k fails the test (then a

@@ -44,6 +44,19 @@ static float dmm_outputs_end(const dmm_bar *b, uint32_t node, float f)
     return b->node[0] == node ? -f : 0.0f;
 }
 
+/* Whether every DOF of a bar (count 4) or panel (8) is an unknown: then
+ * none is driven, and it has no share of the reactions (a driven DOF is
+ * not an unknown).  Most bars and panels of a muscle, so the loop over the
+ * driven DOFs is skipped for them. */
+static int dmm_outputs_all_free(const int16_t *unk, int count)
+{
+    int c, neg = 0;
+    for (c = 0; c < count; c++) {
+        neg |= unk[c] < 0;
+    }
+    return !neg;
+}
+
 /* The bar's share of the driven DOFs' reactions. */
 static void dmm_outputs_bar_reactions(const dmm_model *m, const dmm_bar *b,
                                       const dmm_bar_state *st, float *r)
@@ -55,20 +68,16 @@ static void dmm_outputs_bar_reactions(const dmm_model *m, const dmm_bar *b,
     }
 }
 
-/* The fibres' means, and the tendon's force, length and strain. */
-static void dmm_outputs_fibres(const dmm_model *m, dmm_outputs *o)
+/* The fibres' sums (count, length, rate and their normalised values). */
+typedef struct {
+    float n, l, v, ln, vn;
+} dmm_outputs_sums;
+
+/* The fibres' means from their sums, and the tendon's force, length and
+ * strain. */
+static void dmm_outputs_means(const dmm_model *m, dmm_outputs *o, const dmm_outputs_sums *f)
 {
-    float n = 0.0f, l = 0.0f, v = 0.0f, ln = 0.0f, vn = 0.0f;
-    uint32_t k;
-    for (k = 0; k < m->n_bars; k++) {
-        if (m->bar[k].type == (uint8_t)DMM_BAR_FIBRE) {
-            n += 1.0f;
-            l += o->bar_length[k];
-            v += o->bar_rate[k];
-            ln += o->bar_length_norm[k];
-            vn += o->bar_rate_norm[k];
-        }
-    }
+    float n = f->n, l = f->l, v = f->v, ln = f->ln, vn = f->vn;
     n = n > 0.0f ? 1.0f / n : 0.0f;
     o->fibre_length = l * n;
     o->fibre_velocity = v * n;
@@ -83,6 +92,23 @@ static void dmm_outputs_fibres(const dmm_model *m, dmm_outputs *o)
     }
 }
 
+/* The same from the bar outputs already in o (the muscle at rest). */
+static void dmm_outputs_fibres(const dmm_model *m, dmm_outputs *o)
+{
+    dmm_outputs_sums f = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
+    uint32_t k;
+    for (k = 0; k < m->n_bars; k++) {
+        if (m->bar[k].type == (uint8_t)DMM_BAR_FIBRE) {
+            f.n += 1.0f;
+            f.l += o->bar_length[k];
+            f.v += o->bar_rate[k];
+            f.ln += o->bar_length_norm[k];
+            f.vn += o->bar_rate_norm[k];
+        }
+    }
+    dmm_outputs_means(m, o, &f);
+}
+
 /* Bar outputs at the candidate state; the bars' x force on the insertion
  * and their share of the reactions; with res, their forces into the
  * residual (the candidate state being the solve point). */
@@ -90,6 +116,7 @@ static dmm_outcome dmm_outputs_bars(dmm_instance *s, float act, float *fx, int r
 {
     const dmm_model *m = s->model;
     dmm_outputs *o = &s->next;
+    dmm_outputs_sums f = {0.0f, 0.0f, 0.0f, 0.0f, 0.0f};
     uint32_t k;
     *fx = 0.0f;
     for (k = 0; k < m->n_bars; k++) {
@@ -108,14 +135,23 @@ static dmm_outcome dmm_outputs_bars(dmm_instance *s, float act, float *fx, int r
         o->bar_rate[k] = st.rate;
         o->bar_length_norm[k] = st.len * b->inv_lopt;
         o->bar_rate_norm[k] = st.rate * b->inv_vmax;
+        if (b->type == (uint8_t)DMM_BAR_FIBRE) { /* the means' sums, in bar order */
+            f.n += 1.0f;
+            f.l += st.len;
+            f.v += st.rate;
+            f.ln += o->bar_length_norm[k];
+            f.vn += o->bar_rate_norm[k];
+        }
         if (b->node[1] == m->insertion) {
             *fx += st.force * st.n[0];
         } else if (b->node[0] == m->insertion) {
             *fx -= st.force * st.n[0];
         }
-        dmm_outputs_bar_reactions(m, b, &st, o->reaction);
+        if (m->n_driven != 0u && !dmm_outputs_all_free(b->unk, 4)) {
+            dmm_outputs_bar_reactions(m, b, &st, o->reaction);
+        }
     }
-    dmm_outputs_fibres(m, o);
+    dmm_outputs_means(m, o, &f);
     return DMM_CONVERGED;
 }
 
@@ -165,7 +201,9 @@ static dmm_outcome dmm_outputs_panels(dmm_instance *s, float *fx, float *rp, int
                 *fx += s->lams[k] * g.grad[2 * c];
             }
         }
-        dmm_outputs_panel_reactions(m, p, s->lams[k], g.grad, rp);
+        if (m->n_driven != 0u && !dmm_outputs_all_free(p->unk, 8)) {
+            dmm_outputs_panel_reactions(m, p, s->lams[k], g.grad, rp);
+        }
     }
     return DMM_CONVERGED;
 }
