@@ -214,13 +214,13 @@ dmm_outcome dmm_asm_panel_force(dmm_instance *inst, const dmm_panel *p, float la
 static void dmm_asm_panel_add(dmm_instance *inst, const dmm_panel *p,
                               const dmm_panel_geom *g, const dmm_panel_sink *k)
 {
-    int r;
     if (k == 0) {
         return;
     }
     {
         float *lrow = dmm_asm_row(inst, p->lam);
         float big = inst->jac_scale;
+        int r;
         for (r = 0; r < 8; r++) {
             if (k->row[r] != 0) {
                 k->row[r][p->lam] += g->grad[r];

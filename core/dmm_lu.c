@@ -149,7 +149,7 @@ DMM_ALWAYS_INLINE void dmm_lu_group(float *first, uint32_t stride, const float *
                                     uint32_t m, float inv, const uint32_t count)
 {
     float *r[DMM_LU_GROUP];
-    float l[DMM_LU_GROUP];
+    float l[DMM_LU_GROUP] = {0.0f}; /* those past count are never read */
     uint32_t i, j;
     for (i = 0; i < count; i++) {
         r[i] = first + i * stride;

@@ -163,7 +163,6 @@ static dmm_outcome dmm_newton_iterate(dmm_instance *s, float act, uint32_t kind,
     dmm_lu_shape sh = dmm_asm_shape(s);
     const uint32_t nu = s->model->n_unknowns;
     dmm_outcome o = dmm_asm_eval(s, act, kind == DMM_ITER_NEWTON, n);
-    uint32_t k;
     if (o != DMM_ASM_OK) {
         return o;
     }
@@ -184,6 +183,7 @@ static dmm_outcome dmm_newton_iterate(dmm_instance *s, float act, uint32_t kind,
     if (next == DMM_ITER_BROYDEN && *updates < DMM_BROYDEN_MAX) {
         /* the direction and its fraction, for the Broyden update next */
         float *p = s->bro + *updates * nu;
+        uint32_t k;
         for (k = 0; k < nu; k++) {
             p[k] = s->dz[k];
         }

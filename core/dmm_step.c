@@ -89,19 +89,7 @@ static dmm_status dmm_step_end(dmm_instance *s, const dmm_inputs *in, float act,
         if (o == DMM_CONVERGED) {
             o = dmm_newton_judge(s, n);
         }
-        s->info.residual = n->residual;
-        s->info.constraint = n->constraint;
-        s->info.outcome = (uint8_t)o;
-        if (!dmm_step_commit_allowed(s, o)) {
-            s->info.failed_steps++;
-            return DMM_ERR_STEP_FAILED;
-        }
-        dmm_step_commit(s, in, act);
-        return DMM_OK;
-    }
-    s->info.residual = n->residual;
-    s->info.constraint = n->constraint;
-    if (dmm_step_commit_allowed(s, o)) {
+    } else if (dmm_step_commit_allowed(s, o)) {
         dmm_outcome out;
         dmm_integ_finish(s, in->drive);
         out = dmm_outputs_eval(s, act);
@@ -109,6 +97,8 @@ static dmm_status dmm_step_end(dmm_instance *s, const dmm_inputs *in, float act,
             o = out;
         }
     }
+    s->info.residual = n->residual;
+    s->info.constraint = n->constraint;
     s->info.outcome = (uint8_t)o;
     if (!dmm_step_commit_allowed(s, o)) {
         s->info.failed_steps++;

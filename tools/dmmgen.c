@@ -97,8 +97,9 @@ static int gen_prove(const dmm_model *m, const dmm_settings *cfg, bench_ref **re
 static void gen_choose(const dmm_model *m, dmm_settings *cfg, int given)
 {
     bench_ref *refs[GEN_CASES] = {0};
-    int i, k;
+    int i;
     if (given) {
+        int k;
         for (k = 0; k < (int)cfg->iterations && k < (int)DMM_SCHEDULE_LEN; k++) {
             gen_pf.word[k] = "NCB?"[DMM_SCHEDULE_KIND(cfg->schedule, (uint32_t)k)];
         }
