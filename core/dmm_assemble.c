@@ -13,7 +13,7 @@
  * locals first: a store through one float pointer could otherwise alias
  * every other one, and the compiler would reload them all each time round
  * (this runs in every Newton iteration). */
-static void dmm_asm_trial_velocity(dmm_instance *inst)
+void dmm_asm_trial_velocity(dmm_instance *inst)
 {
     const uint16_t *free_dof = inst->free_dof;
     const float *u = inst->u, *dus = inst->dus, *hv = inst->hv;
@@ -25,7 +25,7 @@ static void dmm_asm_trial_velocity(dmm_instance *inst)
         uint32_t d = free_dof[i];
         float du = dus[d];
         us[d] = u[d] + du;
-        vs[d] = dmm_integ_velocity(&c, du, hv[d]);
+        vs[d] = dmm_integ_velocity(&c, du, hv[i]);
     }
 }
 
@@ -34,15 +34,16 @@ static void dmm_asm_trial_velocity(dmm_instance *inst)
  * (docs/firmware-size.md), to save 8 instructions a call. */
 DMM_NOINLINE void dmm_asm_clear(dmm_instance *inst, int want_jac)
 {
-    const dmm_model *m = inst->model;
-    uint32_t k;
-    for (k = 0; k < m->n_unknowns; k++) {
-        inst->rhs[k] = 0.0f;
-    }
+    dmm_lu_clear(inst->rhs, inst->model->n_unknowns);
     if (want_jac) {
         dmm_lu_shape sh = dmm_asm_shape(inst);
         dmm_lu_zero(inst->jac, &sh); /* all the LU will read */
     }
+}
+
+void dmm_asm_clear_rhs(dmm_instance *inst)
+{
+    dmm_asm_clear(inst, 0);
 }
 
 /* Jacobian row r (an unknown index), addressed by column. */
@@ -120,6 +121,16 @@ static inline void dmm_asm_bar_jac_fast(dmm_instance *inst, const dmm_bar *b,
     }
 }
 
+void dmm_asm_bar_force(dmm_instance *inst, const dmm_bar *b, const dmm_bar_state *s)
+{
+    float fx = s->force * s->n[0];
+    float fy = s->force * s->n[1];
+    if (b->unk[0] >= 0) inst->rhs[b->unk[0]] += fx;
+    if (b->unk[1] >= 0) inst->rhs[b->unk[1]] += fy;
+    if (b->unk[2] >= 0) inst->rhs[b->unk[2]] -= fx;
+    if (b->unk[3] >= 0) inst->rhs[b->unk[3]] -= fy;
+}
+
 static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
 {
     const dmm_model *m = inst->model;
@@ -127,18 +138,12 @@ static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
     for (k = 0; k < m->n_bars; k++) {
         const dmm_bar *b = &m->bar[k];
         dmm_bar_state s;
-        float fx, fy;
         int bad = dmm_bar_eval(b, (dmm_force_length)m->force_length, inst->us,
                                inst->vs, act, inst->use_fv, &s);
         if (bad != 0) {
             return dmm_asm_fault(bad);
         }
-        fx = s.force * s.n[0];
-        fy = s.force * s.n[1];
-        if (b->unk[0] >= 0) inst->rhs[b->unk[0]] += fx;
-        if (b->unk[1] >= 0) inst->rhs[b->unk[1]] += fy;
-        if (b->unk[2] >= 0) inst->rhs[b->unk[2]] -= fx;
-        if (b->unk[3] >= 0) inst->rhs[b->unk[3]] -= fy;
+        dmm_asm_bar_force(inst, b, &s);
         if (want_jac) {
             float kb[4];
             dmm_bar_tangent(&s, inst->ic.c_v, kb);
@@ -151,24 +156,25 @@ static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
 /* Inertia M a_s and the external load F (at the solve point, set by
  * dmm_inputs_loads) on every free DOF (locals as in
  * dmm_asm_trial_velocity). */
-static void dmm_asm_nodes(dmm_instance *inst, int want_jac)
+void dmm_asm_nodes(dmm_instance *inst, int want_jac)
 {
-    const dmm_model *m = inst->model;
-    const uint16_t *free_dof = inst->free_dof;
-    const int16_t *unk = m->unk;
-    const float *mass = m->mass, *force = inst->fs;
+    const uint16_t *free_dof = inst->free_dof, *free_unk = inst->free_unk;
+    const float *mass = inst->fmass, *force = inst->fs;
     const float *dus = inst->dus, *ha = inst->ha;
     float *rhs = inst->rhs;
     const dmm_integ_coef c = inst->ic;
     uint32_t i, n = inst->n_free;
     for (i = 0; i < n; i++) {
         uint32_t d = free_dof[i];
-        uint32_t q = (uint32_t)unk[d];
-        float md = mass[d >> 1];
-        float acc = dmm_integ_accel(&c, dus[d], ha[d]);
-        rhs[q] -= md * acc - force[d];
-        if (want_jac) {
-            dmm_asm_row(inst, (int16_t)q)[q] += c.c_a * md;
+        uint32_t q = free_unk[i];
+        float acc = dmm_integ_accel(&c, dus[d], ha[i]);
+        rhs[q] -= mass[i] * acc - force[d];
+    }
+    if (want_jac) { /* the mass terms on the diagonal, apart: no test a DOF */
+        float *jac = inst->jac + inst->jac_off;
+        const uint32_t step = inst->jac_row + 1u;
+        for (i = 0; i < n; i++) {
+            jac[free_unk[i] * step] += c.c_a * mass[i];
         }
     }
 }
@@ -186,29 +192,43 @@ static void dmm_asm_panel_sink(dmm_instance *inst, const dmm_panel *p,
     }
 }
 
-/* lambda grad V and the constraint row into -rhs; the Jacobian's grad V
- * column and grad V' row (the lambda Hessian of V is already in). */
-static void dmm_asm_panel_add(dmm_instance *inst, const dmm_panel *p, float lam,
-                              const dmm_panel_geom *g, const dmm_panel_sink *k)
+dmm_outcome dmm_asm_panel_force(dmm_instance *inst, const dmm_panel *p, float lam,
+                                const dmm_panel_geom *g)
 {
+    float sine = g->sine * p->orient;
     int r;
+    if (!(sine > 0.0f) || !(sine < DMM_ASM_SINE_MAX)) {
+        return DMM_COLLAPSED;
+    }
     for (r = 0; r < 8; r++) {
         if (p->unk[r] >= 0) {
             inst->rhs[p->unk[r]] -= lam * g->grad[r];
         }
     }
     inst->rhs[p->lam] = -(g->vol - p->vol0);
+    return DMM_ASM_OK;
+}
+
+/* The Jacobian's grad V column and grad V' row (the lambda Hessian of V
+ * is already in). */
+static void dmm_asm_panel_add(dmm_instance *inst, const dmm_panel *p,
+                              const dmm_panel_geom *g, const dmm_panel_sink *k)
+{
     if (k == 0) {
         return;
     }
     {
         float *lrow = dmm_asm_row(inst, p->lam);
+        float big = inst->jac_scale;
+        int r;
         for (r = 0; r < 8; r++) {
             if (k->row[r] != 0) {
                 k->row[r][p->lam] += g->grad[r];
                 lrow[p->unk[r]] += g->grad[r];
+                big = dmm_maxf(big, dmm_absf(g->grad[r]));
             }
         }
+        inst->jac_scale = big;
     }
 }
 
@@ -221,7 +241,7 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
     for (k = 0; k < m->n_panels; k++) {
         const dmm_panel *p = &m->panel[k];
         float lam = inst->lams[k];
-        float x[8], sine;
+        float x[8];
         dmm_panel_sink sink;
         dmm_panel_geom g;
         int bad;
@@ -233,23 +253,23 @@ static dmm_outcome dmm_asm_panels(dmm_instance *inst, int want_jac,
         if (bad != 0) {
             return dmm_asm_fault(bad);
         }
-        sine = g.sine * p->orient;
-        if (!(sine > 0.0f) || !(sine < DMM_ASM_SINE_MAX)) {
+        if (dmm_asm_panel_force(inst, p, lam, &g) != DMM_ASM_OK) {
             return DMM_COLLAPSED;
         }
-        dmm_asm_panel_add(inst, p, lam, &g, want_jac ? &sink : 0);
+        dmm_asm_panel_add(inst, p, &g, want_jac ? &sink : 0);
         *constraint = dmm_maxf(*constraint, dmm_absf(g.vol / p->vol0 - 1.0f));
     }
     return DMM_ASM_OK;
 }
 
-static float dmm_asm_residual_norm(const dmm_instance *inst)
+float dmm_asm_residual_norm(const dmm_instance *inst)
 {
-    const dmm_model *m = inst->model;
+    const uint16_t *free_unk = inst->free_unk;
+    const float *rhs = inst->rhs;
     float big = 0.0f;
-    uint32_t i;
-    for (i = 0; i < inst->n_free; i++) {
-        float x = dmm_absf(inst->rhs[m->unk[inst->free_dof[i]]]);
+    uint32_t i, n = inst->n_free;
+    for (i = 0; i < n; i++) {
+        float x = dmm_absf(rhs[free_unk[i]]);
         if (!(x <= big)) {
             big = x; /* keeps a NaN */
         }
@@ -257,10 +277,35 @@ static float dmm_asm_residual_norm(const dmm_instance *inst)
     return big;
 }
 
+/* The pivot scale of the assembled Jacobian (dmm_lu_factor_at): the
+ * largest of its diagonal (stiffness, damping and mass terms) and of the
+ * constraint gradients (the multipliers' rows and columns, the largest
+ * entries of a muscle's Jacobian: mm^2 against N/mm), which the panels'
+ * assembly kept in jac_scale.  Instead of a scan of every stored entry
+ * (a fifth of a factorisation's instructions at 8 panels); an
+ * off-diagonal stiffness entry beyond both does not occur in a truss
+ * whose diagonal sums its bars' blocks (tests/unit/test_schedule.c holds
+ * the two within a factor of two along runs of the test models). */
+static void dmm_asm_jac_scale(dmm_instance *inst)
+{
+    const float *a = inst->jac + inst->jac_off;
+    const uint32_t step = inst->jac_row + 1u, n = inst->model->n_unknowns;
+    float big = inst->jac_scale;
+    uint32_t i;
+    for (i = 0; i < n; i++) {
+        float x = dmm_absf(a[i * step]);
+        if (!(x <= big)) {
+            big = x; /* keeps a NaN */
+        }
+    }
+    inst->jac_scale = big;
+}
+
 dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
                          dmm_asm_norms *norms)
 {
     dmm_outcome o;
+    inst->jac_scale = 0.0f;
     dmm_asm_trial_velocity(inst);
     dmm_asm_clear(inst, want_jac);
     o = dmm_asm_bars(inst, act, want_jac);
@@ -271,6 +316,9 @@ dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
     o = dmm_asm_panels(inst, want_jac, &norms->constraint);
     if (o != DMM_ASM_OK) {
         return o;
+    }
+    if (want_jac) {
+        dmm_asm_jac_scale(inst);
     }
     norms->residual = dmm_asm_residual_norm(inst);
     if (!dmm_isfinite(norms->residual) || !dmm_isfinite(norms->constraint)) {

@@ -30,7 +30,35 @@ dmm_settings dmm_settings_default(float dt)
     c.tol_residual = 0.0f;
     c.tol_constraint = 0.0f;
     c.max_step = 0.0f;
+    c.schedule = 0u;
     return c;
+}
+
+/* A schedule the fixed count can run (dmm.h, DMM_ITER_*): no kind 3, exact
+ * Newton first, and after each exact-Newton iteration either chords or at
+ * most DMM_BROYDEN_MAX Broyden iterations, not both. */
+static int dmm_schedule_valid(uint32_t sc)
+{
+    uint32_t k, chords = 0u, updates = 0u;
+    if (DMM_SCHEDULE_KIND(sc, 0u) != DMM_ITER_NEWTON) {
+        return 0;
+    }
+    for (k = 0; k < DMM_SCHEDULE_LEN; k++) {
+        uint32_t kind = DMM_SCHEDULE_KIND(sc, k);
+        if (kind == DMM_ITER_NEWTON) {
+            chords = updates = 0u;
+        } else if (kind == DMM_ITER_CHORD) {
+            chords++;
+        } else if (kind == DMM_ITER_BROYDEN) {
+            updates++;
+        } else {
+            return 0;
+        }
+        if ((chords != 0u && updates != 0u) || updates > DMM_BROYDEN_MAX) {
+            return 0;
+        }
+    }
+    return 1;
 }
 
 static int dmm_settings_valid(const dmm_settings *c)
@@ -41,39 +69,43 @@ static int dmm_settings_valid(const dmm_settings *c)
            c->integrator <= (uint8_t)DMM_BDF2 && c->tol_residual >= 0.0f &&
            dmm_isfinite(c->tol_residual) && c->tol_constraint >= 0.0f &&
            dmm_isfinite(c->tol_constraint) && c->max_step >= 0.0f &&
-           dmm_isfinite(c->max_step);
+           dmm_isfinite(c->max_step) && dmm_schedule_valid(c->schedule);
 }
 
 /* State: u, v, a, their candidates un, vn, an, the states before up, vp
  * (BDF2), the solve-point iterate dus, us, vs and loads fs (2 per node
  * each: the iterate is not needed between steps, but its fixed DOFs'
- * zeros are, and a shared scratch would not keep them), lambda and lams,
+ * zeros are, and a shared scratch would not keep them), the free DOFs'
+ * masses (a per-model constant, in the free DOFs' order), lambda and lams,
  * the driven displacements and loads at t, two output banks. */
 uint32_t dmm_state_len(const dmm_model *m)
 {
     if (m == 0) {
         return 0u;
     }
-    return 24u * (uint32_t)m->n_nodes + 2u * (uint32_t)m->n_panels +
+    return 26u * (uint32_t)m->n_nodes + 2u * (uint32_t)m->n_panels +
            (uint32_t)m->n_driven + (uint32_t)m->n_loads + 2u * dmm_outputs_len(m);
 }
 
 /* Scratch: the history terms hv, ha (2 per node each), rhs, dz, the
+ * inverse pivots, the Broyden updates (the last direction and DMM_BROYDEN_MAX pairs), the
  * Jacobian, the constraints' share of the reactions; everything in it is
  * written in a step before it is read. */
+#define DMM_BRO_LEN (2u * DMM_BROYDEN_MAX + 1u) /* per unknown */
 uint32_t dmm_work_len(const dmm_model *m)
 {
     if (m == 0) {
         return 0u;
     }
-    return 4u * (uint32_t)m->n_nodes + 2u * (uint32_t)m->n_unknowns + m->jac_len +
-           (uint32_t)m->n_driven;
+    return 4u * (uint32_t)m->n_nodes + (3u + DMM_BRO_LEN) * (uint32_t)m->n_unknowns +
+           m->jac_len + (uint32_t)m->n_driven;
 }
 
-/* Index: pivots, the free DOFs (at most n_unknowns), the LU's reach. */
+/* Index: pivots, the free DOFs and their unknowns (at most n_unknowns
+ * each), the LU's reach. */
 uint32_t dmm_index_len(const dmm_model *m)
 {
-    return m == 0 ? 0u : 5u * (uint32_t)m->n_unknowns;
+    return m == 0 ? 0u : 6u * (uint32_t)m->n_unknowns;
 }
 
 static float dmm_mean_bar_length(const dmm_model *m)
@@ -144,6 +176,7 @@ static void dmm_carve_state(dmm_instance *s, float *cur)
     s->dus = dmm_take(&cur, nd);
     s->us = dmm_take(&cur, nd);
     s->vs = dmm_take(&cur, nd);
+    s->fmass = dmm_take(&cur, nd);
     s->lambda = dmm_take(&cur, m->n_panels);
     s->lams = dmm_take(&cur, m->n_panels);
     s->drive = dmm_take(&cur, m->n_driven);
@@ -160,6 +193,8 @@ static void dmm_carve_work(dmm_instance *s, float *cur)
     s->ha = dmm_take(&cur, nd);
     s->rhs = dmm_take(&cur, m->n_unknowns);
     s->dz = dmm_take(&cur, m->n_unknowns);
+    s->bro = dmm_take(&cur, DMM_BRO_LEN * m->n_unknowns);
+    s->inv_diag = dmm_take(&cur, m->n_unknowns);
     s->jac = dmm_take(&cur, m->jac_len);
     s->rc = dmm_take(&cur, m->n_driven);
 }
@@ -167,9 +202,15 @@ static void dmm_carve_work(dmm_instance *s, float *cur)
 static void dmm_carve_index(dmm_instance *s, uint16_t *index)
 {
     const dmm_model *m = s->model;
+    uint32_t k;
     s->piv = index;
     dmm_carve_free(s, index + m->n_unknowns);
-    s->reach = index + 2u * m->n_unknowns;
+    s->free_unk = index + 2u * m->n_unknowns;
+    for (k = 0; k < s->n_free; k++) {
+        s->free_unk[k] = (uint16_t)m->unk[s->free_dof[k]];
+        s->fmass[k] = m->mass[s->free_dof[k] >> 1];
+    }
+    s->reach = index + 3u * m->n_unknowns;
     dmm_asm_profile(m, s->reach);
     dmm_lu_reach(s->reach, m->n_unknowns,
                  m->jac_kind == (uint8_t)DMM_JAC_BAND ? m->band : m->n_unknowns - 1u);

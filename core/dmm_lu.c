@@ -60,12 +60,35 @@ static void dmm_lu_limits(const dmm_lu_shape *s, uint32_t k, uint32_t *row,
     }
 }
 
+/* The whole storage at once (clearing only the rows' spans costs more in
+ * bookkeeping than it saves), eight floats a pass: eight stores and three
+ * instructions of loop on the M4F, 400 fewer a tick than newlib's memset
+ * for the two clears of an 8-panel tick.  Kept a loop (not turned back
+ * into a memset call) by GCC's no-tree-loop-distribute-patterns. */
 void dmm_lu_zero(float *a, const dmm_lu_shape *s)
 {
-    /* the whole storage at once: the C library's memset stores several
-       words an instruction, so this beats clearing only the rows' spans
-       (a third of the instructions for the 8-panel muscle's band) */
-    memset(a, 0, sizeof(float) * s->len);
+    dmm_lu_clear(a, s->len);
+}
+
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-loop-distribute-patterns")))
+#endif
+void dmm_lu_clear(float *a, uint32_t n)
+{
+    uint32_t k;
+    for (k = 0; k + 8u <= n; k += 8u) {
+        a[k] = 0.0f;
+        a[k + 1u] = 0.0f;
+        a[k + 2u] = 0.0f;
+        a[k + 3u] = 0.0f;
+        a[k + 4u] = 0.0f;
+        a[k + 5u] = 0.0f;
+        a[k + 6u] = 0.0f;
+        a[k + 7u] = 0.0f;
+    }
+    for (; k < n; k++) {
+        a[k] = 0.0f;
+    }
 }
 
 /* max |a_ij| over what the factorisation reads.  Dense storage is all
@@ -91,11 +114,23 @@ static float dmm_lu_matrix_scale(const float *a, const dmm_lu_shape *s)
     return dmm_lu_bits_float(big);
 }
 
-/* Swaps columns k .. last of rows k and p. */
+/* Swaps columns k .. last of rows k and p, four a pass (a taken branch is
+ * 2 to 4 cycles on the M4F, a third of a swap's cost one at a time). */
 static inline void dmm_lu_swap(float *rk, float *rp, uint32_t k, uint32_t last)
 {
-    uint32_t j;
-    for (j = k; j <= last; j++) {
+    uint32_t j = k;
+    for (; j + 3u <= last; j += 4u) {
+        float t0 = rk[j], t1 = rk[j + 1u], t2 = rk[j + 2u], t3 = rk[j + 3u];
+        rk[j] = rp[j];
+        rk[j + 1u] = rp[j + 1u];
+        rk[j + 2u] = rp[j + 2u];
+        rk[j + 3u] = rp[j + 3u];
+        rp[j] = t0;
+        rp[j + 1u] = t1;
+        rp[j + 2u] = t2;
+        rp[j + 3u] = t3;
+    }
+    for (; j <= last; j++) {
         float t = rk[j];
         rk[j] = rp[j];
         rp[j] = t;
@@ -114,17 +149,30 @@ DMM_ALWAYS_INLINE void dmm_lu_group(float *first, uint32_t stride, const float *
                                     uint32_t m, float inv, const uint32_t count)
 {
     float *r[DMM_LU_GROUP];
-    float l[DMM_LU_GROUP];
+    float l[DMM_LU_GROUP] = {0.0f}; /* those past count are never read */
     uint32_t i, j;
     for (i = 0; i < count; i++) {
         r[i] = first + i * stride;
         l[i] = r[i][0] * inv;
         r[i][0] = l[i];
     }
-    for (j = 1; j <= m; j++) {
+    /* a group of fewer than eight rows: two columns a pass, half the
+       loop's taken branches (2 to 4 cycles each on the M4F, a large share
+       of a short column's cost; measured: 8 panels -1,200 cycles a tick
+       for 1,500 instructions more, and for the full groups the same
+       unrolling saved nothing).  Each entry gets the same one update in
+       the same order */
+    for (j = 1; count < DMM_LU_GROUP && j + 1u <= m; j += 2u) {
+        float x = pivot_row[j - 1u], y = pivot_row[j];
+        for (i = 0; i < count; i++) {
+            r[i][j] = fmaf(-l[i], x, r[i][j]); /* one VFMS: a load, it, a store */
+            r[i][j + 1u] = fmaf(-l[i], y, r[i][j + 1u]);
+        }
+    }
+    for (; j <= m; j++) {
         float x = pivot_row[j - 1u];
         for (i = 0; i < count; i++) {
-            r[i][j] -= l[i] * x;
+            r[i][j] = fmaf(-l[i], x, r[i][j]);
         }
     }
 }
@@ -220,13 +268,21 @@ DMM_NOINLINE uint32_t dmm_lu_factor_small(float *a, uint32_t n, uint16_t *piv)
 
 uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
 {
+    if (DMM_LU_SMALL > 0u && s->small) {
+        return dmm_lu_factor_small(a, s->n, piv);
+    }
+    return dmm_lu_factor_at(a, s, piv, dmm_lu_matrix_scale(a, s));
+}
+
+uint32_t dmm_lu_factor_at(float *a, const dmm_lu_shape *s, uint16_t *piv, float scale)
+{
     float thr;
     uint32_t k;
 
     if (DMM_LU_SMALL > 0u && s->small) { /* constant false without it: */
         return dmm_lu_factor_small(a, s->n, piv); /* the code is dropped */
     }
-    thr = DMM_LU_PIVOT_TOL * dmm_lu_matrix_scale(a, s);
+    thr = DMM_LU_PIVOT_TOL * scale;
     if (!dmm_isfinite(thr)) {
         return 1;
     }
@@ -244,6 +300,9 @@ uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
            factorisation costs the same every time (p == k swaps nothing) */
         dmm_lu_swap(rk, a + p * s->stride + s->offset, k, last);
         inv = 1.0f / rk[k];
+        if (s->inv_diag != 0) {
+            s->inv_diag[k] = inv;
+        }
         dmm_lu_eliminate(rk + s->stride + k, s->stride, rk + k + 1u, last - k,
                          inv, rows - k);
     }
@@ -262,7 +321,7 @@ DMM_ALWAYS_INLINE void dmm_lu_solve_fixed(const float *lu, const uint16_t *piv, 
         b[p] = b[k];
         b[k] = bk;
         for (i = k + 1u; i < n; i++) {
-            b[i] -= lu[i * n + k] * bk;
+            b[i] = fmaf(-lu[i * n + k], bk, b[i]);
         }
     }
 #pragma GCC unroll 8
@@ -270,7 +329,7 @@ DMM_ALWAYS_INLINE void dmm_lu_solve_fixed(const float *lu, const uint16_t *piv, 
         const float *rk = lu + k * n;
         float sum = b[k];
         for (j = k + 1u; j < n; j++) {
-            sum -= rk[j] * b[j];
+            sum = fmaf(-rk[j], b[j], sum);
         }
         b[k] = sum / rk[k];
     }
@@ -289,34 +348,101 @@ DMM_NOINLINE void dmm_lu_solve_small(const float *lu, uint32_t n, const uint16_t
     }
 }
 
+/* b[i] -= col[i stride] bk for i < count, four at a time. */
+DMM_ALWAYS_INLINE void dmm_lu_axpy_col(float *b, const float *col, uint32_t stride,
+                                       float bk, uint32_t count)
+{
+    for (; count >= 4u; count -= 4u) {
+        b[0] = fmaf(-col[0], bk, b[0]);
+        b[1] = fmaf(-col[stride], bk, b[1]);
+        b[2] = fmaf(-col[2u * stride], bk, b[2]);
+        b[3] = fmaf(-col[3u * stride], bk, b[3]);
+        b += 4;
+        col += 4u * stride;
+    }
+    for (; count > 0u; count--) {
+        b[0] = fmaf(-col[0], bk, b[0]);
+        b++;
+        col += stride;
+    }
+}
+
+/* sum - r[0..count-1] . x[0..count-1] in the order of the plain loop,
+ * four products a pass with immediate offsets. */
+DMM_ALWAYS_INLINE float dmm_lu_dot_sub(float sum, const float *r, const float *x,
+                                       uint32_t count)
+{
+    for (; count >= 4u; count -= 4u) {
+        sum = fmaf(-r[0], x[0], sum);
+        sum = fmaf(-r[1], x[1], sum);
+        sum = fmaf(-r[2], x[2], sum);
+        sum = fmaf(-r[3], x[3], sum);
+        r += 4;
+        x += 4;
+    }
+    for (; count > 0u; count--) {
+        sum = fmaf(-r[0], x[0], sum);
+        r++;
+        x++;
+    }
+    return sum;
+}
+
+/* The general solve with the reach table (every Newton step's): the same
+ * operations as dmm_lu_solve's loops, the reach read straight from the
+ * table and the inverse pivots multiplied, with no test of either in the
+ * loops. */
+static void dmm_lu_solve_reach(const float *lu, const dmm_lu_shape *s, const uint16_t *piv,
+                               float *b)
+{
+    const uint32_t n = s->n, stride = s->stride;
+    const uint16_t *reach = s->reach;
+    const float *inv = s->inv_diag;
+    const float *diag = lu + s->offset; /* diag[k (stride + 1)] is (k, k) */
+    uint32_t k;
+    for (k = 0; k < n; k++) {
+        uint32_t p = piv[k], rows = reach[DMM_LU_REACH_STRIDE * k];
+        float bk = b[p]; /* the exchange, unconditional as in the factorisation */
+        b[p] = b[k];
+        b[k] = bk;
+        dmm_lu_axpy_col(b + k + 1u, diag + k * (stride + 1u) + stride, stride, bk, rows - k);
+    }
+    for (k = n; k-- > 0;) {
+        const float *rk = diag + k * (stride + 1u); /* rk[0] is (k, k) */
+        uint32_t last = reach[DMM_LU_REACH_STRIDE * k + 1u];
+        b[k] = dmm_lu_dot_sub(b[k], rk + 1, b + k + 1u, last - k) * inv[k];
+    }
+}
+
 void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv, float *b)
 {
-    uint32_t k, i, j, rows, last;
+    const uint32_t n = s->n, stride = s->stride;
+    uint32_t k, rows, last;
     if (DMM_LU_SMALL > 0u && s->small) {
-        dmm_lu_solve_small(lu, s->n, piv, b);
+        dmm_lu_solve_small(lu, n, piv, b);
+        return;
+    }
+    if (s->reach != 0 && s->inv_diag != 0) {
+        dmm_lu_solve_reach(lu, s, piv, b);
         return;
     }
     /* forward: each step's row exchange and multipliers in turn */
-    for (k = 0; k < s->n; k++) {
+    for (k = 0; k < n; k++) {
         uint32_t p = piv[k];
         float bk;
         dmm_lu_limits(s, k, &rows, &last);
         bk = b[p]; /* the exchange, unconditional as in the factorisation */
         b[p] = b[k];
         b[k] = bk;
-        for (i = k + 1u; i <= rows; i++) {
-            b[i] -= lu[i * s->stride + s->offset + k] * bk;
-        }
+        dmm_lu_axpy_col(b + k + 1u, lu + (k + 1u) * stride + s->offset + k, stride, bk,
+                        rows - k);
     }
-    for (k = s->n; k-- > 0;) {
-        const float *rk = lu + k * s->stride + s->offset;
-        float sum;
+    for (k = n; k-- > 0;) {
+        const float *rk = lu + k * stride + s->offset;
         dmm_lu_limits(s, k, &rows, &last);
-        sum = b[k];
-        for (j = k + 1u; j <= last; j++) {
-            sum -= rk[j] * b[j];
-        }
-        b[k] = sum / rk[k];
+        b[k] = s->inv_diag != 0
+                   ? dmm_lu_dot_sub(b[k], rk + k + 1u, b + k + 1u, last - k) * s->inv_diag[k]
+                   : dmm_lu_dot_sub(b[k], rk + k + 1u, b + k + 1u, last - k) / rk[k];
     }
 }
 

@@ -5,6 +5,7 @@
  */
 #include "dmm_newton.h"
 
+#include "dmm_integ.h"
 #include "dmm_lu.h"
 #include "dmm_math.h"
 
@@ -21,19 +22,15 @@ dmm_outcome dmm_newton_factor(dmm_instance *s, const dmm_lu_shape *sh)
     return DMM_ASM_OK;
 }
 
-/* Solves J dz = -[R; c] with the Jacobian just assembled, into s->dz:
- * in place in rhs, whose buffer then becomes dz (and dz's the next rhs,
- * which every assembly clears first), so nothing is copied. */
-static dmm_outcome dmm_newton_solve(dmm_instance *s)
+/* Solves with the factors in jac: J dz = -[R; c], in place in rhs, whose
+ * buffer then becomes dz (and dz's the next rhs, which every assembly
+ * clears first), so nothing is copied. */
+static dmm_outcome dmm_newton_back(dmm_instance *s, const dmm_lu_shape *sh)
 {
     const dmm_model *m = s->model;
-    dmm_lu_shape sh = dmm_asm_shape(s);
     float *x = s->rhs;
     uint32_t k;
-    if (dmm_newton_factor(s, &sh) != DMM_ASM_OK) {
-        return DMM_SINGULAR;
-    }
-    dmm_lu_solve(s->jac, &sh, s->piv, x);
+    dmm_lu_solve(s->jac, sh, s->piv, x);
     s->rhs = s->dz;
     s->dz = x;
     for (k = 0; k < m->n_unknowns; k++) {
@@ -44,17 +41,32 @@ static dmm_outcome dmm_newton_solve(dmm_instance *s)
     return DMM_ASM_OK;
 }
 
+/* Factors the Jacobian just assembled (the pivot test at the scale its
+ * assembly found) and solves with it, into s->dz. */
+static dmm_outcome dmm_newton_solve(dmm_instance *s)
+{
+    dmm_lu_shape sh = dmm_asm_shape(s);
+    uint32_t bad = dmm_lu_factor_at(s->jac, &sh, s->piv, s->jac_scale);
+    if (bad != 0u) {
+        s->info.failed_unknown = (int16_t)(bad - 1u);
+        return DMM_SINGULAR;
+    }
+    return dmm_newton_back(s, &sh);
+}
+
 /* z += alpha dz */
 static void dmm_newton_move(dmm_instance *s, float alpha)
 {
     const dmm_model *m = s->model;
-    uint32_t k;
-    for (k = 0; k < s->n_free; k++) {
-        uint32_t d = s->free_dof[k];
-        s->dus[d] += alpha * s->dz[m->unk[d]];
+    const uint16_t *free_dof = s->free_dof, *free_unk = s->free_unk;
+    const float *dz = s->dz;
+    float *dus = s->dus, *lams = s->lams;
+    uint32_t k, n = s->n_free;
+    for (k = 0; k < n; k++) {
+        dus[free_dof[k]] += alpha * dz[free_unk[k]];
     }
     for (k = 0; k < m->n_panels; k++) {
-        s->lams[k] += alpha * s->dz[m->panel[k].lam];
+        lams[k] += alpha * dz[m->panel[k].lam];
     }
 }
 
@@ -65,23 +77,120 @@ static void dmm_newton_move(dmm_instance *s, float alpha)
  * quadratic.  The cost is the same every iteration. */
 static float dmm_newton_fraction(const dmm_instance *s)
 {
-    const dmm_model *m = s->model;
+    const uint16_t *free_unk = s->free_unk;
+    const float *dz = s->dz;
     float big = 0.0f;
-    uint32_t k;
-    for (k = 0; k < s->n_free; k++) {
-        big = dmm_maxf(big, dmm_absf(s->dz[m->unk[s->free_dof[k]]]));
+    uint32_t k, n = s->n_free;
+    for (k = 0; k < n; k++) {
+        big = dmm_maxf(big, dmm_absf(dz[free_unk[k]]));
     }
     return big > s->max_step ? s->max_step / big : 1.0f;
 }
 
-/* A Newton update with the step limit (the device's iteration). */
-static dmm_outcome dmm_newton_update(dmm_instance *s)
+static float dmm_newton_dot(const float *x, const float *y, uint32_t n)
 {
-    dmm_outcome o = dmm_newton_solve(s);
-    if (o == DMM_ASM_OK) {
-        dmm_newton_move(s, dmm_newton_fraction(s));
+    float sum = 0.0f;
+    uint32_t k;
+    for (k = 0; k < n; k++) {
+        sum = fmaf(x[k], y[k], sum);
     }
-    return o;
+    return sum;
+}
+
+/* y += c x */
+static void dmm_newton_axpy(float *y, float c, const float *x, uint32_t n)
+{
+    uint32_t k;
+    for (k = 0; k < n; k++) {
+        y[k] = fmaf(c, x[k], y[k]);
+    }
+}
+
+/* The Broyden iterations of a fixed count (good Broyden, Sherman-Morrison
+ * form on the factors of J0, after C. T. Kelley, Iterative Methods for
+ * Linear and Nonlinear Equations, SIAM 1995, ch. 7).  With H_j the inverse
+ * the j-th iteration since the factorisation used (H_0 = J0^-1), its
+ * direction p_j and step s_j = alpha_j p_j (alpha_j the step limit's
+ * fraction), the secant update of B_j = H_j^-1 that makes B_{j+1} s_j =
+ * y_j = F_{j+1} - F_j is, in inverse form,
+ *   H_{j+1} = (I + c_j s_j') H_j,
+ *   c_j = -(w + (1 - alpha_j) p_j) / (s_j' (w + p_j)),  w = H_j F_{j+1},
+ * so H_j is J0^-1 followed by the pairs (c, s) of the updates so far:
+ * 2 n multiply-adds a pair and a solve with the factors.  bro holds the
+ * directions p_0 .. p_3 of the iterations since the factorisation (their
+ * alpha in s->bro_alpha), then c_0 .. c_2.  With -F in rhs (the
+ * assembly's sign), z = H_j (-F_{j+1}) = -w.  An update whose denominator
+ * is not safely away from 0 is made with c = 0 (the same work): H stays
+ * as it was. */
+static void dmm_newton_broyden(dmm_instance *s, uint32_t updates)
+{
+    const uint32_t n = s->model->n_unknowns;
+    const float *p = s->bro + updates * n; /* the last direction */
+    float *z = s->dz, *c = s->bro + (1u + DMM_BROYDEN_MAX + updates) * n;
+    float alpha = s->bro_alpha[updates];
+    float den, pp, inv;
+    uint32_t j, k;
+    for (j = 0; j < updates; j++) { /* z = H_j (-F) */
+        const float *cj = s->bro + (1u + DMM_BROYDEN_MAX + j) * n;
+        const float *pj = s->bro + j * n;
+        dmm_newton_axpy(z, s->bro_alpha[j] * dmm_newton_dot(pj, z, n), cj, n);
+    }
+    /* den = s' (w + p) = alpha p' (p - z); c = (z - (1 - alpha) p) / den */
+    den = 0.0f;
+    pp = 0.0f;
+    for (k = 0; k < n; k++) {
+        den = fmaf(p[k], p[k] - z[k], den);
+        pp = fmaf(p[k], p[k], pp);
+    }
+    den *= alpha;
+    inv = dmm_absf(den) > 1.0e-6f * alpha * pp && dmm_isfinite(den) ? 1.0f / den : 0.0f;
+    for (k = 0; k < n; k++) {
+        c[k] = (z[k] - (1.0f - alpha) * p[k]) * inv;
+    }
+    /* the direction: H_{j+1} (-F) = z + c (s' z), s = alpha p */
+    dmm_newton_axpy(z, alpha * dmm_newton_dot(p, z, n), c, n);
+}
+
+/* One iteration of a fixed count: kind (DMM_ITER_*), next the kind of the
+ * one after it (it keeps its direction only for a Broyden iteration
+ * next), with *updates Broyden updates of the current factorisation made
+ * and *alpha the fraction the last update took; a limited move by the
+ * direction. */
+static dmm_outcome dmm_newton_iterate(dmm_instance *s, float act, uint32_t kind,
+                                      uint32_t next, uint32_t *updates, float *alpha,
+                                      dmm_asm_norms *n)
+{
+    dmm_lu_shape sh = dmm_asm_shape(s);
+    const uint32_t nu = s->model->n_unknowns;
+    dmm_outcome o = dmm_asm_eval(s, act, kind == DMM_ITER_NEWTON, n);
+    if (o != DMM_ASM_OK) {
+        return o;
+    }
+    if (kind == DMM_ITER_NEWTON) {
+        o = dmm_newton_solve(s);
+        *updates = 0u;
+    } else {
+        o = dmm_newton_back(s, &sh);
+        if (o == DMM_ASM_OK && kind == DMM_ITER_BROYDEN) {
+            dmm_newton_broyden(s, *updates);
+            (*updates)++;
+        }
+    }
+    if (o != DMM_ASM_OK) {
+        return o;
+    }
+    *alpha = dmm_newton_fraction(s);
+    if (next == DMM_ITER_BROYDEN && *updates < DMM_BROYDEN_MAX) {
+        /* the direction and its fraction, for the Broyden update next */
+        float *p = s->bro + *updates * nu;
+        uint32_t k;
+        for (k = 0; k < nu; k++) {
+            p[k] = s->dz[k];
+        }
+        s->bro_alpha[*updates] = *alpha;
+    }
+    dmm_newton_move(s, *alpha);
+    return DMM_ASM_OK;
 }
 
 static dmm_outcome dmm_newton_classify(const dmm_instance *s, const dmm_asm_norms *n)
@@ -95,30 +204,44 @@ static dmm_outcome dmm_newton_classify(const dmm_instance *s, const dmm_asm_norm
     return DMM_NOT_CONVERGED;
 }
 
-/* Exactly cfg.iterations updates (the device's fixed schedule), then the residual at the last iterate. */
-static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n)
+dmm_outcome dmm_newton_judge(const dmm_instance *s, const dmm_asm_norms *n)
 {
-    uint32_t k;
-    dmm_outcome o;
-    for (k = 0; k < s->cfg.iterations; k++) {
-        o = dmm_asm_eval(s, act, 1, n);
-        if (o == DMM_ASM_OK) {
-            o = dmm_newton_update(s);
-        }
-        if (o != DMM_ASM_OK) {
-            return o;
-        }
-        s->info.iterations = (uint16_t)(k + 1u);
-    }
-    o = dmm_asm_eval(s, act, 0, n);
-    if (o != DMM_ASM_OK) {
-        return o;
-    }
     if (n->residual > DMM_DIVERGE_RESIDUAL * s->model->force_scale ||
         n->constraint > DMM_DIVERGE_CONSTRAINT) {
         return DMM_DIVERGED; /* running away: refused, the state held */
     }
     return dmm_newton_classify(s, n);
+}
+
+/* Exactly cfg.iterations updates, each as the schedule says (the device's
+ * fixed schedule: the same work every step), then the residual at the
+ * last iterate: here for Wilson, in the outputs of the committed state
+ * for the others (DMM_NEWTON_PENDING; dmm_step.c). */
+static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n)
+{
+    uint32_t k, updates = 0u;
+    float alpha = 1.0f;
+    dmm_outcome o;
+    for (k = 0; k < s->cfg.iterations; k++) {
+        uint32_t next = k + 1u < s->cfg.iterations
+                            ? DMM_SCHEDULE_KIND(s->cfg.schedule, k + 1u)
+                            : DMM_ITER_NEWTON;
+        o = dmm_newton_iterate(s, act, DMM_SCHEDULE_KIND(s->cfg.schedule, k), next, &updates,
+                               &alpha, n);
+        if (o != DMM_ASM_OK) {
+            return o;
+        }
+        s->info.iterations = (uint16_t)(k + 1u);
+    }
+    if (dmm_integ_commits_solve(s)) {
+        dmm_asm_trial_velocity(s); /* us, vs of the last iterate */
+        return DMM_NEWTON_PENDING;
+    }
+    o = dmm_asm_eval(s, act, 0, n);
+    if (o != DMM_ASM_OK) {
+        return o;
+    }
+    return dmm_newton_judge(s, n);
 }
 
 /* The size of an iterate's error: the residual in units of the model's

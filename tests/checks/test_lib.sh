@@ -49,11 +49,20 @@ gcc -std=c99 -I"$inc" -Iport/baremetal/models tests/cmake/example/main.c \
     -L"$P/lib" -ldmm -lm -lstdc++ -o "$TMP/pc-example" 2>"$TMP/pc.log" && "$TMP/pc-example" >"$TMP/pc.out"
 ok $? "a program built with dmm.pc's flags links and runs"
 
-# The CLI's force at the same ticks: the reference value.
+# The CLI's force at the same ticks, with the generated tables' fixed
+# count and schedule (as tests/cross/test_firmware.sh): the reference value.
 build=$1
-"$build/dmm" run examples/appendix-b --set iterations=3 -o "$TMP/cli.csv" 2>/dev/null
+hdr=port/baremetal/models/appendix_b_model.h
+iters=$(sed -n 's/^#define APPENDIX_B_ITERATIONS \([0-9]*\)u$/\1/p' "$hdr")
+sched=$(sed -n 's|^/\* schedule = \([NCB]*\) \*/$|\1|p' "$hdr")
+"$build/dmm" run examples/appendix-b --set "iterations=$iters" --set "schedule=$sched" \
+    -o "$TMP/cli.csv" 2>/dev/null
 want=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "muscle_force") c = i }
-    END { printf "%.9g", $c }' "$TMP/cli.csv")
+    END { print $c }' "$TMP/cli.csv")
+# same_float A B: the two decimal strings read as the same float32
+same_float() {
+    /usr/bin/python3 -c 'import struct, sys; f = lambda s: struct.pack("<f", float(s)); sys.exit(0 if f(sys.argv[1]) == f(sys.argv[2]) else 1)' "$1" "$2"
+}
 
 need cmake
 if command -v cmake >/dev/null 2>&1; then
@@ -64,7 +73,7 @@ if command -v cmake >/dev/null 2>&1; then
             "$TMP/cm-$use/example" >"$TMP/cm-$use.out"
         rc=$?
         got=$(sed -n 's/^muscle_force //p' "$TMP/cm-$use.out" 2>/dev/null)
-        [ $rc -eq 0 ] && [ -n "$want" ] && [ "$got" = "$want" ]
+        [ $rc -eq 0 ] && [ -n "$want" ] && [ -n "$got" ] && same_float "$got" "$want"
         ok $? "CMake example by $use (C and C++ units): force $got N, the CLI's $want N (the same float)"
         [ $rc -eq 0 ] || sed 's/^/# /' "$TMP/cm-$use.log" | tail -8
     done

@@ -6,6 +6,17 @@
  * nanoseconds per tick.
  *
  *   bench_host MODEL_DIR [--set key=value]...
+ *   bench_host MODEL_DIR --classes [--limb DIR] [--release DIR] [--set key=value]...
+ *
+ * The second form runs the input classes (bench_classes.h) at the
+ * model's fixed count and schedule (iterations, schedule), each from rest
+ * and held, against the converged run: one line a class and start,
+ * "class NAME START refused R peak P rms Q back B ticks N meets 0|1"; the
+ * LIMB and RELEASE classes need those variants of the model (same
+ * unknowns; bench.sh makes them) and are left out without them.  For
+ * experiments: BENCH_MAX_STEP=MM sets the Newton step limit (max_step),
+ * BENCH_TRACE=1 prints every tick of the fixed run to stderr (tick, F,
+ * F converged, force and displacement deviations, outcome, residual).
  *
  * Prints "key value" lines (tools/bench/bench.sh reads them).  The
  * deviation of a run is the larger of max_t |F - F_c| / max_t |F_c| (the
@@ -19,6 +30,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_proof.h"
 #include "dmm_baseline.h"
 #include "dmm_tick.h"
 #include "dmm_cli.h"
@@ -64,6 +76,8 @@ static int bh_cmp(const void *a, const void *b)
 /* One run: iterations 0 (converged), or K with our Newton (base 0) or
  * the baseline's (base 1).  record: keep the trajectory as the reference;
  * else measure the deviation from it.  Times every tick into bh_tick_ns. */
+static uint32_t bh_schedule; /* of bh_run's fixed counts (0: exact Newton) */
+
 static bh_result bh_run(uint32_t iterations, int base, int record)
 {
     const dmm_model *m = &bh_in.model;
@@ -74,6 +88,7 @@ static bh_result bh_run(uint32_t iterations, int base, int record)
     double fmax = 0.0, umax = 0.0, fdev = 0.0, udev = 0.0;
     uint32_t k, d, nd = 2u * m->n_nodes, steps = bh_in.p.steps;
     c.iterations = (uint16_t)iterations; /* the baseline: for the commit rule */
+    c.schedule = base ? 0u : bh_schedule;
     if (dmm_init(&s, m, &c, &bh_mem) != DMM_OK ||
         dmm_reset(&s, dmm_run_activation(&bh_in.p.sched, 0u)) != DMM_OK ||
         dmm_baseline_init(&b, &s, iterations, bh_base_mem,
@@ -144,15 +159,90 @@ static uint32_t bh_sweep(const char *name, uint32_t max, int base)
     return found;
 }
 
+static dmm_input bh_var;
+
+/* The classes of one variant's model, with the fixed count cfg. */
+static int bh_classes_of(const dmm_model *m, int variant, const dmm_settings *cfg, float f_iso)
+{
+    int cls, held, bad = 0;
+    for (cls = 0; cls < BENCH_CLASS_COUNT; cls++) {
+        if (bench_class_variant(cls) != variant) {
+            continue;
+        }
+        for (held = 0; held < BENCH_STARTS; held++) {
+            bench_case c = {m, cls, held, f_iso};
+            bench_dev d;
+            bench_ref *r = bench_proof_reference(&c, cfg);
+            if (r == NULL || bench_proof_fixed(r, cfg, &d) != 0) {
+                /* the start was not found (dmm_reset_equilibrium), or the
+                   model could not be set up: said as a run that misses */
+                printf("class %s %s refused 0 ref_refused 0 peak nan rms nan back 0 worst 0 "
+                       "ticks 0 meets 0 (no start)\n",
+                       bench_class_name(cls), held ? "held" : "rest");
+                bench_proof_free(r);
+                continue;
+            }
+            printf("class %s %s refused %u ref_refused %u peak %.3g rms %.3g back %u worst %u "
+                   "ticks %u meets %d\n",
+                   bench_class_name(cls), held ? "held" : "rest", (unsigned)d.refused,
+                   (unsigned)d.ref_refused, d.peak, d.rms, (unsigned)d.back,
+                   (unsigned)d.worst_tick, (unsigned)d.ticks, bench_proof_meets(cls, &d));
+            bench_proof_free(r);
+        }
+    }
+    return bad;
+}
+
+/* bench_host MODEL_DIR --classes [--limb DIR] [--release DIR] [--set ...] */
+static int bh_classes(int n_rest, char **rest)
+{
+    dmm_settings cfg = bh_in.p.cfg;
+    float f_iso;
+    int i, bad = 0;
+    if (cfg.iterations == 0u) {
+        fprintf(stderr, "bench_host: --classes needs a fixed count (iterations)\n");
+        return 2;
+    }
+    if (getenv("BENCH_MAX_STEP") != NULL) {
+        cfg.max_step = (float)atof(getenv("BENCH_MAX_STEP"));
+    }
+    f_iso = bench_proof_f_iso(&bh_in.model, &cfg);
+    printf("f_iso %.6g\n", (double)f_iso);
+    bad |= bh_classes_of(&bh_in.model, BENCH_VAR_BASE, &cfg, f_iso);
+    for (i = 1; i < n_rest; i++) {
+        int variant = strcmp(rest[i], "--limb") == 0      ? BENCH_VAR_LIMB
+                      : strcmp(rest[i], "--release") == 0 ? BENCH_VAR_RELEASE
+                                                          : -1;
+        char *argv2[2];
+        int n2 = 0;
+        char *rest2[4];
+        dmm_settings vcfg;
+        if (variant < 0 || i + 1 >= n_rest) {
+            fprintf(stderr, "bench_host: unknown option %s\n", rest[i]);
+            return 2;
+        }
+        argv2[0] = rest[++i];
+        if (dmm_cli_load(1, argv2, "bench", &bh_var, rest2, &n2) != 0) {
+            return 2;
+        }
+        vcfg = cfg; /* the base model's schedule, on the variant */
+        bad |= bh_classes_of(&bh_var.model, variant, &vcfg, f_iso);
+    }
+    return bad;
+}
+
 int main(int argc, char **argv)
 {
     char *rest[64];
     int n_rest = 0;
     const dmm_model *m = &bh_in.model;
-    uint32_t k_ours, k_base;
+    uint32_t k_ours, k_base, k_def;
     bh_result conv;
-    if (argc < 2 || dmm_cli_load(argc - 1, argv + 1, "bench", &bh_in, rest, &n_rest) != 0 ||
-        n_rest != 0) {
+    if (argc >= 2 && dmm_cli_load(argc - 1, argv + 1, "bench", &bh_in, rest, &n_rest) == 0 &&
+        n_rest >= 1 && strcmp(rest[0], "--classes") == 0) {
+        return bh_classes(n_rest, rest);
+    }
+    if (argc < 2 || n_rest != 0) {
         fprintf(stderr, "usage: bench_host MODEL_DIR [--set key=value]...\n");
         return 2;
     }
@@ -173,10 +263,14 @@ int main(int argc, char **argv)
                 (unsigned)conv.failed);
         return 1;
     }
-    k_ours = bh_sweep("ours", BH_MAX_K_OURS, 0);
-    printf("dev_ours_default %.3g\n", bh_run(DMM_TICK_ITERATIONS, 0, 0).dev);
+    k_ours = bh_sweep("ours", BH_MAX_K_OURS, 0); /* exact Newton */
+    /* the model's own fixed count and schedule (PARAMS.DAT, --set), or
+       the old default of exact Newton at DMM_TICK_ITERATIONS */
+    k_def = bh_in.p.cfg.iterations != 0u ? bh_in.p.cfg.iterations : DMM_TICK_ITERATIONS;
+    bh_schedule = bh_in.p.cfg.iterations != 0u ? bh_in.p.cfg.schedule : 0u;
+    printf("dev_ours_default %.3g\n", bh_run(k_def, 0, 0).dev);
     k_base = bh_sweep("base", BH_MAX_K_BASE, 1);
-    printf("ns_ours %.0f\n", bh_time(DMM_TICK_ITERATIONS, 0));
+    printf("ns_ours %.0f\n", bh_time(k_def, 0));
     printf("ns_base %.0f\n", bh_time(k_base != 0u ? k_base : BH_MAX_K_BASE, 1));
     (void)k_ours;
     return 0;

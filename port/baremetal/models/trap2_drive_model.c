@@ -113,6 +113,7 @@ const dmm_tick_config trap2_drive_config = {
         .tol_residual = 0.0f,
         .tol_constraint = 0.0f,
         .max_step = 0.0f,
+        .schedule = TRAP2_DRIVE_SCHEDULE,
     },
     .fault_after = 0,
     .model_hash = TRAP2_DRIVE_MODEL_HASH, /* dmm_tick_init refuses another model */

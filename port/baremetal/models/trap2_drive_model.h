@@ -27,13 +27,29 @@ extern "C" {
 #define TRAP2_DRIVE_JAC_LEN 144u
 #define TRAP2_DRIVE_ITERATIONS 6u
 #define TRAP2_DRIVE_STEPS 40u
+/* The schedule NNNNNN (as given, or the fallback) at dt = 0.005 s, bdf2, against the run to convergence
+ * (tools/bench/bench_proof.h; docs/benchmarks.md):
+ *   class      start  refused (converged run's)  peak deviation  longest run > 1e-3 (ticks)
+ *   ramp       rest         0 (0)        1.01e-06  0
+ *   ramp       held         1 (0)               0  0
+ *   step-up    rest         0 (0)         0.00643  11
+ *   step-up    held         1 (0)               0  0
+ *   step-down  rest         0 (0)          0.0194  21
+ *   step-down  held         0 (0)          0.0846  21
+ *   step-mid   rest         0 (0)        9.41e-07  0
+ *   step-mid   held         0 (0)        1.25e-06  0
+ *   random     rest         0 (0)           0.641  24
+ *   random     held         0 (0)           0.192  22
+ */
+/* schedule = NNNNNN */
+#define TRAP2_DRIVE_SCHEDULE 0x00000000u
 /* Caller storage (dmm_storage), as dmm_state_len(), dmm_work_len() and
  * dmm_index_len() of this model give it:
  *   float trap2_drive_state[TRAP2_DRIVE_STATE_LEN], trap2_drive_work[TRAP2_DRIVE_WORK_LEN];
  *   uint16_t trap2_drive_index[TRAP2_DRIVE_INDEX_LEN]; */
-#define TRAP2_DRIVE_STATE_LEN 263u
-#define TRAP2_DRIVE_WORK_LEN 197u
-#define TRAP2_DRIVE_INDEX_LEN 60u
+#define TRAP2_DRIVE_STATE_LEN 277u
+#define TRAP2_DRIVE_WORK_LEN 293u
+#define TRAP2_DRIVE_INDEX_LEN 72u
 
 /* Identity of the model (dmm_tick_model_hash): trap2_drive_config carries it,
  * and dmm_tick_init refuses the config with another model. */
