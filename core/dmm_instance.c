@@ -61,15 +61,25 @@ static int dmm_schedule_valid(uint32_t sc)
     return 1;
 }
 
+/* lo <= x <= hi, false for NaN. */
+static int dmm_within(float x, float lo, float hi)
+{
+    return x >= lo && x <= hi;
+}
+
+/* Every field within the documented bounds (DMM_DT_MIN ... in dmm.h). */
 static int dmm_settings_valid(const dmm_settings *c)
 {
-    return c->dt > 0.0f && dmm_isfinite(c->dt) && c->theta >= 1.0f &&
-           dmm_isfinite(c->theta) && c->beta > 0.0f && dmm_isfinite(c->beta) &&
-           c->gamma >= 0.0f && dmm_isfinite(c->gamma) &&
-           c->integrator <= (uint8_t)DMM_BDF2 && c->tol_residual >= 0.0f &&
-           dmm_isfinite(c->tol_residual) && c->tol_constraint >= 0.0f &&
-           dmm_isfinite(c->tol_constraint) && c->max_step >= 0.0f &&
-           dmm_isfinite(c->max_step) && dmm_schedule_valid(c->schedule);
+    return dmm_within(c->dt, DMM_DT_MIN, DMM_DT_MAX) &&
+           dmm_within(c->theta, 1.0f, DMM_THETA_MAX) && c->beta > 0.0f &&
+           c->beta <= DMM_NEWMARK_MAX && dmm_within(c->gamma, 0.0f, DMM_NEWMARK_MAX) &&
+           c->integrator <= (uint8_t)DMM_BDF2 && c->velocity_dependence <= 1u &&
+           c->iterations <= DMM_ITERATIONS_MAX &&
+           c->max_iterations <= DMM_MAX_ITERATIONS_MAX &&
+           dmm_within(c->tol_residual, 0.0f, DMM_TOL_RESIDUAL_MAX) &&
+           dmm_within(c->tol_constraint, 0.0f, DMM_TOL_CONSTRAINT_MAX) &&
+           dmm_within(c->max_step, 0.0f, DMM_MAX_STEP_MAX) &&
+           dmm_schedule_valid(c->schedule);
 }
 
 /* State: u, v, a, their candidates un, vn, an, the states before up, vp

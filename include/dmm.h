@@ -249,6 +249,24 @@ typedef struct {
 #define DMM_SCHEDULE_KIND(sc, k)                                               \
     ((k) < DMM_SCHEDULE_LEN ? (((uint32_t)(sc) >> (2u * (k))) & 3u) : DMM_ITER_NEWTON)
 
+/* The bounds dmm_init (and so dmm_tick_init) holds every setting to: a
+ * step of at least a microsecond (below that the integrators' 1/dt^2
+ * leave float's range for a muscle's masses and stiffnesses: at
+ * dt = 1e-19 every residual was NaN) and at most 10^7 s (a static
+ * equilibrium's "step" is long on purpose: dmm_reset_equilibrium), Wilson's theta and Newmark's beta
+ * and gamma well beyond any stable choice, up to 1000 fixed iterations
+ * (10000 to convergence), tolerances and the step limit finite.  Outside
+ * them: DMM_ERR_ARGUMENT, nothing set up. */
+#define DMM_DT_MIN 1.0e-6f
+#define DMM_DT_MAX 1.0e7f
+#define DMM_THETA_MAX 10.0f
+#define DMM_NEWMARK_MAX 10.0f     /* beta and gamma */
+#define DMM_ITERATIONS_MAX 1000u
+#define DMM_MAX_ITERATIONS_MAX 10000u
+#define DMM_TOL_RESIDUAL_MAX 1.0e9f  /* N */
+#define DMM_TOL_CONSTRAINT_MAX 0.5f
+#define DMM_MAX_STEP_MAX 1.0e6f      /* mm */
+
 /* The SPEC.md defaults for time step dt (converging Newton). */
 dmm_settings dmm_settings_default(float dt);
 

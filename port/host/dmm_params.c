@@ -401,9 +401,14 @@ static int dmm_params_solver(const dmm_pctx *c)
     cfg->integrator = (uint8_t)integ;
     cfg->velocity_dependence = (uint8_t)((vd % 2) == 0);
     if (dmm_prange(c, DMM_KEY_DT, cfg->dt > 0.0f, "must be > 0") ||
+        dmm_prange(c, DMM_KEY_DT, cfg->dt >= DMM_DT_MIN && cfg->dt <= DMM_DT_MAX,
+                   "must be from 1e-6 to 1e7 s (the core's bounds, DMM_DT_MIN/MAX)") ||
         dmm_prange(c, DMM_KEY_THETA, cfg->theta >= 1.0f, "must be >= 1") ||
+        dmm_prange(c, DMM_KEY_THETA, cfg->theta <= DMM_THETA_MAX, "must be <= 10") ||
         dmm_prange(c, DMM_KEY_BETA, cfg->beta > 0.0f, "must be > 0") ||
+        dmm_prange(c, DMM_KEY_BETA, cfg->beta <= DMM_NEWMARK_MAX, "must be <= 10") ||
         dmm_prange(c, DMM_KEY_GAMMA, cfg->gamma >= 0.0f, "must be >= 0") ||
+        dmm_prange(c, DMM_KEY_GAMMA, cfg->gamma <= DMM_NEWMARK_MAX, "must be <= 10") ||
         dmm_prange(c, DMM_KEY_ITERATIONS,
                    !c->in->p.given[DMM_KEY_ITERATIONS] || (it >= 1 && it <= 1000),
                    "must be a whole number from 1 to 1000")) {

@@ -290,6 +290,35 @@ static void test_invalid_calls(void **state)
     assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &c, &small), DMM_OK);
     c.core.dt = -1.0f;
     assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &c, &mem), DMM_ERR_ARGUMENT);
+    /* issue 14: every field against the documented bounds (dmm.h) */
+    {
+        dmm_tick_config ok = dmm_tick_config_default(0.001f, 3);
+        dmm_tick_config bad[12];
+        int i;
+        for (i = 0; i < 12; i++) {
+            bad[i] = ok;
+        }
+        bad[0].core.dt = 1.0e-19f; /* every residual was NaN */
+        bad[1].core.dt = 0.5f * DMM_DT_MIN;
+        bad[2].core.dt = 2.0f * DMM_DT_MAX;
+        bad[3].core.theta = 11.0f;
+        bad[4].core.beta = 11.0f;
+        bad[5].core.gamma = -0.1f;
+        bad[6].core.iterations = (uint16_t)(DMM_ITERATIONS_MAX + 1u);
+        bad[7].core.tol_constraint = 0.6f;
+        bad[8].core.max_step = 2.0e6f;
+        bad[9].core.velocity_dependence = 2u;
+        bad[10].core.integrator = 5u;
+        bad[11].core.tol_residual = NAN;
+        for (i = 0; i < 12; i++) {
+            assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &bad[i], &mem),
+                             DMM_ERR_ARGUMENT);
+        }
+        ok.core.dt = DMM_DT_MIN; /* the bounds themselves are taken */
+        assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &ok, &mem), DMM_OK);
+        ok.core.dt = DMM_DT_MAX;
+        assert_int_equal(dmm_tick_init(&ft, &appendix_b_model, &ok, &mem), DMM_OK);
+    }
     assert_int_equal(dmm_tick_step(NULL, 0.1f), DMM_ERR_ARGUMENT);
 }
 
