@@ -581,6 +581,19 @@ static void gen_header(gen_out *o, const dmm_input *in, const char *model_name,
             (unsigned)m->n_panels, o->up, (unsigned)m->n_unknowns, o->up,
             (unsigned)m->n_driven, o->up, (unsigned)m->n_loads, o->up,
             (unsigned long)m->jac_len, o->up, iters, o->up, (unsigned long)in->p.steps);
+    {
+        /* the period the tables were made for: NAME_DT in seconds, and
+           in whole microseconds for a preprocessor check of the caller's
+           control period (docs/library.md) */
+        char b[40];
+        double us = (double)in->p.cfg.dt * 1.0e6;
+        fprintf(o->f,
+                "/* The time step the configuration carries (s), and in microseconds,\n"
+                " * rounded: #if %s_DT_US != 1000 #error ... #endif checks a 1 kHz loop. */\n"
+                "#define %s_DT %s\n#define %s_DT_US %luu\n",
+                o->up, o->up, gen_float(in->p.cfg.dt, b), o->up,
+                (unsigned long)(us + 0.5));
+    }
     gen_proof_comment(o->f, &in->p.cfg);
     gen_schedule_macro(o, &in->p.cfg, iters);
     fprintf(o->f,

@@ -91,6 +91,13 @@ if command -v arm-none-eabi-g++ >/dev/null 2>&1; then
     ok $? "the C++ unit compiled by arm-none-eabi-g++ links with the M4F library"
     [ $? -eq 0 ] || sed 's/^/# /' "$TMP/cxx.log" | tail -5
 fi
+# The period check of docs/library.md: a 1 kHz firmware on the 25 ms tables fails to compile.
+printf '%s\n' '#include "appendix_b_model.h"' '#if APPENDIX_B_DT_US != PERIOD_US' '#error period' \
+    '#endif' 'int period_ok;' >"$TMP/period.c"
+gcc -std=c99 -Iinclude -Iport/baremetal/models -DPERIOD_US=25000 -c "$TMP/period.c" -o "$TMP/p.o" 2>/dev/null &&
+    ! gcc -std=c99 -Iinclude -Iport/baremetal/models -DPERIOD_US=1000 -c "$TMP/period.c" -o "$TMP/p.o" 2>/dev/null
+ok $? "NAME_DT_US lets a firmware refuse tables made for another period (25 ms taken, 1 ms refused)"
+
 if command -v arm-none-eabi-gcc >/dev/null 2>&1; then
     printf '%s\n' '#include "dmm_cycles.h"' '#include "dmm_tick.h"' \
         'uint32_t time_tick(dmm_tick *t, float a);' \

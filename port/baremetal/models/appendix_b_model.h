@@ -27,6 +27,10 @@ extern "C" {
 #define APPENDIX_B_JAC_LEN 25u
 #define APPENDIX_B_ITERATIONS 3u
 #define APPENDIX_B_STEPS 40u
+/* The time step the configuration carries (s), and in microseconds,
+ * rounded: #if APPENDIX_B_DT_US != 1000 #error ... #endif checks a 1 kHz loop. */
+#define APPENDIX_B_DT 0.0250000004f
+#define APPENDIX_B_DT_US 25000u
 /* The schedule NBB (the cheapest that refuses no tick and is within 1e-4 on the ramp) at dt = 0.025 s, wilson, against the run to convergence
  * (tools/bench/bench_proof.h; docs/benchmarks.md):
  *   class      start  refused (converged run's)  peak deviation  longest run > 1e-3 (ticks)

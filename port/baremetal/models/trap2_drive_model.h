@@ -27,6 +27,10 @@ extern "C" {
 #define TRAP2_DRIVE_JAC_LEN 144u
 #define TRAP2_DRIVE_ITERATIONS 6u
 #define TRAP2_DRIVE_STEPS 40u
+/* The time step the configuration carries (s), and in microseconds,
+ * rounded: #if TRAP2_DRIVE_DT_US != 1000 #error ... #endif checks a 1 kHz loop. */
+#define TRAP2_DRIVE_DT 0.00499999989f
+#define TRAP2_DRIVE_DT_US 5000u
 /* The schedule NNNNNN (as given, or the fallback) at dt = 0.005 s, bdf2, against the run to convergence
  * (tools/bench/bench_proof.h; docs/benchmarks.md):
  *   class      start  refused (converged run's)  peak deviation  longest run > 1e-3 (ticks)
