@@ -1,5 +1,5 @@
 #!/bin/sh
-# The inputs of a muscle in a limb (SPEC.md 3, 6, 6a, 8; contract-18):
+# The inputs of a muscle in a limb (SPEC.md 3, 6, 6a, 8; docs/limb-decisions.md):
 # every malformed motion, excitation or load file, SUPPORT.DAT drive and
 # new PARAMS key must be refused by `dmm run`, `dmm check` and `dmmgen`
 # (which read the model alike): exit status 2, a message on stderr naming
@@ -425,7 +425,7 @@ run "$TMP/x1.csv" "$TMP/exc-off" --set duration=0.05 && run "$TMP/x2.csv" "$TMP/
     cmp -s "$TMP/x1.csv" "$TMP/x2.csv"
 ok $? "excitation_file with activation_dynamics = off acts exactly as activation_file"
 
-# tau_act and tau_deact take any value > 0 (contract-18)
+# tau_act and tau_deact take any value > 0 (docs/limb-decisions.md)
 "$DMM" check "$MODELS/trap3-excitation-tension-only" --set tau_act=1e-6 --set tau_deact=1000 \
     >"$TMP/out" 2>"$TMP/err" && grep -q 'tau_act 1e-06 s, tau_deact 1000 s' "$TMP/out"
 ok $? "tau_act = 1e-6 s and tau_deact = 1000 s are accepted (> 0, as the contract)"

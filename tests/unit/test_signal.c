@@ -1,6 +1,6 @@
 /*
  * test_signal.c - the time-series input files (port/host/dmm_signal.c,
- * SPEC.md section 8 and contract-18): plain text and OpenSim storage, the
+ * SPEC.md section 8 and docs/limb-decisions.md): plain text and OpenSim storage, the
  * values read, both ways of matching storage columns, every refusal with
  * its exact "path:line: problem", the file lookup, and the interpolation
  * the host's checks use.  Files are written to a scratch directory.
