@@ -93,7 +93,7 @@ static void dmm_check_driven(const dmm_input *in)
     for (k = 0; k < in->n_driven; k++) {
         unsigned q = in->driven[k];
         char label[16];
-        snprintf(label, sizeof label, "u%u%c", q / 2u + 1u, (q & 1u) ? 'y' : 'x');
+        dmm_dof_label(q, label, sizeof label);
         printf("  %-9s node %u direction %u (%c), %s:%u\n", label, q / 2u + 1u,
                q % 2u + 1u, (q & 1u) ? 'y' : 'x', dmm_check_base(in->support_path),
                (unsigned)in->support_line[q]);
@@ -242,7 +242,8 @@ static void dmm_check_inputs(const dmm_input *in)
         dmm_check_span(p->motion_file, sc->motion.t, sc->motion.len, sc);
         printf(", columns");
         for (k = 0; k < in->n_driven; k++) {
-            printf(" u%u%c", in->driven[k] / 2u + 1u, (in->driven[k] & 1u) ? 'y' : 'x');
+            char label[16];
+            printf(" %s", dmm_dof_label(in->driven[k], label, sizeof label));
         }
         printf(" (mm)\n");
     }

@@ -599,7 +599,7 @@ static int plot_state_columns(const dmm_result *r, uint32_t n_nodes, int *col)
     uint32_t k;
     for (k = 0; k < 2u * n_nodes; k++) {
         char name[32];
-        snprintf(name, sizeof name, "u%u%c", (unsigned)(k / 2u + 1u), k % 2u ? 'y' : 'x');
+        dmm_dof_label(k, name, sizeof name);
         col[k] = dmm_result_column(r, name);
         if (col[k] < 0) {
             fprintf(stderr, "dmm plot: %s: no column '%s': is it a result of this model?\n",

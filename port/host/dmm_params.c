@@ -553,8 +553,7 @@ static void dmm_inputs_labels(const dmm_input *in, int motion, char (*buf)[16],
     uint32_t k, n = motion ? in->n_driven : in->n_loads;
     for (k = 0; k < n; k++) {
         if (motion) {
-            snprintf(buf[k], 16, "u%u%c", (unsigned)(in->driven[k] / 2u + 1u),
-                     (in->driven[k] & 1u) ? 'y' : 'x');
+            dmm_dof_label(in->driven[k], buf[k], 16);
         } else {
             snprintf(buf[k], 16, "load%u", (unsigned)(k + 1u));
         }

@@ -411,6 +411,12 @@ static int dmm_read_build_error(const dmm_input *in, const dmm_build_report *r,
     return -1;
 }
 
+const char *dmm_dof_label(uint32_t q, char *buf, size_t cap)
+{
+    snprintf(buf, cap, "u%u%c", (unsigned)(q / 2u + 1u), (q & 1u) ? 'y' : 'x');
+    return buf;
+}
+
 int dmm_read_model(const char *dir, const char *const *sets, int n_sets,
                    dmm_input *in, dmm_err *e)
 {

@@ -106,6 +106,11 @@ typedef struct {
 int dmm_read_model(const char *dir, const char *const *sets, int n_sets,
                    dmm_input *in, dmm_err *e);
 
+/* The CSV label of DOF q (2 node + dir, 0-based): "u<node>x" or "u<node>y",
+ * the column name of SPEC.md 8 and the storage label of a motion_file.
+ * Returns buf. */
+const char *dmm_dof_label(uint32_t q, char *buf, size_t cap);
+
 /* Names of the PARAMS keys, by dmm_key. */
 extern const char *const dmm_key_name[DMM_KEY_COUNT];
 
