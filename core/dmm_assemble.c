@@ -138,8 +138,9 @@ static dmm_outcome dmm_asm_bars(dmm_instance *inst, float act, int want_jac)
     for (k = 0; k < m->n_bars; k++) {
         const dmm_bar *b = &m->bar[k];
         dmm_bar_state s;
-        int bad = dmm_bar_eval(b, (dmm_force_length)m->force_length, inst->us,
-                               inst->vs, act, inst->laws, &s);
+        int bad = dmm_bar_eval_fvp(b, (dmm_force_length)m->force_length, inst->us,
+                                   inst->vs, act, inst->laws, inst->fv_mode,
+                                   inst->fv_ratio, inst->fv_point + 3u * k, &s);
         if (bad != 0) {
             return dmm_asm_fault(bad);
         }

@@ -29,6 +29,16 @@ static inline int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl,
                                const float *u, const float *v, float act,
                                int laws, dmm_bar_state *s);
 
+/* The same in a fixed schedule's iteration: fv_mode (dmm_fvp_mode) says
+ * how a fibre takes its force-velocity law, fvp its linearisation of the
+ * last iteration (3 floats: r, f_V, slope), read and rewritten (unused by
+ * other bars and with DMM_FVP_OFF); fv_ratio the step's a_t / act for
+ * DMM_FVP_PREDICT. */
+static inline int dmm_bar_eval_fvp(const dmm_bar *b, dmm_force_length fl,
+                                   const float *u, const float *v, float act,
+                                   int laws, int fv_mode, float fv_ratio,
+                                   float *fvp, dmm_bar_state *s);
+
 /* The 2x2 block kb (row-major) = d(N n)/du_j, where the velocities move
  * with the displacements as dv/du = c_v.  The bar's 4x4 tangent is
  * [[kb, -kb], [-kb, kb]] in (u_i, u_j):
@@ -40,10 +50,51 @@ static inline void dmm_bar_tangent(const dmm_bar_state *s, float c_v,
 /* Evaluated for every bar in every Newton iteration: defined here, inline,
  * so the assembly loop keeps the bar's numbers in registers. */
 
+/* The force-velocity projection (docs/model.md): the last iteration
+ * took f_V linear about (fvp[0], fvp[1]) with slope fvp[2]; that model's
+ * value at this iterate's r is q.  Where q is on the law's range and
+ * differs from f_V(r) by more than DMM_FV_PROJECT_MIN (weighted by
+ * a f_L), the fibre's iterate is taken at the point of the law where
+ * f_V = q, r_p = f_V^-1(q), and its f_V linear about it: value
+ * f_V(r_p) + d (r - r_p), with d the chord's slope (fvp[2]) or the law's
+ * at r_p (exact Newton).  This is Newton on the system with each fibre's
+ * f_V as an unknown of its own and its law as r = f_V^-1(q), eliminated
+ * fibre by fibre: along the hyperbola's steep inverse, not the flat law,
+ * so that a fibre suddenly activated or released reaches its speed in two
+ * or three iterations instead of five or more.  Where r_p = r the value
+ * is the law's: the fixed point is the same.  Both paths are computed and
+ * one selected, as in the law, so the cost does not depend on which.
+ * The first iteration (DMM_FVP_PREDICT) does the same about the
+ * prediction q = f_V(r) ratio, ratio = a_t / act (core/dmm_newton.c,
+ * dmm_newton_fv_ratio), within [0, 2], with the threshold
+ * DMM_FV_PREDICT_MIN. */
+static inline float dmm_bar_fv_project(float r, float weight, float sat, int mode,
+                                       float ratio, float *fvp, float *fv_val,
+                                       float *dfv)
+{
+    int predict = mode == (int)DMM_FVP_PREDICT;
+    /* the prediction's f_V (core/dmm_newton.c, dmm_newton_fv_ratio), or
+       the last linear model's at r */
+    float q = predict ? *fv_val * ratio : fvp[1] + fvp[2] * (r - fvp[0]);
+    int in = (q > 0.0f) & (q < 2.0f);
+    q = predict ? (q > 0.0f ? (q < 2.0f ? q : 2.0f) : 0.0f) : q;
+    in = in | predict;
+    float rp = dmm_law_velocity_inverse(in ? q : 1.0f);
+    float dp, fp = dmm_law_velocity_sat(rp, sat, &dp);
+    float d = mode == (int)DMM_FVP_CHORD ? fvp[2] : dp;
+    float vp = fp + d * (r - rp);
+    float min = predict ? DMM_FV_PREDICT_MIN : DMM_FV_PROJECT_MIN;
+    int take = in & (weight * dmm_absf(q - *fv_val) > min);
+    *fv_val = take ? vp : *fv_val;
+    *dfv = take || mode == (int)DMM_FVP_CHORD ? d : *dfv;
+    return take ? rp : r;
+}
+
 /* N = sigma_max A (a f_L(lambda) f_V(r) + f_P(lambda)), lambda = l / l_opt,
  * r = rate / (vmax l_opt). */
 static inline void dmm_bar_fibre(const dmm_bar *b, dmm_force_length fl, float act,
-                          int laws, dmm_bar_state *s)
+                          int laws, int fv_mode, float fv_ratio, float *fvp,
+                          dmm_bar_state *s)
 {
     float lam = s->len * b->inv_lopt;
     float dfl, dfp, dfv;
@@ -53,15 +104,28 @@ static inline void dmm_bar_fibre(const dmm_bar *b, dmm_force_length fl, float ac
     dfv = 0.0f;
     if (laws & (int)DMM_LAWS_FV) {
         float sat = (laws & (int)DMM_LAWS_KINKS) ? DMM_FV_KINK_SLOPE : 0.0f;
-        fv_val = dmm_law_velocity_sat(s->rate * b->inv_vmax, sat, &dfv);
+        float r = s->rate * b->inv_vmax, rp = r;
+        fv_val = dmm_law_velocity_sat(r, sat, &dfv);
+        if (fv_mode >= (int)DMM_FVP_CHORD) {
+            rp = dmm_bar_fv_project(r, act * fl_val, sat, fv_mode, fv_ratio, fvp, &fv_val,
+                                    &dfv);
+        }
+        if (fv_mode != (int)DMM_FVP_OFF) {
+            /* this iteration's linear model: about (rp, its f_V) */
+            fvp[0] = rp;
+            fvp[1] = fv_val - dfv * (r - rp);
+            fvp[2] = dfv;
+        }
     }
     s->force = b->stiff * (act * fl_val * fv_val + fp_val);
     s->k_len = b->stiff * (act * dfl * fv_val + dfp) * b->inv_lopt;
     s->k_rate = b->stiff * act * fl_val * dfv * b->inv_vmax;
 }
 
-static inline int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const float *u,
-                 const float *v, float act, int laws, dmm_bar_state *s)
+static inline int dmm_bar_eval_fvp(const dmm_bar *b, dmm_force_length fl,
+                                   const float *u, const float *v, float act,
+                                   int laws, int fv_mode, float fv_ratio,
+                                   float *fvp, dmm_bar_state *s)
 {
     uint32_t i = 2u * b->node[0];
     uint32_t j = 2u * b->node[1];
@@ -103,7 +167,7 @@ static inline int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const floa
     s->dv[1] = v[j + 1] - v[i + 1];
     s->rate = s->n[0] * s->dv[0] + s->n[1] * s->dv[1];
     if (is_fibre) {
-        dmm_bar_fibre(b, fl, act, laws, s);
+        dmm_bar_fibre(b, fl, act, laws, fv_mode, fv_ratio, fvp, s);
     } else if (b->law == (uint8_t)DMM_LAW_TOE) {
         float slope;
         float slack = (laws & (int)DMM_LAWS_KINKS) ? DMM_TOE_KINK_SLOPE : 0.0f;
@@ -116,6 +180,12 @@ static inline int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const floa
         s->k_rate = 0.0f;
     }
     return 0;
+}
+
+static inline int dmm_bar_eval(const dmm_bar *b, dmm_force_length fl, const float *u,
+                 const float *v, float act, int laws, dmm_bar_state *s)
+{
+    return dmm_bar_eval_fvp(b, fl, u, v, act, laws, (int)DMM_FVP_OFF, 1.0f, 0, s);
 }
 
 static inline void dmm_bar_tangent(const dmm_bar_state *s, float c_v, float kb[4])

@@ -100,7 +100,8 @@ uint32_t dmm_state_len(const dmm_model *m)
 
 /* Scratch: the history terms hv, ha (2 per node each), rhs, dz, the
  * inverse pivots, the Broyden updates (the last direction and DMM_BROYDEN_MAX pairs), the
- * Jacobian, the constraints' share of the reactions; everything in it is
+ * Jacobian, the constraints' share of the reactions, the fibres' f_V
+ * linearisation points (3 per bar); everything in it is
  * written in a step before it is read. */
 #define DMM_BRO_LEN (2u * DMM_BROYDEN_MAX + 1u) /* per unknown */
 uint32_t dmm_work_len(const dmm_model *m)
@@ -109,7 +110,7 @@ uint32_t dmm_work_len(const dmm_model *m)
         return 0u;
     }
     return 4u * (uint32_t)m->n_nodes + (3u + DMM_BRO_LEN) * (uint32_t)m->n_unknowns +
-           m->jac_len + (uint32_t)m->n_driven;
+           m->jac_len + (uint32_t)m->n_driven + 3u * (uint32_t)m->n_bars;
 }
 
 /* Index: pivots, the free DOFs and their unknowns (at most n_unknowns
@@ -136,12 +137,18 @@ void dmm_instance_constants(dmm_instance *s)
     dmm_lu_shape sh = dmm_asm_model_shape(s->model, 0);
     s->ic = dmm_integ_coefs(c);
     s->laws = 0u;
+    s->fv_mode = (uint8_t)DMM_FVP_OFF;
+    s->fv_ratio = 1.0f;
     if (c->velocity_dependence != 0u && c->integrator != (uint8_t)DMM_STATIC) {
         s->laws |= (uint8_t)DMM_LAWS_FV;
     }
     if (c->iterations != 0u) {
-        /* a fixed schedule: the kinks' slopes (dmm_law.h) */
-        s->laws |= (uint8_t)DMM_LAWS_KINKS;
+        /* a fixed schedule: the kinks' slopes (dmm_law.h) and the
+           force-velocity projection (dmm_bar.h) */
+        s->laws |= (uint8_t)(DMM_LAWS_KINKS | DMM_LAWS_PROJECT);
+        if (c->dt <= DMM_FV_PREDICT_MAX_DT) {
+            s->laws |= (uint8_t)DMM_LAWS_PREDICT;
+        }
     }
     s->tol_r = c->tol_residual > 0.0f ? c->tol_residual
                                       : DMM_DEFAULT_TOL_R * s->model->force_scale;
@@ -215,6 +222,7 @@ static void dmm_carve_work(dmm_instance *s, float *cur)
     s->inv_diag = dmm_take(&cur, m->n_unknowns);
     s->jac = dmm_take(&cur, m->jac_len);
     s->rc = dmm_take(&cur, m->n_driven);
+    s->fv_point = dmm_take(&cur, 3u * m->n_bars);
 }
 
 static void dmm_carve_index(dmm_instance *s, uint16_t *index)

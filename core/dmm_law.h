@@ -150,15 +150,21 @@ static inline float dmm_law_velocity_sat(float r, float sat_slope, float *deriv)
     float d = 5.0f / (den * den);
     float q = (neg ? 1.0f + r : 1.0f - r) / den;
     float f = neg ? q : 2.0f - q;
-    if (r <= -1.0f) {
-        d = sat_slope;
-        f = 0.0f;
-    } else if (r > 1.0f) {
-        d = sat_slope;
-        f = 2.0f;
-    }
-    *deriv = d;
+    int lo = r <= -1.0f, hi = r > 1.0f;
+    /* selected, not branched: the same instructions on every part */
+    f = lo ? 0.0f : f;
+    f = hi ? 2.0f : f;
+    *deriv = (lo | hi) ? sat_slope : d;
     return f;
+}
+
+/* The inverse of the law on its unsaturated range, q in (0, 2): the r
+ * with f_V(r) = q, r = (q - 1) / (1 + 4 min(q, 2 - q)) (both branches of
+ * the hyperbola solved for r). */
+static inline float dmm_law_velocity_inverse(float q)
+{
+    float p = q <= 1.0f ? q : 2.0f - q;
+    return (q - 1.0f) / (1.0f + 4.0f * p);
 }
 
 /* The law and its exact slope. */
@@ -186,5 +192,32 @@ static inline float dmm_law_velocity(float r, float *deriv)
  * (measured: Hill-built muscles at NC under a length within +-0.25 % at
  * random every tick, up to 57 of 2,000 ticks refused; none with it). */
 #define DMM_TOE_KINK_SLOPE (1.0f / DMM_LAW_TOE_E3)
+
+/* The fixed schedules' projection of a fibre's force-velocity iterate
+ * (core/dmm_bar.h, docs/model.md "The force-velocity projection") is
+ * taken where the last iteration's linear model of f_V and the law at the
+ * new iterate differ by more than this, in units of the fibre's maximum
+ * isometric force (a f_L |q - f_V(r)|): on a slow ramp it is never
+ * taken, and the iteration is plain Newton there. */
+#define DMM_FV_PROJECT_MIN 1.0e-3f
+
+/* The same for the first iteration's prediction (core/dmm_newton.c,
+ * dmm_newton_fv_predict): taken only where it moves a fibre's active force
+ * by more than this (in the same units), so that on a ramp the first
+ * iteration is plain Newton (at 1e-3 it was taken in the 8-panel muscle's
+ * first ramp ticks from rest, and the ramp went from 7e-5 to 2e-3 of the
+ * converged run; 0.02 to 0.1 did the same on the steps). */
+#define DMM_FV_PREDICT_MIN 0.05f
+
+/* ... and only where a step is short against the fibres' pull on the
+ * tissue in series, whose force the prediction keeps (s).  Measured with
+ * appendix B and the 8-panel muscle (bdf2, their schedules NC and NBB,
+ * docs/benchmarks.md's classes at each dt): classes met with / without
+ * the prediction 12 / 8 and 10 / 6 at 1 ms, 12 / 8 and 8 / 4 at 2 ms,
+ * 10 / 8 and 8 / 4 at 5 ms, 5 / 6 and 6 / 5 at 10 ms; at 25 ms (the
+ * thesis's step) the ramp went from 6e-5 to 1.2e-2 of the converged run
+ * with it (wilson, NBB): in 25 ms the tendon takes up most of a change of
+ * force. */
+#define DMM_FV_PREDICT_MAX_DT 0.005f
 
 #endif /* DMM_LAW_H */

@@ -215,6 +215,44 @@ dmm_outcome dmm_newton_judge(const dmm_instance *s, const dmm_asm_norms *n)
     return dmm_newton_classify(s, n);
 }
 
+/* How iteration k of kind (DMM_ITER_*) takes the fibres' f_V: the first
+ * (exact Newton: a schedule starts with one) about the prediction, a
+ * Broyden one plainly (its secant update needs the residual to be one
+ * function of the unknowns from iteration to iteration; measured, a
+ * projection there makes the 8-panel muscle's steps worse, docs/model.md),
+ * a chord or Newton one projected. */
+static dmm_fvp_mode dmm_newton_fv_mode(const dmm_instance *s, uint32_t kind, uint32_t k)
+{
+    if (!(s->laws & (uint8_t)DMM_LAWS_PROJECT)) {
+        return DMM_FVP_OFF;
+    }
+    if (k == 0u) {
+        return (s->laws & (uint8_t)DMM_LAWS_PREDICT) ? DMM_FVP_PREDICT : DMM_FVP_START;
+    }
+    if (kind == DMM_ITER_BROYDEN) {
+        return DMM_FVP_START;
+    }
+    return kind == DMM_ITER_NEWTON ? DMM_FVP_NEWTON : DMM_FVP_CHORD;
+}
+
+/* The first iteration's prediction of the fibres' f_V (DMM_FVP_PREDICT,
+ * core/dmm_bar.h): f_V(r) at the start iterate times a_t / act, the value
+ * that keeps a fibre's active force a f_L f_V through the step's change of
+ * activation (within the law's range [0, 2]).  The fibre is in series with
+ * elastic tissue, whose force cannot jump: activated from 0 to 1 the
+ * fibres shorten at nearly v_max at first (f_V near 0), relaxed they give.
+ * Starting Newton there instead of at f_V(r) (appendix B's step 0 -> 1:
+ * the fibres' r from 0 to -0.85 along the law's convex branch, five exact
+ * iterations) brings the tick of a jump of activation within reach of the
+ * schedule.  With the activation unchanged the ratio is 1 and nothing is
+ * predicted: a jump of the muscle-tendon length does move the tissue's
+ * force (keeping f_V there instead, 9 of 2,000 ticks of appendix B under
+ * random lengths were refused, tests/unit/test_tick_hostile.c). */
+static float dmm_newton_fv_ratio(const dmm_instance *s, float act)
+{
+    return act > 0.0f ? s->activation / act : 1.0f;
+}
+
 /* Exactly cfg.iterations updates, each as the schedule says (the device's
  * fixed schedule: the same work every step), then the residual at the
  * last iterate: here for Wilson, in the outputs of the committed state
@@ -224,10 +262,12 @@ static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n
     uint32_t k, updates = 0u;
     float alpha = 1.0f;
     dmm_outcome o;
+    s->fv_ratio = dmm_newton_fv_ratio(s, act);
     for (k = 0; k < s->cfg.iterations; k++) {
         uint32_t next = k + 1u < s->cfg.iterations
                             ? DMM_SCHEDULE_KIND(s->cfg.schedule, k + 1u)
                             : DMM_ITER_NEWTON;
+        s->fv_mode = (uint8_t)dmm_newton_fv_mode(s, DMM_SCHEDULE_KIND(s->cfg.schedule, k), k);
         o = dmm_newton_iterate(s, act, DMM_SCHEDULE_KIND(s->cfg.schedule, k), next, &updates,
                                &alpha, n);
         if (o != DMM_ASM_OK) {
@@ -238,6 +278,7 @@ static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n
         }
         s->info.iterations = (uint16_t)(k + 1u);
     }
+    s->fv_mode = (uint8_t)DMM_FVP_OFF; /* the committed state: the law's */
     if (dmm_integ_commits_solve(s)) {
         dmm_asm_trial_velocity(s); /* us, vs of the last iterate */
         return DMM_NEWTON_PENDING;
@@ -315,7 +356,9 @@ static dmm_outcome dmm_newton_converge(dmm_instance *s, float act,
     float best = 3.0e38f;
     uint32_t k, since_best = 0;
     int polished = 0;
-    dmm_outcome o = dmm_asm_eval(s, act, 1, n);
+    dmm_outcome o;
+    s->fv_mode = (uint8_t)DMM_FVP_OFF; /* exact Newton on the law itself */
+    o = dmm_asm_eval(s, act, 1, n);
     for (k = 0; o == DMM_ASM_OK; k++) {
         float scaled = dmm_newton_scaled(s, n);
         float merit = dmm_newton_merit(s, n);

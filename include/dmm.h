@@ -131,11 +131,35 @@ typedef enum {
  * force-velocity law (f_V = 1 without it: velocity dependence off, or
  * static); DMM_LAWS_KINKS the fixed schedules' slopes beyond the laws'
  * kinks (core/dmm_law.h: DMM_FV_KINK_SLOPE,
- * DMM_TOE_KINK_SLOPE) instead of 0. */
+ * DMM_TOE_KINK_SLOPE) instead of 0; DMM_LAWS_PROJECT the fixed
+ * schedules' force-velocity projection (core/dmm_bar.h), DMM_LAWS_PREDICT
+ * their first iteration's prediction (core/dmm_newton.c).  Set by
+ * dmm_init from the settings (the last three with a fixed count, the
+ * prediction only for dt <= DMM_FV_PREDICT_MAX_DT); a test or an
+ * experiment may clear one after init to measure what it does. */
 typedef enum {
     DMM_LAWS_FV = 1,
-    DMM_LAWS_KINKS = 2
+    DMM_LAWS_KINKS = 2,
+    DMM_LAWS_PROJECT = 4,
+    DMM_LAWS_PREDICT = 8
 } dmm_laws_flag;
+
+/* How a fixed-schedule iteration evaluates each fibre's force-velocity
+ * law (dmm_instance.fv_mode; core/dmm_bar.h): DMM_FVP_OFF the law at the
+ * iterate (host convergence, outputs); DMM_FVP_START the same, keeping
+ * the point and slope (a Broyden iteration); DMM_FVP_CHORD and
+ * DMM_FVP_NEWTON project the iterate onto the law along the last
+ * iteration's linear model, with that model's slope (chord) or the
+ * projected point's (exact Newton); DMM_FVP_PREDICT (a step's first
+ * iteration, exact Newton) takes the fibre about the point of the law
+ * that keeps its active force through a change of activation. */
+typedef enum {
+    DMM_FVP_OFF = 0,
+    DMM_FVP_START = 1,
+    DMM_FVP_CHORD = 2,
+    DMM_FVP_NEWTON = 3,
+    DMM_FVP_PREDICT = 4
+} dmm_fvp_mode;
 
 /* Unknown index of a DOF that is not an unknown (supported or driven). */
 #define DMM_FIXED (-1)
@@ -423,6 +447,8 @@ typedef struct {
     uint32_t jac_row;     /* Jacobian entry (r, c) is jac[r jac_row + c + jac_off] */
     uint32_t jac_off;
     uint8_t laws;         /* how the laws apply: dmm_laws_flag bits */
+    uint8_t fv_mode;      /* the iteration's dmm_fvp_mode (scratch) */
+    float fv_ratio;       /* the step's a_t / act, for DMM_FVP_PREDICT */
     /* state (dmm_storage.state): the committed state at time t ... */
     float t;              /* time of the committed state: steps x dt (s) */
     float activation;     /* a(t) */
@@ -456,6 +482,8 @@ typedef struct {
     float *jac;           /* [model->jac_len] */
     float *rhs;           /* [n_unknowns] */
     float *dz;            /* [n_unknowns] Newton correction */
+    float *fv_point;      /* [3 n_bars] a fibre's f_V linearisation of the
+                             last iteration: r, f_V(r), slope (core/dmm_bar.h) */
     float *inv_diag;      /* [n_unknowns] 1 / U's diagonal (dmm_lu.h) */
     float jac_scale;      /* the assembled Jacobian's pivot scale: max |a_ii|
                              and |grad V| (scratch of an iteration) */

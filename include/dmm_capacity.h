@@ -37,7 +37,7 @@
     (26 * DMM_MAX_NODES + 6 * DMM_MAX_PANELS + 4 * DMM_MAX_DOFS + 10 * DMM_MAX_BARS)
 #define DMM_MAX_WORK_LEN                                                       \
     (4 * DMM_MAX_NODES + 10 * DMM_MAX_UNKNOWNS + DMM_MAX_UNKNOWNS * DMM_MAX_UNKNOWNS + \
-     DMM_MAX_DOFS)
+     DMM_MAX_DOFS + 3 * DMM_MAX_BARS)
 #define DMM_MAX_INDEX_LEN (6 * DMM_MAX_UNKNOWNS)
 
 #if DMM_MAX_UNKNOWNS > 32000

@@ -158,9 +158,9 @@ static void test_pivot_scale(void **state)
 
 /* Of 200 ticks of a new pseudo-random activation every millisecond on
  * appendix B (bdf2), each taken with 12 exact Newton iterations, the number
- * left beyond 10x tolerance, with the force-velocity law in mode fv (the
- * instance's own after init, or forced). */
-static uint32_t sc_random_unconverged(int force_exact)
+ * left beyond 10x tolerance, with the laws applied as laws says
+ * (dmm_laws_flag bits, set over the instance's own after init). */
+static uint32_t sc_random_unconverged(uint8_t laws)
 {
     dmm_instance s;
     dmm_settings c;
@@ -171,10 +171,9 @@ static uint32_t sc_random_unconverged(int force_exact)
     c.iterations = 12;
     c.schedule = 0u;
     assert_int_equal(dmm_init(&s, &sc_in.model, &c, &mem), DMM_OK);
-    assert_int_equal(s.laws, DMM_LAWS_FV | DMM_LAWS_KINKS);
-    if (force_exact) {
-        s.laws = (uint8_t)DMM_LAWS_FV;
-    }
+    assert_int_equal(s.laws, DMM_LAWS_FV | DMM_LAWS_KINKS | DMM_LAWS_PROJECT |
+                                 (c.dt <= DMM_FV_PREDICT_MAX_DT ? DMM_LAWS_PREDICT : 0));
+    s.laws = laws;
     for (k = 1; k <= 200u; k++) {
         seed = seed * 1664525u + 1013904223u;
         assert_int_equal(dmm_step(&s, (float)(seed >> 8) * (1.0f / 16777216.0f)), DMM_OK);
@@ -192,12 +191,60 @@ static void test_saturated_fibres(void **state)
 {
     uint32_t exact, iter;
     (void)state;
-    exact = sc_random_unconverged(1);
-    iter = sc_random_unconverged(0);
+    exact = sc_random_unconverged((uint8_t)DMM_LAWS_FV);
+    iter = sc_random_unconverged((uint8_t)(DMM_LAWS_FV | DMM_LAWS_KINKS));
     print_message("random activation, 12 exact iterations: %u of 200 ticks unconverged with "
                   "the exact slope, %u with the kink's\n", (unsigned)exact, (unsigned)iter);
     assert_true(exact >= 50u);
     assert_true(iter * 5u <= exact);
+}
+
+/* Appendix B at 1 kHz (bdf2), activated from 0 to 1 in one tick, with
+ * three exact Newton iterations and the laws as given: the force after
+ * the tick against the run to convergence, relative to the converged
+ * force, and the step's outcome. */
+static double sc_step_up(uint8_t laws, uint8_t *outcome)
+{
+    dmm_instance s, conv;
+    dmm_settings c;
+    dmm_storage mem = dmm_test_mem(&sc_mem);
+    static dmm_test_storage conv_mem;
+    dmm_storage mc = dmm_test_mem(&conv_mem);
+    sc_load("examples/appendix-b");
+    c = sc_in.p.cfg;
+    c.iterations = 0;
+    c.schedule = 0u;
+    assert_int_equal(dmm_init(&conv, &sc_in.model, &c, &mc), DMM_OK);
+    assert_int_equal(dmm_step(&conv, 1.0f), DMM_OK);
+    assert_int_equal(conv.info.outcome, DMM_CONVERGED);
+    c.iterations = 3;
+    assert_int_equal(dmm_init(&s, &sc_in.model, &c, &mem), DMM_OK);
+    s.laws = laws;
+    assert_int_equal(dmm_step(&s, 1.0f), DMM_OK);
+    *outcome = s.info.outcome;
+    assert_true(isfinite(s.out.muscle_force) && conv.out.muscle_force > 0.0f);
+    return fabs((double)s.out.muscle_force - (double)conv.out.muscle_force) /
+           (double)conv.out.muscle_force;
+}
+
+/* The fixed count's force-velocity prediction and projection (core/dmm_bar.h,
+ * docs/model.md): without them three exact iterations leave the tick of
+ * the jump short of its solution (the fibres' speed along the law's convex
+ * branch needs five); with them the tick converges. */
+static void test_fv_projection(void **state)
+{
+    uint8_t with_o = 0u, plain_o = 0u;
+    double with = sc_step_up((uint8_t)(DMM_LAWS_FV | DMM_LAWS_KINKS | DMM_LAWS_PROJECT |
+                                       DMM_LAWS_PREDICT), &with_o);
+    double plain = sc_step_up((uint8_t)(DMM_LAWS_FV | DMM_LAWS_KINKS), &plain_o);
+    (void)state;
+    print_message("step 0 -> 1, 3 exact iterations: force %.3g of the converged one off with "
+                  "the projection (outcome %u), %.3g without (outcome %u)\n",
+                  with, (unsigned)with_o, plain, (unsigned)plain_o);
+    assert_true(with_o == DMM_CONVERGED);
+    assert_true(plain_o == DMM_NOT_CONVERGED);
+    assert_true(with <= 1e-4);
+    assert_true(plain >= 100.0 * with);
 }
 
 int main(void)
@@ -207,6 +254,7 @@ int main(void)
         cmocka_unit_test(test_fixed_point),
         cmocka_unit_test(test_pivot_scale),
         cmocka_unit_test(test_saturated_fibres),
+        cmocka_unit_test(test_fv_projection),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -39,16 +39,16 @@ extern "C" {
  *   class      start  refused (converged run's)  peak deviation  longest run > 1e-3 (ticks)
  *   ramp       rest         0 (0)        1.66e-05  0
  *   ramp       held         0 (0)        1.66e-05  0
- *   step-up    rest         0 (0)          0.0191  96
- *   step-up    held         0 (0)          0.0191  96
- *   step-down  rest         0 (0)           0.046  113
- *   step-down  held         0 (0)        1.09e-05  0
- *   step-mid   rest         0 (0)          0.0429  111
+ *   step-up    rest         0 (0)         0.00193  20
+ *   step-up    held         0 (0)         0.00193  20
+ *   step-down  rest         0 (0)          0.0077  65
+ *   step-down  held         0 (0)        9.19e-06  0
+ *   step-mid   rest         0 (0)          0.0123  69
  *   step-mid   held         0 (0)        3.13e-06  0
- *   random     rest         0 (0)          0.0476  122
- *   random     held         0 (0)        7.59e-06  0
- *   gait+noise rest         0 (0)           0.382  646
- *   gait+noise held         0 (0)           0.333  617
+ *   random     rest         0 (0)          0.0122  76
+ *   random     held         0 (0)        6.54e-06  0
+ *   gait+noise rest         0 (0)          0.0424  205
+ *   gait+noise held         0 (0)          0.0424  205
  */
 /* schedule = NC */
 #define ANKLE_GAS_SCHEDULE 0x00000004u
@@ -57,7 +57,7 @@ extern "C" {
  *   float ankle_gas_state[ANKLE_GAS_STATE_LEN], ankle_gas_work[ANKLE_GAS_WORK_LEN];
  *   uint16_t ankle_gas_index[ANKLE_GAS_INDEX_LEN]; */
 #define ANKLE_GAS_STATE_LEN 189u
-#define ANKLE_GAS_WORK_LEN 117u
+#define ANKLE_GAS_WORK_LEN 132u
 #define ANKLE_GAS_INDEX_LEN 36u
 
 /* Identity of the model (dmm_tick_model_hash): ankle_gas_config carries it,

@@ -39,16 +39,16 @@ extern "C" {
  *   class      start  refused (converged run's)  peak deviation  longest run > 1e-3 (ticks)
  *   ramp       rest         0 (0)        1.77e-05  0
  *   ramp       held         0 (0)        1.77e-05  0
- *   step-up    rest         0 (0)          0.0241  90
- *   step-up    held         0 (0)          0.0241  90
- *   step-down  rest         0 (0)          0.0541  111
- *   step-down  held         0 (0)        1.28e-05  0
- *   step-mid   rest         0 (0)          0.0512  100
+ *   step-up    rest         0 (0)         0.00156  12
+ *   step-up    held         0 (0)         0.00156  12
+ *   step-down  rest         0 (0)         0.00732  53
+ *   step-down  held         0 (0)        1.09e-05  0
+ *   step-mid   rest         0 (0)          0.0115  57
  *   step-mid   held         0 (0)        3.15e-06  0
- *   random     rest         0 (0)          0.0571  111
- *   random     held         0 (0)        9.45e-06  0
- *   gait+noise rest         0 (0)           0.395  713
- *   gait+noise held         0 (0)           0.395  642
+ *   random     rest         0 (0)          0.0114  63
+ *   random     held         0 (0)        8.01e-06  0
+ *   gait+noise rest         0 (0)          0.0113  93
+ *   gait+noise held         0 (0)          0.0113  93
  */
 /* schedule = NC */
 #define ANKLE_SOL_SCHEDULE 0x00000004u
@@ -57,7 +57,7 @@ extern "C" {
  *   float ankle_sol_state[ANKLE_SOL_STATE_LEN], ankle_sol_work[ANKLE_SOL_WORK_LEN];
  *   uint16_t ankle_sol_index[ANKLE_SOL_INDEX_LEN]; */
 #define ANKLE_SOL_STATE_LEN 189u
-#define ANKLE_SOL_WORK_LEN 117u
+#define ANKLE_SOL_WORK_LEN 132u
 #define ANKLE_SOL_INDEX_LEN 36u
 
 /* Identity of the model (dmm_tick_model_hash): ankle_sol_config carries it,

@@ -39,16 +39,16 @@ extern "C" {
  *   class      start  refused (converged run's)  peak deviation  longest run > 1e-3 (ticks)
  *   ramp       rest         0 (0)        6.88e-06  0
  *   ramp       held         0 (0)        6.88e-06  0
- *   step-up    rest         0 (0)          0.0246  60
- *   step-up    held         0 (0)          0.0246  60
- *   step-down  rest         0 (0)          0.0747  100
- *   step-down  held         0 (0)        1.49e-05  0
- *   step-mid   rest         0 (0)          0.0673  70
+ *   step-up    rest         0 (0)         0.00562  23
+ *   step-up    held         0 (0)         0.00562  23
+ *   step-down  rest         0 (0)          0.0183  57
+ *   step-down  held         0 (0)        1.03e-05  0
+ *   step-mid   rest         0 (0)           0.029  52
  *   step-mid   held         0 (0)        3.71e-06  0
- *   random     rest         0 (0)          0.0777  80
- *   random     held         0 (0)        1.03e-05  0
- *   gait+noise rest         0 (0)          0.0317  306
- *   gait+noise held         0 (0)          0.0197  235
+ *   random     rest         0 (0)          0.0299  59
+ *   random     held         0 (0)        9.59e-06  0
+ *   gait+noise rest         0 (0)          0.0108  43
+ *   gait+noise held         0 (0)          0.0107  43
  */
 /* schedule = NC */
 #define ANKLE_TA_SCHEDULE 0x00000004u
@@ -57,7 +57,7 @@ extern "C" {
  *   float ankle_ta_state[ANKLE_TA_STATE_LEN], ankle_ta_work[ANKLE_TA_WORK_LEN];
  *   uint16_t ankle_ta_index[ANKLE_TA_INDEX_LEN]; */
 #define ANKLE_TA_STATE_LEN 189u
-#define ANKLE_TA_WORK_LEN 117u
+#define ANKLE_TA_WORK_LEN 132u
 #define ANKLE_TA_INDEX_LEN 36u
 
 /* Identity of the model (dmm_tick_model_hash): ankle_ta_config carries it,

@@ -55,7 +55,7 @@ extern "C" {
  *   float appendix_b_state[APPENDIX_B_STATE_LEN], appendix_b_work[APPENDIX_B_WORK_LEN];
  *   uint16_t appendix_b_index[APPENDIX_B_INDEX_LEN]; */
 #define APPENDIX_B_STATE_LEN 158u
-#define APPENDIX_B_WORK_LEN 91u
+#define APPENDIX_B_WORK_LEN 103u
 #define APPENDIX_B_INDEX_LEN 30u
 
 /* Identity of the model (dmm_tick_model_hash): appendix_b_config carries it,

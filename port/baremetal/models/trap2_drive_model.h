@@ -37,18 +37,18 @@ extern "C" {
 /* The schedule NNNNNN (as given, or the fallback) at dt = 0.005 s, bdf2, against the run to convergence
  * (tools/bench/bench_proof.h; docs/benchmarks.md):
  *   class      start  refused (converged run's)  peak deviation  longest run > 1e-3 (ticks)
- *   ramp       rest         0 (0)        1.01e-06  0
- *   ramp       held         0 (0)        9.08e-07  0
+ *   ramp       rest         0 (0)        1.36e-06  0
+ *   ramp       held         0 (0)        1.05e-06  0
  *   step-up    rest         0 (0)         0.00523  11
  *   step-up    held         0 (0)        2.28e-06  0
  *   step-down  rest         0 (0)            1.11  21
  *   step-down  held         0 (0)            1.08  21
  *   step-mid   rest         0 (0)        9.41e-07  0
  *   step-mid   held         0 (0)        1.25e-06  0
- *   random     rest         0 (0)          0.0349  10
- *   random     held         0 (0)        1.69e-06  0
- *   gait+noise rest         0 (0)           0.418  79
- *   gait+noise held         0 (0)           0.452  79
+ *   random     rest         0 (0)        8.56e-07  0
+ *   random     held         0 (0)        1.87e-06  0
+ *   gait+noise rest         0 (0)        1.31e-06  0
+ *   gait+noise held         0 (0)        8.78e-07  0
  */
 /* schedule = NNNNNN */
 #define TRAP2_DRIVE_SCHEDULE 0x00000000u
@@ -57,7 +57,7 @@ extern "C" {
  *   float trap2_drive_state[TRAP2_DRIVE_STATE_LEN], trap2_drive_work[TRAP2_DRIVE_WORK_LEN];
  *   uint16_t trap2_drive_index[TRAP2_DRIVE_INDEX_LEN]; */
 #define TRAP2_DRIVE_STATE_LEN 277u
-#define TRAP2_DRIVE_WORK_LEN 293u
+#define TRAP2_DRIVE_WORK_LEN 317u
 #define TRAP2_DRIVE_INDEX_LEN 72u
 
 /* Identity of the model (dmm_tick_model_hash): trap2_drive_config carries it,
