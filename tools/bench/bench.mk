@@ -18,8 +18,16 @@ $(BENCH_HOST): tools/bench/bench_host.c tools/bench/dmm_baseline.c \
 	$(Q)$(CC) $(CPPFLAGS) -Itools/bench $(HOST_CFLAGS) tools/bench/bench_host.c \
 	    tools/bench/dmm_baseline.c $(BENCH_SHARED) $(HOST_LIBS) $(LDLIBS) -o $@
 
+# A measurement of hostile muscle-tendon lengths (tools/bench/hostile.sh,
+# docs/robustness.md); built by make bench and test-bins, run by hand.
+BENCH_HOSTILE := $(BENCH_DIR)/hostile
+$(BENCH_HOSTILE): tools/bench/hostile.c $(HOST_LIBS)
+	@mkdir -p $(dir $@)
+	@$(if $(V),,echo "  LD      $@")
+	$(Q)$(CC) $(CPPFLAGS) $(HOST_CFLAGS) tools/bench/hostile.c $(HOST_LIBS) $(LDLIBS) -o $@
+
 .PHONY: bench
-bench: deps $(BENCH_HOST) $(BUILD)/dmm-mkmuscle $(BUILD)/dmmgen \
+bench: deps $(BENCH_HOST) $(BENCH_HOSTILE) $(BUILD)/dmm-mkmuscle $(BUILD)/dmmgen \
        $(FW_LIBCORE) $(FW_DIR)/obj/port/baremetal/dmm_tick.o \
        $(FW_DIR)/obj/port/baremetal/cm4/startup.o $(FW_DIR)/obj/port/common/dmm_csv.o \
        $(BUILD)/ankle
@@ -28,7 +36,7 @@ bench: deps $(BENCH_HOST) $(BUILD)/dmm-mkmuscle $(BUILD)/dmmgen \
 	    tools/bench/bench.sh $(BUILD)
 
 # tests/cli/test_bench.sh runs bench_host on small models in make check.
-test-bins: $(BENCH_HOST)
+test-bins: $(BENCH_HOST) $(BENCH_HOSTILE)
 
 # dmmgen proves the schedule it chooses with the benchmark's classes on
 # the host (tools/dmmgen.c, tools/bench/bench_proof.h).
