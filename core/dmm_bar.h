@@ -68,23 +68,23 @@ static inline void dmm_bar_tangent(const dmm_bar_state *s, float c_v,
  * prediction q = f_V(r) ratio, ratio = a_t / act (core/dmm_newton.c,
  * dmm_newton_fv_ratio), within [0, 2], with the threshold
  * DMM_FV_PREDICT_MIN. */
-static inline float dmm_bar_fv_project(float r, float weight, float sat, int mode,
-                                       float ratio, float *fvp, float *fv_val,
-                                       float *dfv)
+static inline float dmm_bar_fv_project(float r, float weight, int mode, float ratio,
+                                       const float *fvp, float *fv_val, float *dfv)
 {
     int predict = mode == (int)DMM_FVP_PREDICT;
     /* the prediction's f_V (core/dmm_newton.c, dmm_newton_fv_ratio), or
        the last linear model's at r */
     float q = predict ? *fv_val * ratio : fvp[1] + fvp[2] * (r - fvp[0]);
     int in = (q > 0.0f) & (q < 2.0f);
+    float dp, rp, d, vp, min;
+    int take;
     q = predict ? (q > 0.0f ? (q < 2.0f ? q : 2.0f) : 0.0f) : q;
     in = in | predict;
-    float rp = dmm_law_velocity_inverse(in ? q : 1.0f);
-    float dp, fp = dmm_law_velocity_sat(rp, sat, &dp);
-    float d = mode == (int)DMM_FVP_CHORD ? fvp[2] : dp;
-    float vp = fp + d * (r - rp);
-    float min = predict ? DMM_FV_PREDICT_MIN : DMM_FV_PROJECT_MIN;
-    int take = in & (weight * dmm_absf(q - *fv_val) > min);
+    rp = dmm_law_velocity_inverse(in ? q : 1.0f, &dp);
+    d = mode == (int)DMM_FVP_CHORD ? fvp[2] : dp;
+    vp = q + d * (r - rp); /* f_V(r_p) = q */
+    min = predict ? DMM_FV_PREDICT_MIN : DMM_FV_PROJECT_MIN;
+    take = in & (weight * dmm_absf(q - *fv_val) > min);
     *fv_val = take ? vp : *fv_val;
     *dfv = take || mode == (int)DMM_FVP_CHORD ? d : *dfv;
     return take ? rp : r;
@@ -107,8 +107,7 @@ static inline void dmm_bar_fibre(const dmm_bar *b, dmm_force_length fl, float ac
         float r = s->rate * b->inv_vmax, rp = r;
         fv_val = dmm_law_velocity_sat(r, sat, &dfv);
         if (fv_mode >= (int)DMM_FVP_CHORD) {
-            rp = dmm_bar_fv_project(r, act * fl_val, sat, fv_mode, fv_ratio, fvp, &fv_val,
-                                    &dfv);
+            rp = dmm_bar_fv_project(r, act * fl_val, fv_mode, fv_ratio, fvp, &fv_val, &dfv);
         }
         if (fv_mode != (int)DMM_FVP_OFF) {
             /* this iteration's linear model: about (rp, its f_V) */

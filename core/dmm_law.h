@@ -158,13 +158,18 @@ static inline float dmm_law_velocity_sat(float r, float sat_slope, float *deriv)
     return f;
 }
 
-/* The inverse of the law on its unsaturated range, q in (0, 2): the r
- * with f_V(r) = q, r = (q - 1) / (1 + 4 min(q, 2 - q)) (both branches of
- * the hyperbola solved for r). */
-static inline float dmm_law_velocity_inverse(float q)
+/* The inverse of the law on [0, 2]: the r with f_V(r) = q,
+ * r = (q - 1) / (1 + 4 p), p = min(q, 2 - q) (both branches of the
+ * hyperbola solved for r), and the law's slope there, *deriv =
+ * (1 + 4 p)^2 / 5 (5 / den^2 with den = 1 + 4 |r| = 5 / (1 + 4 p)): one
+ * division.  At q = 0 and 2 (r = -1 and 1) the slope is the kinks',
+ * 1/5. */
+static inline float dmm_law_velocity_inverse(float q, float *deriv)
 {
     float p = q <= 1.0f ? q : 2.0f - q;
-    return (q - 1.0f) / (1.0f + 4.0f * p);
+    float w = 1.0f + 4.0f * p;
+    *deriv = 0.2f * w * w;
+    return (q - 1.0f) / w;
 }
 
 /* The law and its exact slope. */

@@ -215,12 +215,25 @@ dmm_outcome dmm_newton_judge(const dmm_instance *s, const dmm_asm_norms *n)
     return dmm_newton_classify(s, n);
 }
 
+/* 1 when an iteration after k projects (is not a Broyden one). */
+static int dmm_newton_projects_later(const dmm_instance *s, uint32_t k)
+{
+    uint32_t j;
+    for (j = k + 1u; j < s->cfg.iterations; j++) {
+        if (DMM_SCHEDULE_KIND(s->cfg.schedule, j) != DMM_ITER_BROYDEN) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
 /* How iteration k of kind (DMM_ITER_*) takes the fibres' f_V: the first
  * (exact Newton: a schedule starts with one) about the prediction, a
  * Broyden one plainly (its secant update needs the residual to be one
  * function of the unknowns from iteration to iteration; measured, a
  * projection there makes the 8-panel muscle's steps worse, docs/model.md),
- * a chord or Newton one projected. */
+ * keeping its linearisation only for a later iteration that projects, a
+ * chord or Newton one projected. */
 static dmm_fvp_mode dmm_newton_fv_mode(const dmm_instance *s, uint32_t kind, uint32_t k)
 {
     if (!(s->laws & (uint8_t)DMM_LAWS_PROJECT)) {
@@ -230,7 +243,7 @@ static dmm_fvp_mode dmm_newton_fv_mode(const dmm_instance *s, uint32_t kind, uin
         return (s->laws & (uint8_t)DMM_LAWS_PREDICT) ? DMM_FVP_PREDICT : DMM_FVP_START;
     }
     if (kind == DMM_ITER_BROYDEN) {
-        return DMM_FVP_START;
+        return dmm_newton_projects_later(s, k) ? DMM_FVP_START : DMM_FVP_OFF;
     }
     return kind == DMM_ITER_NEWTON ? DMM_FVP_NEWTON : DMM_FVP_CHORD;
 }

@@ -381,6 +381,29 @@ static void test_velocity_iter_slope(void **state)
     assert_close(d, (double)DMM_FV_KINK_SLOPE, 0.0, 8.0 * EPS);
 }
 
+/* The projection's inverse (dmm_law_velocity_inverse): over [0, 2] the
+ * law at the inverse is q again and its slope there is the one returned
+ * (both branches, the ends at the kinks, 0.2); the law is increasing, so
+ * the inverse is too. */
+static void test_velocity_inverse(void **state)
+{
+    float last = -2.0f;
+    int k;
+    (void)state;
+    for (k = 0; k <= 200; k++) {
+        float q = 0.01f * (float)k, d, dl;
+        float r = dmm_law_velocity_inverse(q, &d);
+        float f = dmm_law_velocity_sat(r, DMM_FV_KINK_SLOPE, &dl);
+        assert_true(r >= -1.0f && r <= 1.0f && r > last);
+        assert_close(f, q, 4.0 * EPS, 0.0);
+        assert_close(d, dl, 0.0, 8.0 * EPS);
+        last = r;
+    }
+    assert_true(dmm_law_velocity_inverse(0.0f, &last) == -1.0f && last == 0.2f);
+    assert_true(dmm_law_velocity_inverse(1.0f, &last) == 0.0f && last == 5.0f);
+    assert_true(dmm_law_velocity_inverse(2.0f, &last) == 1.0f);
+}
+
 /* The toe law for the fixed schedules (dmm_law_toe_sat with
  * DMM_TOE_KINK_SLOPE): the same force everywhere, the same slope where
  * taut, the kink's where slack, and that is the toe's own slope at 0+. */
@@ -534,6 +557,7 @@ int main(void)
         cmocka_unit_test(test_passive_continuous_at_knee),
         cmocka_unit_test(test_passive_derivative_fd),
         cmocka_unit_test(test_velocity_known_points),
+        cmocka_unit_test(test_velocity_inverse),
         cmocka_unit_test(test_velocity_saturation),
         cmocka_unit_test(test_velocity_slope_at_zero),
         cmocka_unit_test(test_velocity_iter_slope),

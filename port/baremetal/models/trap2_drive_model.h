@@ -37,18 +37,18 @@ extern "C" {
 /* The schedule NNNNNN (as given, or the fallback) at dt = 0.005 s, bdf2, against the run to convergence
  * (tools/bench/bench_proof.h; docs/benchmarks.md):
  *   class      start  refused (converged run's)  peak deviation  longest run > 1e-3 (ticks)
- *   ramp       rest         0 (0)        1.36e-06  0
+ *   ramp       rest         0 (0)        1.29e-06  0
  *   ramp       held         0 (0)        1.05e-06  0
  *   step-up    rest         0 (0)         0.00523  11
  *   step-up    held         0 (0)        2.28e-06  0
  *   step-down  rest         0 (0)            1.11  21
  *   step-down  held         0 (0)            1.08  21
- *   step-mid   rest         0 (0)        9.41e-07  0
- *   step-mid   held         0 (0)        1.25e-06  0
- *   random     rest         0 (0)        8.56e-07  0
- *   random     held         0 (0)        1.87e-06  0
- *   gait+noise rest         0 (0)        1.31e-06  0
- *   gait+noise held         0 (0)        8.78e-07  0
+ *   step-mid   rest         0 (0)        5.64e-07  0
+ *   step-mid   held         0 (0)         1.1e-06  0
+ *   random     rest         0 (0)        1.23e-06  0
+ *   random     held         0 (0)        1.52e-06  0
+ *   gait+noise rest         0 (0)         1.2e-06  0
+ *   gait+noise held         0 (0)        8.94e-07  0
  */
 /* schedule = NNNNNN */
 #define TRAP2_DRIVE_SCHEDULE 0x00000000u
