@@ -78,7 +78,7 @@ static inline float dmm_bar_fv_project(float r, float weight, int mode, float ra
     int in = (q > 0.0f) & (q < 2.0f);
     float dp, rp, d, vp, min;
     int take;
-    q = predict ? (q > 0.0f ? (q < 2.0f ? q : 2.0f) : 0.0f) : q;
+    q = predict && q > 2.0f ? 2.0f : q; /* the prediction is >= 0 */
     in = in | predict;
     rp = dmm_law_velocity_inverse(in ? q : 1.0f, &dp);
     d = mode == (int)DMM_FVP_CHORD ? fvp[2] : dp;

@@ -336,6 +336,7 @@ dmm_status dmm_reset_inputs(dmm_instance *s, const dmm_inputs *in)
     s->next = t;
     s->activation = activation;
     s->excitation = activation;
+    s->relaxed = 1u;
     return DMM_OK;
 }
 

@@ -260,10 +260,19 @@ static dmm_fvp_mode dmm_newton_fv_mode(const dmm_instance *s, uint32_t kind, uin
  * schedule.  With the activation unchanged the ratio is 1 and nothing is
  * predicted: a jump of the muscle-tendon length does move the tissue's
  * force (keeping f_V there instead, 9 of 2,000 ticks of appendix B under
- * random lengths were refused, tests/unit/test_tick_hostile.c). */
+ * random lengths were refused, tests/unit/test_tick_hostile.c).  From a
+ * reset at rest (dmm_reset_inputs) the tissue carries no force whatever
+ * the activation given there: the first step is a step from 0, ratio 0
+ * (the benchmark's classes from rest: 75 -> 87 of 120 runs meet the
+ * deviation rule).  Only a rising activation is predicted: a falling one
+ * predicts the fibres giving at up to v_max, which no class gained from,
+ * and the 32-panel muscle's random class then refused a tick where the
+ * muscle had gone slack. */
 static float dmm_newton_fv_ratio(const dmm_instance *s, float act)
 {
-    return act > 0.0f ? s->activation / act : 1.0f;
+    float a_t = s->relaxed ? 0.0f : s->activation;
+    float ratio = a_t / (act > 0.0f ? act : 1.0f); /* always divided: same cost */
+    return act > a_t ? ratio : 1.0f;
 }
 
 /* Exactly cfg.iterations updates, each as the schedule says (the device's

@@ -63,6 +63,7 @@ static void dmm_step_commit(dmm_instance *s, const dmm_inputs *in, float act)
     s->next = t;
     s->activation = act;
     s->excitation = in->excitation;
+    s->relaxed = 0u;
     for (k = 0; in->drive != 0 && k < m->n_driven; k++) {
         s->drive[k] = in->drive[k];
     }

@@ -449,6 +449,9 @@ typedef struct {
     uint8_t laws;         /* how the laws apply: dmm_laws_flag bits */
     uint8_t fv_mode;      /* the iteration's dmm_fvp_mode (scratch) */
     float fv_ratio;       /* the step's a_t / act, for DMM_FVP_PREDICT */
+    uint8_t relaxed;      /* 1 from a reset at rest until a step commits:
+                             the fibres carry no active force yet, whatever
+                             the activation (core/dmm_newton.c) */
     /* state (dmm_storage.state): the committed state at time t ... */
     float t;              /* time of the committed state: steps x dt (s) */
     float activation;     /* a(t) */

@@ -203,7 +203,18 @@ static void test_saturated_fibres(void **state)
  * three exact Newton iterations and the laws as given: the force after
  * the tick against the run to convergence, relative to the converged
  * force, and the step's outcome. */
+static double sc_step_up_from(uint8_t laws, float a0, int relaxed, uint8_t *outcome);
+static uint16_t sc_iters = 3u;  /* the fixed count of sc_step_up_from */
+static uint32_t sc_sched = 0u;  /* and its schedule (0: exact Newton) */
+
 static double sc_step_up(uint8_t laws, uint8_t *outcome)
+{
+    return sc_step_up_from(laws, 0.0f, 1, outcome);
+}
+
+/* The same from a reset at rest with activation a0 (dmm_reset_inputs),
+ * the instance's relaxed flag then set to relaxed. */
+static double sc_step_up_from(uint8_t laws, float a0, int relaxed, uint8_t *outcome)
 {
     dmm_instance s, conv;
     dmm_settings c;
@@ -215,11 +226,16 @@ static double sc_step_up(uint8_t laws, uint8_t *outcome)
     c.iterations = 0;
     c.schedule = 0u;
     assert_int_equal(dmm_init(&conv, &sc_in.model, &c, &mc), DMM_OK);
+    assert_int_equal(dmm_reset(&conv, a0), DMM_OK);
     assert_int_equal(dmm_step(&conv, 1.0f), DMM_OK);
     assert_int_equal(conv.info.outcome, DMM_CONVERGED);
-    c.iterations = 3;
+    c.iterations = sc_iters;
+    c.schedule = sc_sched;
     assert_int_equal(dmm_init(&s, &sc_in.model, &c, &mem), DMM_OK);
+    assert_int_equal(dmm_reset(&s, a0), DMM_OK);
+    assert_int_equal(s.relaxed, 1);
     s.laws = laws;
+    s.relaxed = (uint8_t)relaxed;
     assert_int_equal(dmm_step(&s, 1.0f), DMM_OK);
     *outcome = s.info.outcome;
     assert_true(isfinite(s.out.muscle_force) && conv.out.muscle_force > 0.0f);
@@ -247,6 +263,32 @@ static void test_fv_projection(void **state)
     assert_true(plain >= 100.0 * with);
 }
 
+/* A reset at rest with the activation already 1 (dmm_reset_inputs: the
+ * geometry at rest, no force in the tissue) is a step from 0 for the
+ * prediction (dmm_instance.relaxed): at appendix B's default schedule
+ * (NC) the first tick is then within the benchmark's 1e-2 of the
+ * converged force (measured 4.6e-3); taken as a state that carries the
+ * activation's force, it is 0.29 off. */
+static void test_reset_at_rest_predicts(void **state)
+{
+    const uint8_t all = (uint8_t)(DMM_LAWS_FV | DMM_LAWS_KINKS | DMM_LAWS_PROJECT |
+                                  DMM_LAWS_PREDICT);
+    uint8_t o_relaxed = 0u, o_held = 0u;
+    double relaxed, held;
+    (void)state;
+    sc_iters = 2u;
+    sc_sched = DMM_ITER_CHORD << 2u; /* NC */
+    relaxed = sc_step_up_from(all, 1.0f, 1, &o_relaxed);
+    held = sc_step_up_from(all, 1.0f, 0, &o_held);
+    sc_iters = 3u;
+    sc_sched = 0u;
+    print_message("reset at rest with a = 1, NC: %.3g off (outcome %u) as a step from 0, "
+                  "%.3g (outcome %u) without\n",
+                  relaxed, (unsigned)o_relaxed, held, (unsigned)o_held);
+    assert_true(relaxed <= 1e-2);
+    assert_true(held >= 10.0 * relaxed);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -255,6 +297,7 @@ int main(void)
         cmocka_unit_test(test_pivot_scale),
         cmocka_unit_test(test_saturated_fibres),
         cmocka_unit_test(test_fv_projection),
+        cmocka_unit_test(test_reset_at_rest_predicts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

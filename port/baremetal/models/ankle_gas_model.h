@@ -41,11 +41,11 @@ extern "C" {
  *   ramp       held         0 (0)        1.66e-05  0
  *   step-up    rest         0 (0)         0.00193  20
  *   step-up    held         0 (0)         0.00193  20
- *   step-down  rest         0 (0)          0.0077  65
+ *   step-down  rest         0 (0)        0.000212  0
  *   step-down  held         0 (0)        9.19e-06  0
- *   step-mid   rest         0 (0)          0.0123  69
+ *   step-mid   rest         0 (0)        0.000182  0
  *   step-mid   held         0 (0)        3.13e-06  0
- *   random     rest         0 (0)          0.0122  76
+ *   random     rest         0 (0)        0.000129  0
  *   random     held         0 (0)        6.54e-06  0
  *   gait+noise rest         0 (0)          0.0424  205
  *   gait+noise held         0 (0)          0.0424  205

@@ -41,11 +41,11 @@ extern "C" {
  *   ramp       held         0 (0)        1.77e-05  0
  *   step-up    rest         0 (0)         0.00156  12
  *   step-up    held         0 (0)         0.00156  12
- *   step-down  rest         0 (0)         0.00732  53
+ *   step-down  rest         0 (0)        5.98e-05  0
  *   step-down  held         0 (0)        1.09e-05  0
- *   step-mid   rest         0 (0)          0.0115  57
+ *   step-mid   rest         0 (0)        0.000122  0
  *   step-mid   held         0 (0)        3.15e-06  0
- *   random     rest         0 (0)          0.0114  63
+ *   random     rest         0 (0)         8.6e-05  0
  *   random     held         0 (0)        8.01e-06  0
  *   gait+noise rest         0 (0)          0.0113  93
  *   gait+noise held         0 (0)          0.0113  93

@@ -41,11 +41,11 @@ extern "C" {
  *   ramp       held         0 (0)        6.88e-06  0
  *   step-up    rest         0 (0)         0.00562  23
  *   step-up    held         0 (0)         0.00562  23
- *   step-down  rest         0 (0)          0.0183  57
+ *   step-down  rest         0 (0)        0.000261  0
  *   step-down  held         0 (0)        1.03e-05  0
- *   step-mid   rest         0 (0)           0.029  52
+ *   step-mid   rest         0 (0)         0.00139  5
  *   step-mid   held         0 (0)        3.71e-06  0
- *   random     rest         0 (0)          0.0299  59
+ *   random     rest         0 (0)         0.00113  2
  *   random     held         0 (0)        9.59e-06  0
  *   gait+noise rest         0 (0)          0.0108  43
  *   gait+noise held         0 (0)          0.0107  43

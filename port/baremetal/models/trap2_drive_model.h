@@ -43,11 +43,11 @@ extern "C" {
  *   step-up    held         0 (0)        2.28e-06  0
  *   step-down  rest         0 (0)            1.11  21
  *   step-down  held         0 (0)            1.08  21
- *   step-mid   rest         0 (0)        5.64e-07  0
+ *   step-mid   rest         0 (0)        7.75e-07  0
  *   step-mid   held         0 (0)         1.1e-06  0
- *   random     rest         0 (0)        1.23e-06  0
+ *   random     rest         0 (0)        1.34e-06  0
  *   random     held         0 (0)        1.52e-06  0
- *   gait+noise rest         0 (0)         1.2e-06  0
+ *   gait+noise rest         0 (0)        1.05e-06  0
  *   gait+noise held         0 (0)        8.94e-07  0
  */
 /* schedule = NNNNNN */
