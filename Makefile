@@ -53,7 +53,7 @@ MODELS_INC := -Iinclude -Iport/baremetal/models
 HOST_INC := -Iinclude -Iport/host
 TOOL_INC := -Iinclude -Iport/host -Iport/baremetal/models
 TEST_INC := -Iinclude -Icore -Icore/builder -Iport/host -Iport/baremetal/models \
-            -Iport/baremetal/cm4 -Itests/unit
+            -Iport/baremetal/cm4 -Itests/unit -Itools/bench
 # Everything, for the programs that look inside (tests, benchmarks, fuzzer).
 CPPFLAGS := $(TEST_INC)
 
@@ -76,7 +76,7 @@ HOST_LIBS := $(LIBHOST) $(LIBBUILDER) $(LIBTICK) $(LIBCORE)
 all: $(BUILD)/dmm tools $(BUILD)/ankle
 
 ALL_HEADERS := $(wildcard include/*.h core/*.h core/builder/*.h port/*/*.h \
-                 port/baremetal/models/*.h tests/unit/*.h)
+                 port/baremetal/models/*.h tests/unit/*.h tools/bench/*.h)
 
 # compile_rule DIR, INCLUDES, FLAGS: objects of DIR/*.c.  Make takes the
 # rule with the longest matching stem first, so core/builder/ and
@@ -187,6 +187,9 @@ $(BUILD)/tests/%: $(BUILD)/obj/tests/unit/%.o $(TEST_UTIL) $(LIBHOST) $(LIBBUILD
 	@mkdir -p $(dir $@)
 	@$(if $(V),,echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS) $^ -lcmocka $(LDLIBS) -o $@
+
+# The hostile length classes, shared with tools/bench/hostile.c.
+$(BUILD)/tests/test_tick_hostile: $(BUILD)/obj/tools/bench/hostile_classes.o
 
 test-bins: $(UNIT_BIN) $(XFAIL_BIN) $(BUILD)/dmm tools $(BUILD)/ankle
 

@@ -21,10 +21,12 @@ $(BENCH_HOST): tools/bench/bench_host.c tools/bench/dmm_baseline.c \
 # A measurement of hostile muscle-tendon lengths (tools/bench/hostile.sh,
 # docs/robustness.md); built by make bench and test-bins, run by hand.
 BENCH_HOSTILE := $(BENCH_DIR)/hostile
-$(BENCH_HOSTILE): tools/bench/hostile.c $(HOST_LIBS)
+$(BENCH_HOSTILE): tools/bench/hostile.c tools/bench/hostile_classes.c \
+                  tools/bench/hostile_classes.h $(HOST_LIBS)
 	@mkdir -p $(dir $@)
 	@$(if $(V),,echo "  LD      $@")
-	$(Q)$(CC) $(CPPFLAGS) $(HOST_CFLAGS) tools/bench/hostile.c $(HOST_LIBS) $(LDLIBS) -o $@
+	$(Q)$(CC) $(CPPFLAGS) $(HOST_CFLAGS) tools/bench/hostile.c tools/bench/hostile_classes.c \
+	    $(HOST_LIBS) $(LDLIBS) -o $@
 
 .PHONY: bench
 bench: deps $(BENCH_HOST) $(BENCH_HOSTILE) $(BUILD)/dmm-mkmuscle $(BUILD)/dmmgen \

@@ -1,7 +1,8 @@
 /*
  * hostile.c - a muscle driven by its muscle-tendon length through the
- * tick API (dmm_tick_step_mtu) under seven classes of valid but harsh
- * inputs, 2,000 ticks at 1 kHz with bdf2 each, counting the ticks the
+ * tick API (dmm_tick_step_mtu) under the seven classes of valid but harsh
+ * inputs of hostile_classes.h (the ones tests/unit/test_tick_hostile.c
+ * asserts on for three muscles), 2,000 ticks at 1 kHz with bdf2 each, counting the ticks the
  * device solver refuses.  A measurement for docs/model.md and
  * docs/robustness.md (tools/bench/hostile.sh runs it over a set of
  * muscles), not a test: the benchmark's classes (bench_classes.h) are
@@ -20,76 +21,15 @@
 #include <string.h>
 
 #include "dmm_reader.h"
+#include "hostile_classes.h"
 #include "dmm_tick.h"
 
 #define HS_TICKS 2000
-#define HS_CLASSES 7
 
 static dmm_input hs_in;
 static float hs_state[DMM_MAX_STATE_LEN], hs_work[DMM_MAX_WORK_LEN];
 static uint16_t hs_index[DMM_MAX_INDEX_LEN];
 static dmm_tick hs_tick;
-static uint32_t hs_seed;
-
-static const char *const hs_name[HS_CLASSES] = {
-    "gait+noise",   /* +-5 % at 1 Hz, 0.5 % noise; excitation 0.5 +- 0.4, 0.1 noise */
-    "steps-2%",     /* the length stepped by 2 % every 0.1 s, excitation 1 / 0.1 */
-    "stretch-10ms", /* stretched 10 % in 10 ms at full excitation */
-    "jumps-5%",     /* length within +-5 % and excitation at random every tick */
-    "random-1.5%",  /* length within +-1.5 % and excitation at random every tick */
-    "shorten-20ms", /* shortened 20 % in 20 ms at full excitation, then held */
-    "stretch-relax" /* stretched 8 % in 5 ms, excitation off at 1 s */
-};
-
-static float hs_rand(void) /* uniform in [0, 1) */
-{
-    hs_seed = hs_seed * 1664525u + 1013904223u;
-    return (float)(hs_seed >> 8) * (1.0f / 16777216.0f);
-}
-
-static float hs_ramp(float t, float t0, float width)
-{
-    float x = (t - t0) / width;
-    return x < 0.0f ? 0.0f : (x > 1.0f ? 1.0f : x);
-}
-
-static void hs_input(int cls, int k, float l0, float *len, float *x)
-{
-    float t = (float)k * 0.001f;
-    *len = l0;
-    *x = 0.5f;
-    switch (cls) {
-    case 0:
-        *len = l0 * (1.0f + 0.05f * sinf(6.2831853f * t) + 0.005f * (hs_rand() - 0.5f));
-        *x = 0.5f + 0.4f * cosf(6.2831853f * t) + 0.1f * (hs_rand() - 0.5f);
-        break;
-    case 1:
-        *len = l0 * (1.0f + 0.02f * (float)((k / 100) % 3 - 1));
-        *x = (k / 150) % 2 != 0 ? 1.0f : 0.1f;
-        break;
-    case 2:
-        *len = l0 * (1.0f + 0.1f * hs_ramp(t, 0.5f, 0.01f));
-        *x = 1.0f;
-        break;
-    case 3:
-        *len = l0 * (1.0f + 0.1f * (hs_rand() - 0.5f));
-        *x = hs_rand();
-        break;
-    case 4:
-        *len = l0 * (1.0f + 0.03f * (hs_rand() - 0.5f));
-        *x = hs_rand();
-        break;
-    case 5:
-        *len = l0 * (1.0f - 0.2f * hs_ramp(t, 0.5f, 0.02f));
-        *x = 1.0f;
-        break;
-    default:
-        *len = l0 * (1.0f + 0.08f * hs_ramp(t, 0.2f, 0.005f));
-        *x = t < 1.0f ? 1.0f : 0.0f;
-        break;
-    }
-    *x = *x < 0.0f ? 0.0f : (*x > 1.0f ? 1.0f : *x);
-}
 
 /* The schedule word of a string of N, C and B (dmm.h's DMM_ITER_*). */
 static int hs_schedule(const char *w, uint32_t *sched)
@@ -117,19 +57,20 @@ static int hs_class(int cls, const char *w, uint32_t sched)
     dmm_tick_config c = dmm_tick_config_default(0.001f, (uint16_t)strlen(w));
     float l0 = fabsf(hs_in.model.muscle_len0), fmax = 0.0f;
     int k, refused = 0, first = -1, notconv = 0;
+    hostile_gen g;
     c.core = hs_in.p.cfg;
     c.core.dt = 0.001f;
     c.core.integrator = (uint8_t)DMM_BDF2;
     c.core.iterations = (uint16_t)strlen(w);
     c.core.schedule = sched;
-    hs_seed = 777u + (uint32_t)cls;
+    hostile_start(&g, cls);
     if (dmm_tick_init(&hs_tick, &hs_in.model, &c, &mem) != DMM_OK) {
         fprintf(stderr, "hostile: %s: the tick API refuses the model\n", hs_in.dir);
         return -1;
     }
     for (k = 1; k <= HS_TICKS; k++) {
         float len, x;
-        hs_input(cls, k, l0, &len, &x);
+        hostile_input(&g, k, l0, &len, &x);
         if (dmm_tick_step_mtu(&hs_tick, x, len) != DMM_OK) {
             refused++;
             first = first < 0 ? k : first;
@@ -137,7 +78,8 @@ static int hs_class(int cls, const char *w, uint32_t sched)
         notconv += hs_tick.out.outcome == DMM_NOT_CONVERGED;
         fmax = fabsf(hs_tick.out.muscle_force) > fmax ? fabsf(hs_tick.out.muscle_force) : fmax;
     }
-    printf("%-13s refused %4d first %4d latched %d notconv %4d fmax %.6g\n", hs_name[cls],
+    printf("%-13s refused %4d first %4d latched %d notconv %4d fmax %.6g\n",
+           hostile_class_name(cls),
            refused, first, hs_tick.latched != 0, notconv, (double)fmax);
     return 0;
 }
@@ -159,7 +101,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "hostile: %s: not driven by one muscle-tendon length\n", argv[1]);
         return 2;
     }
-    for (cls = 0; cls < HS_CLASSES; cls++) {
+    for (cls = 0; cls < HOSTILE_CLASSES; cls++) {
         if (hs_class(cls, argv[2], sched) != 0) {
             return 1;
         }
