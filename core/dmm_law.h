@@ -206,8 +206,9 @@ static inline float dmm_law_velocity(float r, float *deriv)
  * taken, and the iteration is plain Newton there. */
 #define DMM_FV_PROJECT_MIN 1.0e-3f
 
-/* The same for the first iteration's prediction (core/dmm_newton.c,
- * dmm_newton_fv_predict): taken only where it moves a fibre's active force
+/* The same for the first iteration's prediction (core/dmm_bar.h,
+ * DMM_FVP_PREDICT; core/dmm_newton.c, dmm_newton_fv_ratio): taken only
+ * where it moves a fibre's active force
  * by more than this (in the same units), so that on a ramp the first
  * iteration is plain Newton (at 1e-3 it was taken in the 8-panel muscle's
  * first ramp ticks from rest, and the ramp went from 7e-5 to 2e-3 of the
@@ -215,7 +216,8 @@ static inline float dmm_law_velocity(float r, float *deriv)
 #define DMM_FV_PREDICT_MIN 0.05f
 
 /* ... and only where a step is short against the fibres' pull on the
- * tissue in series, whose force the prediction keeps (s).  Measured with
+ * tissue in series, whose force the prediction keeps (s).  Measured (with
+ * the prediction's first form, from the committed state's f_V) with
  * appendix B and the 8-panel muscle (bdf2, their schedules NC and NBB,
  * docs/benchmarks.md's classes at each dt): classes met with / without
  * the prediction 12 / 8 and 10 / 6 at 1 ms, 12 / 8 and 8 / 4 at 2 ms,

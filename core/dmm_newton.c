@@ -253,7 +253,7 @@ static dmm_fvp_mode dmm_newton_fv_mode(const dmm_instance *s, uint32_t kind, uin
  * that keeps a fibre's active force a f_L f_V through the step's change of
  * activation (within the law's range [0, 2]).  The fibre is in series with
  * elastic tissue, whose force cannot jump: activated from 0 to 1 the
- * fibres shorten at nearly v_max at first (f_V near 0), relaxed they give.
+ * fibres shorten at nearly v_max at first (f_V near 0).
  * Starting Newton there instead of at f_V(r) (appendix B's step 0 -> 1:
  * the fibres' r from 0 to -0.85 along the law's convex branch, five exact
  * iterations) brings the tick of a jump of activation within reach of the

@@ -147,7 +147,8 @@ typedef enum {
 /* How a fixed-schedule iteration evaluates each fibre's force-velocity
  * law (dmm_instance.fv_mode; core/dmm_bar.h): DMM_FVP_OFF the law at the
  * iterate (host convergence, outputs); DMM_FVP_START the same, keeping
- * the point and slope (a Broyden iteration); DMM_FVP_CHORD and
+ * the point and slope (a first iteration without the prediction, a
+ * Broyden one before an iteration that projects); DMM_FVP_CHORD and
  * DMM_FVP_NEWTON project the iterate onto the law along the last
  * iteration's linear model, with that model's slope (chord) or the
  * projected point's (exact Newton); DMM_FVP_PREDICT (a step's first
