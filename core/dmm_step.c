@@ -193,19 +193,64 @@ static dmm_settings dmm_equilibrium_settings(const dmm_settings *c)
     return k;
 }
 
-static dmm_status dmm_equilibrium_solve(dmm_instance *s, const dmm_inputs *in)
+/* The target of a load or drive of in (NULL: the model's magnitudes, or
+ * for a drive 0). */
+static float dmm_equilibrium_load(const dmm_instance *s, const dmm_inputs *in, uint32_t k)
 {
-    uint32_t j;
+    return in->load != 0 ? in->load[k] : s->model->load[k].magnitude;
+}
+
+/* Static steps to the equilibrium of in: the activation in
+ * DMM_EQUILIBRIUM_PARTS parts, and, with all_parts, the loads and drives
+ * in the same parts (their fractions written to the instance's own
+ * inputs, which a step given none holds, the last part's the targets
+ * themselves); without it they are applied from the first part.  The
+ * last part is in itself, exactly. */
+static dmm_status dmm_equilibrium_solve(dmm_instance *s, const dmm_inputs *in, int all_parts)
+{
+    const dmm_model *m = s->model;
+    uint32_t j, k;
     dmm_status st = DMM_OK;
     for (j = 1; j <= DMM_EQUILIBRIUM_PARTS && st == DMM_OK; j++) {
+        float frac = (float)j / (float)DMM_EQUILIBRIUM_PARTS;
         dmm_inputs part = *in;
-        part.excitation = in->excitation * ((float)j / (float)DMM_EQUILIBRIUM_PARTS);
+        part.excitation = in->excitation * frac;
         if (j == DMM_EQUILIBRIUM_PARTS) {
-            part.excitation = in->excitation; /* exactly */
+            frac = 1.0f;
+            part = *in; /* exactly */
+        }
+        if (all_parts) {
+            for (k = 0; k < m->n_loads; k++) {
+                s->load[k] = dmm_equilibrium_load(s, in, k) * frac;
+            }
+            for (k = 0; k < m->n_driven; k++) {
+                s->drive[k] = in->drive != 0 ? in->drive[k] * frac : 0.0f;
+            }
+            part.load = j == DMM_EQUILIBRIUM_PARTS ? in->load : 0;
+            part.drive = j == DMM_EQUILIBRIUM_PARTS ? in->drive : 0;
         }
         st = dmm_step_inputs(s, &part);
     }
     return st;
+}
+
+/* From rest, the static steps of dmm_equilibrium_solve: first with the
+ * loads and drives applied at once (the activation's path alone), and
+ * where that finds no equilibrium, from rest again with them in the
+ * activation's parts.  Why both: a load near what the full activation can
+ * hold has no equilibrium at a tenth of it (appendix B released under 0.9
+ * of its isometric force: no start with the first path), while the first
+ * path is the one the earlier results and the generated proofs were made
+ * with. */
+static dmm_status dmm_equilibrium_from_rest(dmm_instance *s, const dmm_inputs *in,
+                                            const dmm_inputs *rest)
+{
+    dmm_status st = dmm_equilibrium_solve(s, in, 0);
+    if (st == DMM_OK || (s->model->n_loads == 0u && s->model->n_driven == 0u)) {
+        return st;
+    }
+    st = dmm_reset_inputs(s, rest);
+    return st == DMM_OK ? dmm_equilibrium_solve(s, in, 1) : st;
 }
 
 dmm_status dmm_reset_equilibrium(dmm_instance *s, const dmm_inputs *in)
@@ -227,7 +272,7 @@ dmm_status dmm_reset_equilibrium(dmm_instance *s, const dmm_inputs *in)
     keep = s->cfg;
     s->cfg = dmm_equilibrium_settings(&keep);
     dmm_instance_constants(s);
-    st = dmm_equilibrium_solve(s, in);
+    st = dmm_equilibrium_from_rest(s, in, &rest);
     s->cfg = keep;
     dmm_instance_constants(s);
     if (st != DMM_OK) {

@@ -533,7 +533,9 @@ dmm_status dmm_step_inputs(dmm_instance *inst, const dmm_inputs *in);
 /* At t = 0 in the static equilibrium of the inputs in (activation,
  * driven displacements, loads), at rest (v = a = 0): solved to
  * convergence (static steps ramping the activation up in 10 parts, the
- * drives and loads applied from the first), so that a muscle can start
+ * drives and loads applied from the first; where that finds none, again
+ * from rest with the drives and loads in the same 10 parts: a load near
+ * what the full activation holds), so that a muscle can start
  * active or at another length without a transient.  Costs far more than a
  * step: call it at start-up, not in a control period.  DMM_OK; or
  * DMM_ERR_STEP_FAILED (no equilibrium found: the instance is left at rest

@@ -476,6 +476,50 @@ static void test_reset_equilibrium_slack_tendon(void **state)
     assert_true(isfinite(fx.inst.out.muscle_force));
 }
 
+/* Appendix B with its insertion free in x under a load of 0.9 of its
+ * isometric force, started fully active (the benchmark's quick release
+ * from a held activation): at a tenth of the activation the muscle
+ * cannot hold that load, so the activation's path alone finds no
+ * equilibrium; the reset then takes the load up with the activation
+ * (core/dmm_step.c, dmm_equilibrium_from_rest).  The start is the
+ * equilibrium: the muscle holds the load and stays where it is. */
+static void test_reset_equilibrium_loaded(void **state)
+{
+    static uint8_t fixed[8];
+    static float force[8];
+    dmm_settings cfg = dmm_settings_default(0.001f);
+    dmm_inputs in = {1.0f, NULL, NULL};
+    dmm_desc d = dmm_desc_default();
+    double f_iso, x0;
+    int k;
+    (void)state;
+    dmm_test_appendix_b(&fx.store, &fx.model);
+    cfg.integrator = DMM_BDF2;
+    cfg.iterations = 2;
+    dmm_test_init(&fx.inst, &fx.model, &cfg, &fx.mem);
+    assert_int_equal(dmm_reset_equilibrium(&fx.inst, &in), DMM_OK);
+    f_iso = (double)fx.inst.out.muscle_force;
+    assert_true(f_iso > 40.0);
+    dmm_test_appendix_b_desc(&d);
+    memcpy(fixed, d.fixed, sizeof fixed);
+    fixed[6] = 0; /* the insertion free in x */
+    force[6] = (float)(0.9 * f_iso);
+    d.fixed = fixed;
+    d.force = force;
+    assert_int_equal(dmm_build(&d, &fx.store, &fx.model, NULL), DMM_BUILD_OK);
+    assert_int_equal(fx.model.n_loads, 1);
+    dmm_test_init(&fx.inst, &fx.model, &cfg, &fx.mem);
+    assert_int_equal(dmm_reset_equilibrium(&fx.inst, &in), DMM_OK);
+    assert_true(fx.inst.activation == 1.0f && fx.inst.t == 0.0f);
+    assert_close(fx.inst.out.muscle_force, 0.9 * f_iso, 0.0, 1e-4);
+    x0 = (double)fx.inst.u[6];
+    for (k = 1; k <= 50; k++) {
+        assert_int_equal(dmm_step(&fx.inst, 1.0f), DMM_OK);
+    }
+    assert_close(fx.inst.u[6], x0, 1e-5, 1e-4);
+    assert_close(fx.inst.out.muscle_force, 0.9 * f_iso, 0.0, 1e-4);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -491,6 +535,7 @@ int main(void)
         cmocka_unit_test(test_reset_equilibrium),
         cmocka_unit_test(test_reset_equilibrium_driven),
         cmocka_unit_test(test_reset_equilibrium_slack_tendon),
+        cmocka_unit_test(test_reset_equilibrium_loaded),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
