@@ -129,13 +129,21 @@ static void dmm_integ_driven(dmm_instance *s, const float *drive_next)
  * -2 v that du = 0 gives the Wilson formula: at 1 kHz the force-velocity
  * law then sends Newton far off.  (Extrapolating with the acceleration as
  * well overshoots at coarse steps, where Wilson's accelerations ring.)
- * Static steps start from the last state. */
+ * Static steps start from the last state, and so does the retry of a
+ * refused step: the velocity of a committed state that did not converge
+ * can point where the extrapolation collapses a panel before the first
+ * iteration, and as a refused step leaves the state as it was, every
+ * retry then started there and was refused the same way (a Hill muscle
+ * at NBB under a length at random every tick: refused from tick 26 to
+ * the end, tools/bench/hostile.sh).  The committed state itself is one
+ * that evaluated. */
 static void dmm_integ_predict(dmm_instance *s)
 {
     const uint16_t *free_dof = s->free_dof;
     const float *v = s->v, *u = s->u, *lambda = s->lambda;
     float *dus = s->dus, *us = s->us, *lams = s->lams;
-    float hv = s->cfg.integrator == (uint8_t)DMM_STATIC ? 0.0f : s->ic.h;
+    int still = s->cfg.integrator == (uint8_t)DMM_STATIC || s->info.refused_run != 0u;
+    float hv = still ? 0.0f : s->ic.h;
     float big = 0.0f;
     uint32_t k, n = s->n_free;
     for (k = 0; k < n; k++) {

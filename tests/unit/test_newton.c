@@ -455,6 +455,32 @@ static void test_far_start_commits_when_reduced(void **state)
     assert_true(in->step_limit == keep);
 }
 
+/* Where the retry of a refused step starts: at the committed state itself,
+ * not extrapolated at its velocity (core/dmm_integ.c, dmm_integ_predict).
+ * A state committed after a step that did not converge can carry a
+ * velocity whose extrapolation collapses a panel before the first
+ * iteration; every retry then started there, was refused the same way,
+ * and the tick API latched (a Hill muscle at NBB under a length at random
+ * every tick, tools/bench/hostile.sh). */
+static void test_retry_starts_at_committed_state(void **state)
+{
+    dmm_instance *in = &fx.inst;
+    uint32_t k;
+    (void)state;
+    replay(DMM_BDF2);
+    in->cfg.iterations = 2;
+    in->v[3] = -1.0f / in->cfg.dt;
+    (void)dmm_test_step_start(in, NEXT_ACT);
+    assert_true(in->us[3] < in->u[3]); /* extrapolated, limited */
+    assert_true(in->us[3] >= in->u[3] - in->max_step);
+    in->info.refused_run = 1u;
+    (void)dmm_test_step_start(in, NEXT_ACT);
+    for (k = 0; k < in->n_free; k++) {
+        uint32_t d = in->free_dof[k];
+        assert_true(in->us[d] == in->u[d] && in->dus[d] == 0.0f);
+    }
+}
+
 /* At most DMM_RETRY_HALVINGS halvings however long the run of refusals;
  * converging steps never shorten theirs. */
 static void test_retry_limit_bounded(void **state)
@@ -495,6 +521,7 @@ int main(void)
         cmocka_unit_test(test_diverged_is_refused),
         cmocka_unit_test(test_far_start_commits_when_reduced),
         cmocka_unit_test(test_retry_limit_bounded),
+        cmocka_unit_test(test_retry_starts_at_committed_state),
         cmocka_unit_test(test_time_is_steps_times_dt),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
