@@ -152,21 +152,17 @@ static void dmm_newton_broyden(dmm_instance *s, uint32_t updates)
     dmm_newton_axpy(z, alpha * dmm_newton_dot(p, z, n), c, n);
 }
 
-/* One iteration of a fixed count: kind (DMM_ITER_*), next the kind of the
- * one after it (it keeps its direction only for a Broyden iteration
- * next), with *updates Broyden updates of the current factorisation made
- * and *alpha the fraction the last update took; a limited move by the
- * direction. */
-static dmm_outcome dmm_newton_iterate(dmm_instance *s, float act, uint32_t kind,
-                                      uint32_t next, uint32_t *updates, float *alpha,
-                                      dmm_asm_norms *n)
+/* One iteration of a fixed count after its assembly: kind (DMM_ITER_*),
+ * next the kind of the one after it (it keeps its direction only for a
+ * Broyden iteration next), with *updates Broyden updates of the current
+ * factorisation made and *alpha the fraction the last update took; a
+ * limited move by the direction. */
+static dmm_outcome dmm_newton_iterate(dmm_instance *s, uint32_t kind, uint32_t next,
+                                      uint32_t *updates, float *alpha)
 {
     dmm_lu_shape sh = dmm_asm_shape(s);
     const uint32_t nu = s->model->n_unknowns;
-    dmm_outcome o = dmm_asm_eval(s, act, kind == DMM_ITER_NEWTON, n);
-    if (o != DMM_ASM_OK) {
-        return o;
-    }
+    dmm_outcome o;
     if (kind == DMM_ITER_NEWTON) {
         o = dmm_newton_solve(s);
         *updates = 0u;
@@ -278,7 +274,17 @@ static float dmm_newton_fv_ratio(const dmm_instance *s, float act)
 /* Exactly cfg.iterations updates, each as the schedule says (the device's
  * fixed schedule: the same work every step), then the residual at the
  * last iterate: here for Wilson, in the outputs of the committed state
- * for the others (DMM_NEWTON_PENDING; dmm_step.c). */
+ * for the others (DMM_NEWTON_PENDING; dmm_step.c).  Where an iterate after
+ * the first does not evaluate (a panel or bar collapsed, a force not
+ * finite) or its Jacobian does not factor, the count stops there and
+ * goes on with the last iterate that evaluated, which the final residual
+ * then judges like any other (real-time iteration, SPEC.md s. 7: that is
+ * the iterate the step has; refusing it held the state, and with fast
+ * inputs the next tick was refused the same way until the latch: 1,375
+ * and 1,449 of 2,000 ticks of two Hill muscles at NBB under a length at
+ * random every tick, tools/bench/hostile.sh).  Such a tick does less work,
+ * never more.  At the start iterate there is nothing to go back to: the
+ * step is refused. */
 static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n)
 {
     uint32_t k, updates = 0u;
@@ -289,14 +295,24 @@ static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n
         uint32_t next = k + 1u < s->cfg.iterations
                             ? DMM_SCHEDULE_KIND(s->cfg.schedule, k + 1u)
                             : DMM_ITER_NEWTON;
-        s->fv_mode = (uint8_t)dmm_newton_fv_mode(s, DMM_SCHEDULE_KIND(s->cfg.schedule, k), k);
-        o = dmm_newton_iterate(s, act, DMM_SCHEDULE_KIND(s->cfg.schedule, k), next, &updates,
-                               &alpha, n);
-        if (o != DMM_ASM_OK) {
-            return o;
+        uint32_t kind = DMM_SCHEDULE_KIND(s->cfg.schedule, k);
+        s->fv_mode = (uint8_t)dmm_newton_fv_mode(s, kind, k);
+        o = dmm_asm_eval(s, act, kind == DMM_ITER_NEWTON, n);
+        if (o != DMM_ASM_OK && k > 0u) {
+            dmm_newton_move(s, -alpha); /* back to the iterate that evaluated */
+            break;
         }
-        if (k == 0u) {
-            s->info.start_residual = n->residual; /* at the start iterate */
+        if (o == DMM_ASM_OK) {
+            if (k == 0u) {
+                s->info.start_residual = n->residual; /* at the start iterate */
+            }
+            o = dmm_newton_iterate(s, kind, next, &updates, &alpha);
+        }
+        if (o != DMM_ASM_OK) {
+            if (k == 0u) {
+                return o;
+            }
+            break; /* the iterate is the last one that evaluated */
         }
         s->info.iterations = (uint16_t)(k + 1u);
     }

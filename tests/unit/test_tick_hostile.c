@@ -34,9 +34,9 @@ static dmm_tick ho_tick;
 
 /* Runs class cls (hostile_classes.h) on the model in ho_in; the refused
  * ticks. */
-static uint32_t ho_run(int cls)
+static uint32_t ho_run_at(int cls, uint16_t iterations, uint32_t schedule)
 {
-    dmm_tick_config c = dmm_tick_config_default(0.001f, 2);
+    dmm_tick_config c = dmm_tick_config_default(0.001f, iterations);
     dmm_storage mem = DMM_STORAGE(ho_state, ho_work, ho_index);
     float l0 = fabsf(ho_in.model.muscle_len0);
     uint32_t refused = 0u;
@@ -45,8 +45,8 @@ static uint32_t ho_run(int cls)
     c.core = ho_in.p.cfg;
     c.core.dt = 0.001f;
     c.core.integrator = (uint8_t)DMM_BDF2;
-    c.core.iterations = 2u;
-    c.core.schedule = (uint32_t)DMM_ITER_CHORD << 2; /* NC */
+    c.core.iterations = iterations;
+    c.core.schedule = schedule;
     hostile_start(&g, cls);
     assert_int_equal(dmm_tick_init(&ho_tick, &ho_in.model, &c, &mem), DMM_OK);
     for (k = 1; k <= HO_TICKS; k++) {
@@ -60,6 +60,12 @@ static uint32_t ho_run(int cls)
     }
     assert_int_equal(ho_tick.latched, 0);
     return refused;
+}
+
+/* The same at NC: one factorisation and one chord iteration. */
+static uint32_t ho_run(int cls)
+{
+    return ho_run_at(cls, 2u, (uint32_t)DMM_ITER_CHORD << 2);
 }
 
 static void ho_model(const char *dir)
@@ -117,12 +123,37 @@ static void test_hill_muscle(void **state)
     }
 }
 
+/* A Hill-built muscle that dmmgen runs at NBB (tests/unit/models/hill-nbb:
+ * dmm-mkmuscle from F0 669 N, l_opt 80 mm, tendon slack 63 mm, 10
+ * degrees, 3 panels) under a length within +-1.5 % and +-5 % at random
+ * every tick: ticks are refused (the Broyden updates do not keep up with
+ * such jumps), but the muscle never latches.  Before the retry started
+ * from the committed state and a fixed count went back to the last
+ * iterate that evaluated (core/dmm_integ.c, core/dmm_newton.c), 1,976 and
+ * 1,932 of the 2,000 ticks were refused and both runs latched; now 172
+ * and 267 (tools/bench/hostile.sh, docs/robustness.md). */
+static void test_hill_muscle_nbb(void **state)
+{
+    static const int classes[] = {HOSTILE_RANDOM, HOSTILE_JUMPS};
+    const uint32_t nbb = (uint32_t)DMM_ITER_BROYDEN << 2 | (uint32_t)DMM_ITER_BROYDEN << 4;
+    size_t i;
+    (void)state;
+    ho_model("tests/unit/models/hill-nbb");
+    for (i = 0; i < sizeof classes / sizeof classes[0]; i++) {
+        uint32_t refused = ho_run_at(classes[i], 3u, nbb); /* asserts no latch */
+        print_message("hill-nbb class %d: %u of %d ticks refused\n", classes[i],
+                      (unsigned)refused, HO_TICKS);
+        assert_true(refused < HO_TICKS / 5u);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_appendix_b_driven),
         cmocka_unit_test(test_mtu_driven),
         cmocka_unit_test(test_hill_muscle),
+        cmocka_unit_test(test_hill_muscle_nbb),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
