@@ -276,15 +276,17 @@ static float dmm_newton_fv_ratio(const dmm_instance *s, float act)
  * last iterate: here for Wilson, in the outputs of the committed state
  * for the others (DMM_NEWTON_PENDING; dmm_step.c).  Where an iterate after
  * the first does not evaluate (a panel or bar collapsed, a force not
- * finite) or its Jacobian does not factor, the count stops there and
- * goes on with the last iterate that evaluated, which the final residual
- * then judges like any other (real-time iteration, SPEC.md s. 7: that is
+ * finite), the count stops there and goes on with the last iterate that
+ * evaluated, which the final residual then judges like any other
+ * (real-time iteration, SPEC.md s. 7: that is
  * the iterate the step has; refusing it held the state, and with fast
  * inputs the next tick was refused the same way until the latch: 1,375
  * and 1,449 of 2,000 ticks of two Hill muscles at NBB under a length at
  * random every tick, tools/bench/hostile.sh).  Such a tick does less work,
  * never more.  At the start iterate there is nothing to go back to: the
- * step is refused. */
+ * step is refused; so is a Jacobian that does not factor (a mechanism is
+ * refused as singular, docs/model.md) or a direction that is not finite
+ * (measured: refusing those too changes none of the hostile runs). */
 static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n)
 {
     uint32_t k, updates = 0u;
@@ -302,17 +304,15 @@ static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n
             dmm_newton_move(s, -alpha); /* back to the iterate that evaluated */
             break;
         }
-        if (o == DMM_ASM_OK) {
-            if (k == 0u) {
-                s->info.start_residual = n->residual; /* at the start iterate */
-            }
-            o = dmm_newton_iterate(s, kind, next, &updates, &alpha);
-        }
         if (o != DMM_ASM_OK) {
-            if (k == 0u) {
-                return o;
-            }
-            break; /* the iterate is the last one that evaluated */
+            return o; /* at the start iterate: nothing to go back to */
+        }
+        if (k == 0u) {
+            s->info.start_residual = n->residual; /* at the start iterate */
+        }
+        o = dmm_newton_iterate(s, kind, next, &updates, &alpha);
+        if (o != DMM_ASM_OK) {
+            return o; /* singular, or a direction not finite */
         }
         s->info.iterations = (uint16_t)(k + 1u);
     }
