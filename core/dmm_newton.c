@@ -129,7 +129,7 @@ static void dmm_newton_broyden(dmm_instance *s, uint32_t updates)
     const float *p = s->bro + updates * n; /* the last direction */
     float *z = s->dz, *c = s->bro + (1u + DMM_BROYDEN_MAX + updates) * n;
     float alpha = s->bro_alpha[updates];
-    float den, pp, inv;
+    float den, pp, sz, inv;
     uint32_t j, k;
     for (j = 0; j < updates; j++) { /* z = H_j (-F) */
         const float *cj = s->bro + (1u + DMM_BROYDEN_MAX + j) * n;
@@ -143,13 +143,17 @@ static void dmm_newton_broyden(dmm_instance *s, uint32_t updates)
         den = fmaf(p[k], p[k] - z[k], den);
         pp = fmaf(p[k], p[k], pp);
     }
+    /* the direction: H_{j+1} (-F) = z + c (s' z), s = alpha p, with
+       p' z = p' p - p' (p - z) from the same pass (not a dot of its own:
+       one pass over n fewer, and c and the direction in one more) */
+    sz = alpha * (pp - den);
     den *= alpha;
     inv = dmm_absf(den) > 1.0e-6f * alpha * pp && dmm_isfinite(den) ? 1.0f / den : 0.0f;
     for (k = 0; k < n; k++) {
-        c[k] = (z[k] - (1.0f - alpha) * p[k]) * inv;
+        float ck = (z[k] - (1.0f - alpha) * p[k]) * inv;
+        c[k] = ck;
+        z[k] = fmaf(sz, ck, z[k]);
     }
-    /* the direction: H_{j+1} (-F) = z + c (s' z), s = alpha p */
-    dmm_newton_axpy(z, alpha * dmm_newton_dot(p, z, n), c, n);
 }
 
 /* One iteration of a fixed count after its assembly: kind (DMM_ITER_*),

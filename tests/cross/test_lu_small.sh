@@ -7,8 +7,11 @@
 #  - dmm-trap2-drive.elf (12 unknowns: a large model alone) has none, in
 #    its symbols or its map;
 #  - dmm-nosmall.elf, appendix B generated with --set lu_small=0, has none,
-#    is smaller than dmm-appendix-b.elf by at least the size-5 code, and its
-#    CSV is byte-identical to `dmm run --set lu_small=0` on the host;
+#    is smaller than dmm-appendix-b.elf by at least the size-5 code (less
+#    what the linker's fill between functions grows by: taking functions
+#    out moves the others, and their alignment fill with them, by tens of
+#    bytes), and its CSV is byte-identical to `dmm run --set lu_small=0`
+#    on the host;
 #  - the core compiled with -DDMM_LU_SMALL=0 (the image-wide override)
 #    under the default tables links no entry point and gives that CSV too;
 #  - an image with one small and one large model (appendix B and
@@ -35,6 +38,20 @@ trap 'rm -rf "$TMP"' EXIT
 # small ELF: the names of the written-out LU's symbols it links, one line
 small() { arm-none-eabi-nm "$1" | awk '$3 ~ /^dmm_lu_small_/ { print $3 }' | sort | tr '\n' ' '; }
 # the bytes of text of an ELF's symbols named dmm_lu_small_*
+# fill ELF: the bytes of .text between one function's end and the next's
+# start (alignment fill), from the symbols in address order
+fill() {
+    total=0
+    end=0
+    for a_s in $(arm-none-eabi-nm -S -n "$1" | awk 'NF == 4 && ($3 == "t" || $3 == "T") { print $1 ":" $2 }'); do
+        a=$((0x${a_s%%:*}))
+        if [ "$end" -gt 0 ] && [ "$a" -gt "$end" ]; then
+            total=$((total + a - end))
+        fi
+        end=$((a + 0x${a_s#*:}))
+    done
+    echo "$total"
+}
 small_bytes() {
     total=0
     for sz in $(arm-none-eabi-nm -S "$1" | awk '$4 ~ /^dmm_lu_small_/ { print $2 }'); do
@@ -63,8 +80,10 @@ ok $? "appendix B generated with --set lu_small=0 links no unrolled LU (symbols:
 code5=$(small_bytes "$FW/dmm-appendix-b.elf")
 t_small=$(arm-none-eabi-size "$FW/dmm-appendix-b.elf" | awk 'NR == 2 { print $1 }')
 t_none=$(arm-none-eabi-size "$FW/dmm-nosmall.elf" | awk 'NR == 2 { print $1 }')
-[ "$code5" -gt 1000 ] && [ $((t_small - t_none)) -ge "$code5" ]
-ok $? "the lu_small=0 image is $((t_small - t_none)) bytes of text smaller, the size-5 LU being $code5"
+f_small=$(fill "$FW/dmm-appendix-b.elf")
+f_none=$(fill "$FW/dmm-nosmall.elf")
+[ "$code5" -gt 1000 ] && [ $((t_small - t_none + f_none - f_small)) -ge "$code5" ]
+ok $? "the lu_small=0 image is $((t_small - t_none)) bytes of text smaller (its fill between functions $((f_none - f_small)) bytes more), the size-5 LU being $code5"
 
 timeout 120 $QEMU -kernel "$FW/dmm-nosmall.elf" >"$TMP/fw.csv" 2>"$TMP/fw.err" </dev/null
 rc=$?
