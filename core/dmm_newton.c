@@ -129,19 +129,30 @@ static void dmm_newton_broyden(dmm_instance *s, uint32_t updates)
     const float *p = s->bro + updates * n; /* the last direction */
     float *z = s->dz, *c = s->bro + (1u + DMM_BROYDEN_MAX + updates) * n;
     float alpha = s->bro_alpha[updates];
-    float den, pp, sz, inv;
+    float den = 0.0f, pp = 0.0f, sz, inv;
     uint32_t j, k;
-    for (j = 0; j < updates; j++) { /* z = H_j (-F) */
+    for (j = 0; j + 1u < updates; j++) { /* z = H_j (-F) */
         const float *cj = s->bro + (1u + DMM_BROYDEN_MAX + j) * n;
         const float *pj = s->bro + j * n;
         dmm_newton_axpy(z, s->bro_alpha[j] * dmm_newton_dot(pj, z, n), cj, n);
     }
-    /* den = s' (w + p) = alpha p' (p - z); c = (z - (1 - alpha) p) / den */
-    den = 0.0f;
-    pp = 0.0f;
-    for (k = 0; k < n; k++) {
-        den = fmaf(p[k], p[k] - z[k], den);
-        pp = fmaf(p[k], p[k], pp);
+    /* den = s' (w + p) = alpha p' (p - z); c = (z - (1 - alpha) p) / den;
+       the last update's axpy in the same pass (the same arithmetic) */
+    if (updates > 0u) {
+        const float *cj = s->bro + (DMM_BROYDEN_MAX + updates) * n;
+        const float *pj = s->bro + (updates - 1u) * n;
+        float d = s->bro_alpha[updates - 1u] * dmm_newton_dot(pj, z, n);
+        for (k = 0; k < n; k++) {
+            float zk = fmaf(d, cj[k], z[k]);
+            z[k] = zk;
+            den = fmaf(p[k], p[k] - zk, den);
+            pp = fmaf(p[k], p[k], pp);
+        }
+    } else {
+        for (k = 0; k < n; k++) {
+            den = fmaf(p[k], p[k] - z[k], den);
+            pp = fmaf(p[k], p[k], pp);
+        }
     }
     /* the direction: H_{j+1} (-F) = z + c (s' z), s = alpha p, with
        p' z = p' p - p' (p - z) from the same pass (not a dot of its own:
