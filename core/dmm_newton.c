@@ -129,7 +129,7 @@ static void dmm_newton_broyden(dmm_instance *s, uint32_t updates)
     const float *p = s->bro + updates * n; /* the last direction */
     float *z = s->dz, *c = s->bro + (1u + DMM_BROYDEN_MAX + updates) * n;
     float alpha = s->bro_alpha[updates];
-    float den = 0.0f, pp = 0.0f, sz, inv;
+    float den = 0.0f, pp = 0.0f, pz = 0.0f, sz, inv;
     uint32_t j, k;
     for (j = 0; j + 1u < updates; j++) { /* z = H_j (-F) */
         const float *cj = s->bro + (1u + DMM_BROYDEN_MAX + j) * n;
@@ -147,17 +147,21 @@ static void dmm_newton_broyden(dmm_instance *s, uint32_t updates)
             z[k] = zk;
             den = fmaf(p[k], p[k] - zk, den);
             pp = fmaf(p[k], p[k], pp);
+            pz = fmaf(p[k], zk, pz);
         }
     } else {
         for (k = 0; k < n; k++) {
             den = fmaf(p[k], p[k] - z[k], den);
             pp = fmaf(p[k], p[k], pp);
+            pz = fmaf(p[k], z[k], pz);
         }
     }
-    /* the direction: H_{j+1} (-F) = z + c (s' z), s = alpha p, with
-       p' z = p' p - p' (p - z) from the same pass (not a dot of its own:
-       one pass over n fewer, and c and the direction in one more) */
-    sz = alpha * (pp - den);
+    /* the direction: H_{j+1} (-F) = z + c (s' z), s = alpha p, with p' z
+       summed in the same pass (the same sum as a dot of its own, in the
+       same order), and c and the direction in one more pass.  (p' z as
+       p' p - p' (p - z) saves the third sum but rounds otherwise: the
+       32-panel muscle's relaxation at NNB then refused a tick.) */
+    sz = alpha * pz;
     den *= alpha;
     inv = dmm_absf(den) > 1.0e-6f * alpha * pp && dmm_isfinite(den) ? 1.0f / den : 0.0f;
     for (k = 0; k < n; k++) {
