@@ -20,8 +20,8 @@
  *    evaluates, converged or not (real-time iteration, SPEC.md s. 7: the
  *    next tick goes on from it; the fault bits say how far it was; a
  *    later iterate that does not evaluate sends the count back to the one
- *    before it); only a singular Jacobian, a start iterate that does not
- *    evaluate or a final one beyond the divergence bound fails: a failed
+ *    before it); only a singular Jacobian, a start or final iterate that
+ *    does not evaluate, or a final one beyond the divergence bound fails: a failed
  *    tick holds the last good outputs (DMM_FAULT_HELD) and the next tick
  *    starts again from the last committed state;
  *  - after fault_after consecutive failed ticks the fault latches: the
