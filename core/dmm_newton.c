@@ -319,12 +319,12 @@ static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n
         uint32_t kind = DMM_SCHEDULE_KIND(s->cfg.schedule, k);
         s->fv_mode = (uint8_t)dmm_newton_fv_mode(s, kind, k);
         o = dmm_asm_eval(s, act, kind == DMM_ITER_NEWTON, n);
-        if (o != DMM_ASM_OK && k > 0u) {
+        if (o != DMM_ASM_OK) {
+            if (k == 0u) {
+                return o; /* at the start iterate: nothing to go back to */
+            }
             dmm_newton_move(s, -alpha); /* back to the iterate that evaluated */
             break;
-        }
-        if (o != DMM_ASM_OK) {
-            return o; /* at the start iterate: nothing to go back to */
         }
         if (k == 0u) {
             s->info.start_residual = n->residual; /* at the start iterate */

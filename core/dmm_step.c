@@ -193,8 +193,7 @@ static dmm_settings dmm_equilibrium_settings(const dmm_settings *c)
     return k;
 }
 
-/* The target of a load or drive of in (NULL: the model's magnitudes, or
- * for a drive 0). */
+/* The target of load k of in (in->load NULL: the model's magnitude). */
 static float dmm_equilibrium_load(const dmm_instance *s, const dmm_inputs *in, uint32_t k)
 {
     return in->load != 0 ? in->load[k] : s->model->load[k].magnitude;
