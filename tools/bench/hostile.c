@@ -9,7 +9,10 @@
  * the contract; these are what a limb's sensors and reflexes may do
  * beyond them.
  *
- *   hostile MODEL_DIR SCHEDULE     (SCHEDULE: N, C, B letters, e.g. NC)
+ *   hostile MODEL_DIR SCHEDULE [wilson]   (SCHEDULE: N, C, B letters, e.g. NC)
+ *
+ * With "wilson" the runs use Wilson-theta (the thesis's integrator)
+ * instead of bdf2 (the device's).
  *
  * Prints one line a class: "CLASS refused R first K latched 0|1
  * notconv N fmax F".  The model needs one driven DOF (the insertion, as
@@ -30,6 +33,7 @@ static dmm_input hs_in;
 static float hs_state[DMM_MAX_STATE_LEN], hs_work[DMM_MAX_WORK_LEN];
 static uint16_t hs_index[DMM_MAX_INDEX_LEN];
 static dmm_tick hs_tick;
+static uint8_t hs_integrator = (uint8_t)DMM_BDF2;
 
 /* The schedule word of a string of N, C and B (dmm.h's DMM_ITER_*). */
 static int hs_schedule(const char *w, uint32_t *sched)
@@ -60,7 +64,7 @@ static int hs_class(int cls, const char *w, uint32_t sched)
     hostile_gen g;
     c.core = hs_in.p.cfg;
     c.core.dt = 0.001f;
-    c.core.integrator = (uint8_t)DMM_BDF2;
+    c.core.integrator = hs_integrator;
     c.core.iterations = (uint16_t)strlen(w);
     c.core.schedule = sched;
     hostile_start(&g, cls);
@@ -89,8 +93,13 @@ int main(int argc, char **argv)
     dmm_err e;
     uint32_t sched;
     int cls;
-    if (argc != 3 || hs_schedule(argv[2], &sched) != 0) {
-        fprintf(stderr, "usage: hostile MODEL_DIR SCHEDULE (N, C, B letters, e.g. NC)\n");
+    if (argc == 4 && strcmp(argv[3], "wilson") == 0) {
+        hs_integrator = (uint8_t)DMM_WILSON;
+    } else if (argc != 3) {
+        argc = 0;
+    }
+    if (argc == 0 || hs_schedule(argv[2], &sched) != 0) {
+        fprintf(stderr, "usage: hostile MODEL_DIR SCHEDULE [wilson] (N, C, B letters, e.g. NC)\n");
         return 2;
     }
     if (dmm_read_model(argv[1], NULL, 0, &hs_in, &e) != 0) {

@@ -8,6 +8,7 @@
 # classes.  Prints every run and, last, one line: runs, refused ticks,
 # runs with a refused tick, latched runs.
 # usage: tools/bench/hostile.sh [BUILD_DIR]   (after make test-bins)
+#        HOSTILE_INTEGRATOR=wilson tools/bench/hostile.sh   (Wilson-theta instead of bdf2)
 set -eu
 BUILD=${1:-build}
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
@@ -49,7 +50,8 @@ for d in tests/unit/models/hill-3panels examples/ankle/soleus examples/ankle/gas
 done
 
 while read -r d sched; do
-    "$BUILD/bench/hostile" "$d" "$sched" | sed "s|^|$(basename "$d") $sched |"
+    # shellcheck disable=SC2086
+    "$BUILD/bench/hostile" "$d" "$sched" ${HOSTILE_INTEGRATOR:-} | sed "s|^|$(basename "$d") $sched |"
 done <"$TMP/list" | tee "$TMP/runs"
 awk '{ n++; r += $5; if ($5 > 0) c++; if ($9 == 1) l++ }
      END { printf "%d runs: %d refused ticks, %d runs with a refused tick, %d latched\n", n, r, c, l }' \
