@@ -93,15 +93,12 @@ int main(int argc, char **argv)
     dmm_err e;
     uint32_t sched;
     int cls;
-    if (argc == 4 && strcmp(argv[3], "wilson") == 0) {
-        hs_integrator = (uint8_t)DMM_WILSON;
-    } else if (argc != 3) {
-        argc = 0;
-    }
-    if (argc == 0 || hs_schedule(argv[2], &sched) != 0) {
+    int wilson = argc == 4 && strcmp(argv[3], "wilson") == 0;
+    if ((argc != 3 && !wilson) || hs_schedule(argv[2], &sched) != 0) {
         fprintf(stderr, "usage: hostile MODEL_DIR SCHEDULE [wilson] (N, C, B letters, e.g. NC)\n");
         return 2;
     }
+    hs_integrator = wilson ? (uint8_t)DMM_WILSON : (uint8_t)DMM_BDF2;
     if (dmm_read_model(argv[1], NULL, 0, &hs_in, &e) != 0) {
         fprintf(stderr, "%s\n", e.msg);
         return 2;
