@@ -38,15 +38,16 @@ static dmm_input gen_in;
  * no tick of the benchmark's base classes (ramp, activation steps 0 -> 1,
  * 1 -> 0, 0.5 -> 0.8, a random activation every tick; from rest and
  * held; for a model with one driven DOF also the gait with a noisy
- * length, gen_prove) and stays within 1e-4 of the converged run on the
- * ramp, run on the host with the model's own settings; the deviations of
- * every class go into the header as the proof.  None passes: exact Newton at
+ * length and with a harsh one, gen_prove) and stays within 1e-4 of the
+ * converged run on the ramp, run on the host with the model's own
+ * settings; the deviations of every class go into the header as the
+ * proof.  None passes: exact Newton at
  * DMM_TICK_ITERATIONS, said so. */
 static const char *const gen_candidates[] = {
     "NC", "NB", "NCC", "NBB", "NN", "NCCC", "NBBB", "NNC", "NNB", "NNCC", "NNBB",
     "NBNB", "NNN", "NNNB", "NNNN", "NNNNN", "NNNNNN", "NNNNNNNN"};
 #define GEN_CANDIDATES ((int)(sizeof gen_candidates / sizeof gen_candidates[0]))
-#define GEN_CASES (2 * BENCH_CLASS_COUNT)
+#define GEN_CASES (2 * BENCH_CLASS_COUNT + 2)
 
 typedef struct {
     char word[DMM_SCHEDULE_LEN + 1u];
@@ -54,7 +55,7 @@ typedef struct {
     int cases;            /* cases run */
     bench_dev dev[GEN_CASES];
     int cls[GEN_CASES], held[GEN_CASES];
-    int noisy[GEN_CASES]; /* the gait with a noisy length (gen_prove) */
+    float noise[GEN_CASES]; /* the gait's drive noise (gen_prove); 0: none */
 } gen_proof;
 
 static gen_proof gen_pf;
@@ -68,11 +69,20 @@ static uint32_t gen_word_schedule(const char *w)
     return sc;
 }
 
-/* The noise a driven model's gait case adds to its drive: 0.5 % of the
- * muscle-tendon length peak to peak, at random every tick (a 300 mm
- * muscle-tendon unit on a 5 cm lever arm: an angle sensor within about
- * +-0.9 degree). */
+/* The noise a driven model's gait cases add to its drive, a fraction of
+ * the muscle-tendon length peak to peak, at random every tick: 0.5 % (a
+ * 300 mm muscle-tendon unit on a 5 cm lever arm: an angle sensor within
+ * about +-0.9 degree), and a harsh 3 % (+-1.5 %, the length at random of
+ * tools/bench/hostile_classes.c).  Only the fixed count's refused ticks
+ * count there, not its deviation: with the length jumping by up to 9 mm
+ * from one millisecond to the next the fibres cannot follow, and no
+ * schedule short of convergence tracks the converged run (the Hill test
+ * muscle at NN peaks at 0.37).  What the harsh case buys: at the schedule
+ * chosen without it, one muscle factorisation and one chord or Broyden
+ * update refuse tens to hundreds of such ticks and commit forces up to
+ * three times the converged ones (docs/robustness.md). */
 #define GEN_GAIT_NOISE 0.005f
+#define GEN_HARSH_NOISE 0.03f
 
 /* Runs one case (class cls, start held, drive noise) with cfg into pf's
  * next slot; returns whether it passes. */
@@ -86,7 +96,7 @@ static int gen_prove_case(const dmm_model *m, const dmm_settings *cfg, bench_ref
     }
     pf->cls[i] = cls;
     pf->held[i] = held;
-    pf->noisy[i] = noise > 0.0f;
+    pf->noise[i] = noise;
     if (refs[i] == NULL || bench_proof_fixed(refs[i], cfg, &pf->dev[i]) != 0) {
         memset(&pf->dev[i], 0, sizeof pf->dev[i]);
         pf->dev[i].refused = 1u;
@@ -101,7 +111,7 @@ static int gen_prove_case(const dmm_model *m, const dmm_settings *cfg, bench_ref
 
 /* Runs the base classes with cfg into pf, and for a model with one driven
  * DOF (the muscle-tendon unit's length, as a limb drives it) the gait with
- * a noisy length; returns whether all pass. */
+ * a noisy length and with a harsh one; returns whether all pass. */
 static int gen_prove(const dmm_model *m, const dmm_settings *cfg, bench_ref **refs,
                      gen_proof *pf)
 {
@@ -115,6 +125,9 @@ static int gen_prove(const dmm_model *m, const dmm_settings *cfg, bench_ref **re
     }
     for (held = 0; held < BENCH_STARTS && m->n_driven == 1u; held++) {
         all &= gen_prove_case(m, cfg, refs, pf, BENCH_GAIT, held, GEN_GAIT_NOISE);
+    }
+    for (held = 0; held < BENCH_STARTS && m->n_driven == 1u; held++) {
+        all &= gen_prove_case(m, cfg, refs, pf, BENCH_GAIT, held, GEN_HARSH_NOISE);
     }
     return all;
 }
@@ -149,7 +162,7 @@ static void gen_choose(const dmm_model *m, dmm_settings *cfg, int given)
             cfg->schedule = 0u;
             snprintf(gen_pf.word, sizeof gen_pf.word, "NNN");
             (void)gen_prove(m, cfg, refs, &gen_pf);
-            fprintf(stderr, "dmmgen: no schedule refuses no tick of the base classes and "
+            fprintf(stderr, "dmmgen: no schedule refuses no tick of the proof's classes and "
                             "stays within 1e-4 on the ramp: exact Newton, K = %u\n",
                     (unsigned)DMM_TICK_ITERATIONS);
         }
@@ -173,7 +186,9 @@ static void gen_proof_comment(FILE *f, const dmm_settings *cfg)
     for (i = 0; i < gen_pf.cases; i++) {
         const bench_dev *d = &gen_pf.dev[i];
         fprintf(f, " *   %-10s %-5s  %7u (%u)  %14.3g  %u\n",
-                gen_pf.noisy[i] ? "gait+noise" : bench_class_name(gen_pf.cls[i]),
+                gen_pf.noise[i] >= GEN_HARSH_NOISE  ? "gait+harsh"
+                : gen_pf.noise[i] > 0.0f            ? "gait+noise"
+                                                    : bench_class_name(gen_pf.cls[i]),
                 gen_pf.held[i] ? "held" : "rest", (unsigned)d->refused,
                 (unsigned)d->ref_refused, d->peak, (unsigned)d->back);
     }

@@ -1,14 +1,20 @@
 #!/bin/sh
 # The generator's proof of a schedule for a muscle driven by its
 # muscle-tendon length (tools/dmmgen.c, gen_prove): besides the base
-# classes it runs the gait with a noisy length ("gait+noise", from rest
-# and held), and the schedule it chooses refuses no tick there.  On the
-# Hill-built test muscle (tests/unit/models/hill-3panels) the cheapest
-# candidate, NC, refuses ticks of that case, so the case is what moves the
-# choice; a model without a driven DOF has no such rows.  Prints TAP.
-# usage: test_gen_proof.sh BUILD_DIR
+# classes it runs the gait with a noisy length ("gait+noise", 0.5 % of
+# the length peak to peak) and with a harsh one ("gait+harsh", 3 %), each
+# from rest and held, and the schedule it chooses refuses no tick there.
+# On the Hill-built test muscle (tests/unit/models/hill-3panels) the
+# cheapest candidate, NC, refuses ticks of gait+noise, and NB, the
+# cheapest without gait+harsh, refuses ticks of gait+harsh, so those cases
+# are what move the choice; at the schedule chosen, the muscle refuses no
+# tick of the hostile lengths at random every tick (tools/bench/hostile:
+# +-1.5 % and +-5 % with a random excitation, 2,000 ticks), where NB
+# refuses tens.  A model without a driven DOF has no such rows.  Prints
+# TAP.  usage: test_gen_proof.sh BUILD_DIR
 set -u
 GEN="$1/dmmgen"
+HOSTILE="$1/bench/hostile"
 ROOT="$(dirname "$0")/../.."
 MODEL="$ROOT/tests/unit/models/hill-3panels"
 TMP=$(mktemp -d)
@@ -16,9 +22,16 @@ trap 'rm -rf "$TMP"' EXIT
 # shellcheck source=tests/tap.sh
 . "$(dirname "$0")/../tap.sh"
 
-# refused ticks of the proof's gait+noise rows of header $1, summed
+# refused ticks of the proof's rows named $2 (default gait+noise) of
+# header $1, summed
 noisy_refused() {
-    awk '$2 == "gait+noise" { n++; r += $4 } END { if (n != 2) exit 1; print r }' "$1"
+    awk -v c="${2:-gait+noise}" '$2 == c { n++; r += $4 } END { if (n != 2) exit 1; print r }' "$1"
+}
+
+# refused ticks of the hostile classes at random every tick for schedule $1
+random_refused() {
+    "$HOSTILE" "$MODEL" "$1" | awk '$1 == "random-1.5%" || $1 == "jumps-5%" { n++; r += $3 }
+                                    END { if (n != 2) exit 1; print r }'
 }
 
 "$GEN" "$MODEL" --name h -o "$TMP" >/dev/null 2>"$TMP/err"
@@ -27,6 +40,20 @@ word=$(sed -n 's|^/\* schedule = \([NCB]*\) \*/$|\1|p' "$TMP/h_model.h")
 r=$(noisy_refused "$TMP/h_model.h")
 [ -n "$r" ] && [ "$r" -eq 0 ]
 ok $? "its proof has gait+noise from rest and held, no tick refused at $word (refused: ${r:-no rows})"
+r=$(noisy_refused "$TMP/h_model.h" gait+harsh)
+[ -n "$r" ] && [ "$r" -eq 0 ]
+ok $? "and gait+harsh from rest and held, no tick refused at $word (refused: ${r:-no rows})"
+r=$(random_refused "$word")
+[ -n "$r" ] && [ "$r" -eq 0 ]
+ok $? "at $word no tick of lengths at random every tick is refused (refused: ${r:-no runs})"
+
+"$GEN" "$MODEL" --name h -o "$TMP" --set schedule=NB >/dev/null 2>&1
+r=$(noisy_refused "$TMP/h_model.h" gait+harsh)
+[ -n "$r" ] && [ "$r" -gt 0 ] && [ "$word" != NB ]
+ok $? "NB, the cheapest without gait+harsh, refuses ${r:-?} ticks there, so the choice is not NB ($word)"
+r=$(random_refused NB)
+[ -n "$r" ] && [ "$r" -gt 0 ]
+ok $? "and refuses ${r:-?} ticks of lengths at random every tick"
 
 "$GEN" "$MODEL" --name h -o "$TMP" --set schedule=NC >/dev/null 2>&1
 r=$(noisy_refused "$TMP/h_model.h")
@@ -34,6 +61,6 @@ r=$(noisy_refused "$TMP/h_model.h")
 ok $? "NC, the cheapest candidate, refuses ${r:-?} ticks there, so the choice is not NC ($word)"
 
 "$GEN" "$ROOT/examples/appendix-b" --name a -o "$TMP" >/dev/null 2>&1
-! grep -q 'gait+noise' "$TMP/a_model.h"
-ok $? "a model without a driven DOF has no gait+noise rows"
+! grep -q 'gait+noise\|gait+harsh' "$TMP/a_model.h"
+ok $? "a model without a driven DOF has no gait+noise or gait+harsh rows"
 finish

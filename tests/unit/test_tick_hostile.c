@@ -123,11 +123,13 @@ static void test_hill_muscle(void **state)
     }
 }
 
-/* A Hill-built muscle that dmmgen runs at NBB (tests/unit/models/hill-nbb:
- * dmm-mkmuscle from F0 669 N, l_opt 80 mm, tendon slack 63 mm, 10
- * degrees, 3 panels) under a length within +-1.5 % and +-5 % at random
- * every tick: ticks are refused (the Broyden updates do not keep up with
- * such jumps), but the muscle never latches.  Before the retry started
+/* A Hill-built muscle run at NBB, the schedule dmmgen chose for it at
+ * 1 kHz with bdf2 until its proof took in a harsh gait (now NN)
+ * (tests/unit/models/hill-nbb: dmm-mkmuscle
+ * from F0 669 N, l_opt 80 mm, tendon slack 63 mm, 10 degrees, 3 panels),
+ * under a length within +-1.5 % and +-5 % at random every tick: ticks are
+ * refused (the Broyden updates do not keep up with such jumps), but the
+ * muscle never latches.  Before the retry started
  * from the committed state and a fixed count went back to the last
  * iterate that evaluated (core/dmm_integ.c, core/dmm_newton.c), 1,976 and
  * 1,932 of the 2,000 ticks were refused and both runs latched; now 172

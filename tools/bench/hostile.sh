@@ -46,7 +46,11 @@ done <<'EOF'
 EOF
 for d in tests/unit/models/hill-3panels examples/ankle/soleus examples/ankle/gastrocnemius \
          examples/ankle/tibialis-anterior examples/appendix-b-driven examples/mtu-driven; do
-    echo "$d NC" >>"$TMP/list"
+    n=$(basename "$d" | tr -- - _)
+    "$BUILD/dmmgen" "$d" --name "$n" -o "$TMP" --set dt=0.001 --set integrator=bdf2 \
+        >/dev/null 2>&1
+    sched=$(sed -n 's|^/\* schedule = \([NCB]*\) \*/$|\1|p' "$TMP/${n}_model.h")
+    echo "$d $sched" >>"$TMP/list"
 done
 
 while read -r d sched; do

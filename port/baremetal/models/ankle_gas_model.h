@@ -49,6 +49,8 @@ extern "C" {
  *   random     held         0 (0)        6.54e-06  0
  *   gait+noise rest         0 (0)          0.0424  205
  *   gait+noise held         0 (0)          0.0424  205
+ *   gait+harsh rest         0 (1)           0.349  995
+ *   gait+harsh held         0 (0)           0.265  999
  */
 /* schedule = NC */
 #define ANKLE_GAS_SCHEDULE 0x00000004u

@@ -49,6 +49,8 @@ extern "C" {
  *   random     held         0 (0)        8.01e-06  0
  *   gait+noise rest         0 (0)          0.0113  93
  *   gait+noise held         0 (0)          0.0113  93
+ *   gait+harsh rest         0 (0)           0.407  995
+ *   gait+harsh held         0 (0)           0.441  999
  */
 /* schedule = NC */
 #define ANKLE_SOL_SCHEDULE 0x00000004u

@@ -49,6 +49,8 @@ extern "C" {
  *   random     held         0 (0)        9.59e-06  0
  *   gait+noise rest         0 (0)          0.0108  43
  *   gait+noise held         0 (0)          0.0107  43
+ *   gait+harsh rest         0 (0)           0.373  999
+ *   gait+harsh held         0 (0)            0.38  999
  */
 /* schedule = NC */
 #define ANKLE_TA_SCHEDULE 0x00000004u

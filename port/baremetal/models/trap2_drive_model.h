@@ -49,6 +49,8 @@ extern "C" {
  *   random     held         0 (0)        1.52e-06  0
  *   gait+noise rest         0 (0)        1.05e-06  0
  *   gait+noise held         0 (0)        8.94e-07  0
+ *   gait+harsh rest         0 (0)           0.321  40
+ *   gait+harsh held         0 (1)           0.689  40
  */
 /* schedule = NNNNNN */
 #define TRAP2_DRIVE_SCHEDULE 0x00000000u
