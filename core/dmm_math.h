@@ -51,6 +51,11 @@ static inline float dmm_maxf(float a, float b)
     return a > b ? a : b;
 }
 
+static inline float dmm_minf(float a, float b)
+{
+    return a < b ? a : b;
+}
+
 /* e^x with ~1 ulp error; 0 below -87, FLT_MAX above 88. */
 float dmm_expf(float x);
 

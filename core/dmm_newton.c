@@ -75,8 +75,9 @@ static void dmm_newton_move(dmm_instance *s, float alpha)
  * dmm_step_limit in dmm_step.c).  Far from the solution (a soft structure at rest
  * under its first load) a full Newton correction can be many times the
  * bar lengths; near it the limit never binds, so convergence stays
- * quadratic.  The cost is the same every iteration. */
-static float dmm_newton_fraction(const dmm_instance *s)
+ * quadratic.  *moved: the largest displacement change the fraction makes.
+ * The cost is the same every iteration. */
+static float dmm_newton_fraction(const dmm_instance *s, float *moved)
 {
     const uint16_t *free_unk = s->free_unk;
     const float *dz = s->dz;
@@ -85,6 +86,7 @@ static float dmm_newton_fraction(const dmm_instance *s)
     for (k = 0; k < n; k++) {
         big = dmm_maxf(big, dmm_absf(dz[free_unk[k]]));
     }
+    *moved = dmm_minf(big, s->step_limit);
     return big > s->step_limit ? s->step_limit / big : 1.0f;
 }
 
@@ -175,9 +177,10 @@ static void dmm_newton_broyden(dmm_instance *s, uint32_t updates)
  * next the kind of the one after it (it keeps its direction only for a
  * Broyden iteration next), with *updates Broyden updates of the current
  * factorisation made and *alpha the fraction the last update took; a
- * limited move by the direction. */
+ * limited move by the direction, its largest displacement change in
+ * *moved. */
 static dmm_outcome dmm_newton_iterate(dmm_instance *s, uint32_t kind, uint32_t next,
-                                      uint32_t *updates, float *alpha)
+                                      uint32_t *updates, float *alpha, float *moved)
 {
     dmm_lu_shape sh = dmm_asm_shape(s);
     const uint32_t nu = s->model->n_unknowns;
@@ -195,7 +198,7 @@ static dmm_outcome dmm_newton_iterate(dmm_instance *s, uint32_t kind, uint32_t n
     if (o != DMM_ASM_OK) {
         return o;
     }
-    *alpha = dmm_newton_fraction(s);
+    *alpha = dmm_newton_fraction(s, moved);
     if (next == DMM_ITER_BROYDEN && *updates < DMM_BROYDEN_MAX) {
         /* the direction and its fraction, for the Broyden update next */
         float *p = s->bro + *updates * nu;
@@ -309,7 +312,7 @@ static float dmm_newton_fv_ratio(const dmm_instance *s, float act)
 static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n)
 {
     uint32_t k, updates = 0u;
-    float alpha = 1.0f;
+    float alpha = 1.0f, moved;
     dmm_outcome o;
     s->fv_ratio = dmm_newton_fv_ratio(s, act);
     for (k = 0; k < s->cfg.iterations; k++) {
@@ -329,7 +332,8 @@ static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n
         if (k == 0u) {
             s->info.start_residual = n->residual; /* at the start iterate */
         }
-        o = dmm_newton_iterate(s, kind, next, &updates, &alpha);
+        o = dmm_newton_iterate(s, kind, next, &updates, &alpha,
+                               k == 0u ? &s->first_move : &moved);
         if (o != DMM_ASM_OK) {
             return o; /* singular, or a direction not finite */
         }
@@ -444,7 +448,8 @@ static dmm_outcome dmm_newton_converge(dmm_instance *s, float act,
             return DMM_CONVERGED;
         }
         if (o == DMM_ASM_OK) {
-            o = dmm_newton_try(s, act, dmm_newton_fraction(s), merit, rule, n);
+            float moved;
+            o = dmm_newton_try(s, act, dmm_newton_fraction(s, &moved), merit, rule, n);
         }
         s->info.iterations = (uint16_t)(k + 1u);
     }

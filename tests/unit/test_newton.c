@@ -415,8 +415,8 @@ static void test_diverged_is_refused(void **state)
  * them: an input that jumps starts a step there: here 2,600 N down to
  * 670 N, the bound 633 N); updates that do not
  * (limited to nothing) are refused, the state held, and the retry's step
- * limit is halved for each refusal in a row, back to max_step on a
- * commit. */
+ * limit is the first refused step's move halved for each refusal in a
+ * row, back to max_step on a commit. */
 static void test_far_start_commits_when_reduced(void **state)
 {
     dmm_instance *in = &fx.inst;
@@ -445,14 +445,43 @@ static void test_far_start_commits_when_reduced(void **state)
     assert_true(in->u[2] == u2);
     assert_int_equal(in->info.refused_run, 1);
     assert_int_equal(dmm_step(in, NEXT_ACT), DMM_ERR_STEP_FAILED);
-    assert_true(in->step_limit == in->max_step / 2.0f);
+    assert_true(in->step_limit == 1.0e-9f / 2.0f); /* its move: the limit */
     assert_int_equal(in->info.refused_run, 2);
     in->max_step = keep;
-    assert_int_equal(dmm_step(in, NEXT_ACT), DMM_OK); /* limit max_step / 4 */
-    assert_true(in->step_limit == keep / 4.0f);
+    in->u[2] = u2 - 10.0f; /* back: a step that commits at any limit */
+    assert_int_equal(dmm_step(in, NEXT_ACT), DMM_OK);
+    assert_true(in->step_limit == 1.0e-9f / 4.0f); /* the move, halved twice */
     assert_int_equal(in->info.refused_run, 0);
     assert_int_equal(dmm_step(in, NEXT_ACT), DMM_OK);
     assert_true(in->step_limit == keep);
+}
+
+/* The retry's limit halves the move the refused step made, not max_step:
+ * a refused move well within max_step is shorter on the retry (a limit of
+ * max_step / 2 would repeat it; the ankle's soleus and gastrocnemius
+ * shortened by a fifth in 20 ms latched so, tests/unit/test_tick_hostile.c),
+ * halved again for each refusal in a row from the first refused step's
+ * move. */
+static void test_retry_halves_the_refused_move(void **state)
+{
+    dmm_instance *in = &fx.inst;
+    float move;
+    (void)state;
+    replay(DMM_BDF2);
+    in->cfg.iterations = 2;
+    move = in->max_step / 16.0f;
+    in->first_move = move; /* what a refused step's first iteration moved */
+    in->info.refused_run = 1u;
+    (void)dmm_test_step_start(in, NEXT_ACT);
+    assert_true(in->step_limit == move / 2.0f);
+    assert_true(in->step_limit < in->max_step / 2.0f);
+    in->first_move = move / 64.0f; /* the retry's own move: not the one halved */
+    in->info.refused_run = 2u;
+    (void)dmm_test_step_start(in, NEXT_ACT);
+    assert_true(in->step_limit == move / 4.0f);
+    in->info.refused_run = 0u;
+    (void)dmm_test_step_start(in, NEXT_ACT);
+    assert_true(in->step_limit == in->max_step);
 }
 
 /* Where the retry of a refused step starts: at the committed state itself,
@@ -522,6 +551,7 @@ int main(void)
         cmocka_unit_test(test_far_start_commits_when_reduced),
         cmocka_unit_test(test_retry_limit_bounded),
         cmocka_unit_test(test_retry_starts_at_committed_state),
+        cmocka_unit_test(test_retry_halves_the_refused_move),
         cmocka_unit_test(test_time_is_steps_times_dt),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

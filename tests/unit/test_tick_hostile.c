@@ -149,6 +149,30 @@ static void test_hill_muscle_nbb(void **state)
     }
 }
 
+/* The ankle's soleus and gastrocnemius (examples/ankle, at NC, the
+ * schedule dmmgen chooses for them) shortened by a fifth in 20 ms at full
+ * excitation and held there: the tendon and sheaths go slack and the
+ * structure is nearly a mechanism, where steps are refused (docs/robustness.md).
+ * The retry's step limit halves the refused step's own first move
+ * (core/dmm_step.c, dmm_step_limit): before, it halved max_step only,
+ * which did not shorten a move well within it, the retries repeated the
+ * refused step and both muscles latched (24 and 250 ticks refused); now
+ * neither latches (asserted by ho_run_at) and few ticks are refused. */
+static void test_ankle_muscles_shortened(void **state)
+{
+    static const char *const dirs[] = {"examples/ankle/soleus", "examples/ankle/gastrocnemius"};
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof dirs / sizeof dirs[0]; i++) {
+        uint32_t refused;
+        ho_model(dirs[i]);
+        refused = ho_run(HOSTILE_SHORTEN); /* asserts no latch */
+        print_message("%s shortened by a fifth in 20 ms: %u of %d ticks refused\n", dirs[i],
+                      (unsigned)refused, HO_TICKS);
+        assert_true(refused <= 10u);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -156,6 +180,7 @@ int main(void)
         cmocka_unit_test(test_mtu_driven),
         cmocka_unit_test(test_hill_muscle),
         cmocka_unit_test(test_hill_muscle_nbb),
+        cmocka_unit_test(test_ankle_muscles_shortened),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
