@@ -817,6 +817,12 @@ static int gen_main(int argc, char **argv)
     }
     if (!gen_in.p.given[DMM_KEY_INTEGRATOR]) {
         gen_in.p.cfg.integrator = (uint8_t)DMM_BDF2; /* the controller's (SPEC.md 6) */
+    } else if (gen_in.model.n_driven > 0u && gen_in.p.cfg.integrator == (uint8_t)DMM_WILSON) {
+        /* what it asked for, said once: docs/robustness.md's hostile lengths */
+        fprintf(stderr, "dmmgen: note: %s drives a DOF with wilson; a controller should run "
+                        "bdf2 (SPEC.md 6): under lengths that jump, Wilson-theta refuses "
+                        "far more ticks (docs/robustness.md has the runs)\n",
+                dir);
     }
     gen_choose(&gen_in.model, &gen_in.p.cfg,
                gen_in.p.given[DMM_KEY_ITERATIONS] || gen_in.p.given[DMM_KEY_SCHEDULE]);

@@ -63,4 +63,12 @@ ok $? "NC, the cheapest candidate, refuses ${r:-?} ticks there, so the choice is
 "$GEN" "$ROOT/examples/appendix-b" --name a -o "$TMP" >/dev/null 2>&1
 ! grep -q 'gait+noise\|gait+harsh' "$TMP/a_model.h"
 ok $? "a model without a driven DOF has no gait+noise or gait+harsh rows"
+
+"$GEN" "$MODEL" --name h -o "$TMP" --set integrator=wilson >/dev/null 2>"$TMP/err"
+grep -q 'note: .* drives a DOF with wilson; a controller should run bdf2' "$TMP/err"
+ok $? "a driven muscle generated with wilson gets a note that a controller should run bdf2"
+"$GEN" "$MODEL" --name h -o "$TMP" >/dev/null 2>"$TMP/err" &&
+    "$GEN" "$ROOT/examples/appendix-b" --name a -o "$TMP" >/dev/null 2>>"$TMP/err"
+[ ! -s "$TMP/err" ]
+ok $? "with bdf2, and for a model that drives no DOF (appendix B with wilson), none"
 finish
