@@ -74,13 +74,14 @@ static uint32_t gen_word_schedule(const char *w)
  * 300 mm muscle-tendon unit on a 5 cm lever arm: an angle sensor within
  * about +-0.9 degree), and a harsh 3 % (+-1.5 %, the length at random of
  * tools/bench/hostile_classes.c).  Only the fixed count's refused ticks
- * count there, not its deviation: with the length jumping by up to 9 mm
- * from one millisecond to the next the fibres cannot follow, and no
+ * count there, not its deviation: with the length jumping by up to 3 % of
+ * it from one millisecond to the next the fibres cannot follow, and no
  * schedule short of convergence tracks the converged run (the Hill test
- * muscle at NN peaks at 0.37).  What the harsh case buys: at the schedule
- * chosen without it, one muscle factorisation and one chord or Broyden
- * update refuse tens to hundreds of such ticks and commit forces up to
- * three times the converged ones (docs/robustness.md). */
+ * muscle at NN peaks at 0.37).  What the harsh case buys: at the schedules
+ * chosen without it, one factorisation and one chord or Broyden update,
+ * Hill muscles refused tens to hundreds of ticks of lengths at random
+ * every tick and committed forces up to 2.7 times those of eight exact
+ * iterations (docs/robustness.md). */
 #define GEN_GAIT_NOISE 0.005f
 #define GEN_HARSH_NOISE 0.03f
 
@@ -115,7 +116,7 @@ static int gen_prove_case(const dmm_model *m, const dmm_settings *cfg, bench_ref
 static int gen_prove(const dmm_model *m, const dmm_settings *cfg, bench_ref **refs,
                      gen_proof *pf)
 {
-    int cls, held, all = 1;
+    int cls, held, noisy, all = 1;
     pf->cases = 0;
     for (cls = 0; cls < BENCH_CLASS_COUNT; cls++) {
         for (held = 0; held < BENCH_STARTS && bench_class_variant(cls) == BENCH_VAR_BASE;
@@ -123,11 +124,11 @@ static int gen_prove(const dmm_model *m, const dmm_settings *cfg, bench_ref **re
             all &= gen_prove_case(m, cfg, refs, pf, cls, held, 0.0f);
         }
     }
-    for (held = 0; held < BENCH_STARTS && m->n_driven == 1u; held++) {
-        all &= gen_prove_case(m, cfg, refs, pf, BENCH_GAIT, held, GEN_GAIT_NOISE);
-    }
-    for (held = 0; held < BENCH_STARTS && m->n_driven == 1u; held++) {
-        all &= gen_prove_case(m, cfg, refs, pf, BENCH_GAIT, held, GEN_HARSH_NOISE);
+    for (noisy = 0; noisy < 2 && m->n_driven == 1u; noisy++) {
+        for (held = 0; held < BENCH_STARTS; held++) {
+            all &= gen_prove_case(m, cfg, refs, pf, BENCH_GAIT, held,
+                                  noisy == 0 ? GEN_GAIT_NOISE : GEN_HARSH_NOISE);
+        }
     }
     return all;
 }
