@@ -157,7 +157,6 @@ void dmm_instance_constants(dmm_instance *s)
                                      : DMM_DEFAULT_STEP * dmm_mean_bar_length(s->model);
     s->step_limit = s->max_step;
     s->first_move = s->max_step;
-    s->retry_move = s->max_step;
     s->jac_row = sh.stride; /* the LU's layout, for the assembly's rows */
     s->jac_off = sh.offset;
 }

@@ -113,33 +113,28 @@ static dmm_status dmm_step_end(dmm_instance *s, const dmm_inputs *in, float act,
     return DMM_OK;
 }
 
-/* The step limit of a step on a fixed count: max_step, and after r steps
- * refused in a row the move the first of them made in its first
- * iteration (at most max_step), halved r times (at most
- * DMM_RETRY_HALVINGS).  A refused step leaves the state as it was, so the
- * next tick with about the same inputs would fail the same way, and the
- * tick API latches after a run of them; a shorter correction on the retry
- * often gets through (the 32-panel muscle's muscle-tendon length
- * shortened by a fifth in 20 ms, then held: refused from tick 1,023 to
- * the end without it, 2 ticks refused with it).  Halving max_step itself,
- * as this did first, does not shorten a correction that was within it:
- * the ankle's soleus and gastrocnemius shortened by a fifth in 20 ms at
- * full excitation, every element slack, refused first moves of 0.6 to
- * 3.3 mm with max_step 10 mm, their retries the same ones, and both
- * latched (24 and 250 refused ticks, tools/bench/hostile.sh); halving the
- * move, 6 and 2, neither latches.  The same work every tick; converging
- * steps have their line search instead. */
-static float dmm_step_limit(dmm_instance *s)
+/* The step limit of a step on a fixed count: max_step, and after a
+ * refused step half the move that step's first iteration made (at most
+ * its own limit, so each refusal in a row at least halves it), but never
+ * below max_step / 2^DMM_RETRY_HALVINGS.  A refused step leaves the state
+ * as it was, so the next tick with about the same inputs would fail the
+ * same way, and the tick API latches after a run of them; a shorter
+ * correction on the retry often gets through (the 32-panel muscle's
+ * muscle-tendon length shortened by a fifth in 20 ms, then held: refused
+ * from tick 1,023 to the end without it, 2 ticks refused with it).
+ * Halving max_step instead, as this did first, does not shorten a
+ * correction that was within it: the ankle's soleus and gastrocnemius
+ * shortened by a fifth in 20 ms at full excitation, every element slack,
+ * refused first moves of 0.6 to 3.3 mm with max_step 10 mm, their retries
+ * the same ones, and both latched (24 and 250 refused ticks,
+ * tools/bench/hostile.sh); halving the move, neither latches.  The same
+ * work every tick; converging steps have their line search instead. */
+static float dmm_step_limit(const dmm_instance *s)
 {
-    uint32_t r = s->info.refused_run;
-    if (s->cfg.iterations == 0u || r == 0u) {
+    if (s->cfg.iterations == 0u || s->info.refused_run == 0u) {
         return s->max_step;
     }
-    if (r == 1u) {
-        s->retry_move = s->first_move; /* the refused step's */
-    }
-    r = r < DMM_RETRY_HALVINGS ? r : DMM_RETRY_HALVINGS;
-    return s->retry_move / (float)(1u << r);
+    return dmm_maxf(0.5f * s->first_move, s->max_step / (float)(1ul << DMM_RETRY_HALVINGS));
 }
 
 float dmm_step_start(dmm_instance *s, const dmm_inputs *in, float act_next)

@@ -121,14 +121,13 @@ typedef enum {
 #define DMM_DIVERGE_RESIDUAL 10.0f
 #define DMM_DIVERGE_CONSTRAINT 0.5f
 
-/* After a refused step, a fixed count's next step halves its step limit,
- * again for each refused step in a row, at most this many times (1/64),
- * and is back to max_step once a step commits: the retry of a refused
- * step with a shorter correction, at the same cost.  What is halved is the
- * move the first refused step's first iteration made (at most max_step),
- * so that the retry is shorter even where that move was well within
- * max_step. */
-#define DMM_RETRY_HALVINGS 6u
+/* After a refused step, a fixed count's next step limits its moves to
+ * half the move the refused step's first iteration made (so each refusal
+ * in a row at least halves the limit, and the retry is shorter even where
+ * that move was well within max_step), never below max_step / 2^this, and
+ * is back to max_step once a step commits: the retry of a refused step
+ * with a shorter correction, at the same cost. */
+#define DMM_RETRY_HALVINGS 16u
 
 /* How the laws are applied (dmm_instance.laws), flags: DMM_LAWS_FV the
  * force-velocity law (f_V = 1 without it: velocity dependence off, or
@@ -450,10 +449,8 @@ typedef struct {
     float step_limit;     /* the step's: max_step, less after refusals */
     float first_move;     /* mm: the largest displacement change the step's
                              first iteration made (its step limit until it
-                             moves) */
-    float retry_move;     /* mm: first_move of the step that began the run
-                             of refused steps, which the retries' limits
-                             halve (dmm_step.c, dmm_step_limit) */
+                             moves); after a refusal the next step's limit
+                             is half of it (dmm_step.c, dmm_step_limit) */
     uint32_t jac_row;     /* Jacobian entry (r, c) is jac[r jac_row + c + jac_off] */
     uint32_t jac_off;
     uint8_t laws;         /* how the laws apply: dmm_laws_flag bits */

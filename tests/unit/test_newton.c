@@ -447,11 +447,11 @@ static void test_far_start_commits_when_reduced(void **state)
     assert_int_equal(dmm_step(in, NEXT_ACT), DMM_ERR_STEP_FAILED);
     assert_true(in->step_limit == 1.0e-9f / 2.0f); /* its move: the limit */
     assert_int_equal(in->info.refused_run, 2);
-    in->max_step = keep;
     in->u[2] = u2 - 10.0f; /* back: a step that commits at any limit */
     assert_int_equal(dmm_step(in, NEXT_ACT), DMM_OK);
     assert_true(in->step_limit == 1.0e-9f / 4.0f); /* the move, halved twice */
     assert_int_equal(in->info.refused_run, 0);
+    in->max_step = keep;
     assert_int_equal(dmm_step(in, NEXT_ACT), DMM_OK);
     assert_true(in->step_limit == keep);
 }
@@ -460,8 +460,8 @@ static void test_far_start_commits_when_reduced(void **state)
  * a refused move well within max_step is shorter on the retry (a limit of
  * max_step / 2 would repeat it; the ankle's soleus and gastrocnemius
  * shortened by a fifth in 20 ms latched so, tests/unit/test_tick_hostile.c),
- * halved again for each refusal in a row from the first refused step's
- * move. */
+ * and a refused retry's own move is halved again, down to
+ * max_step / 2^DMM_RETRY_HALVINGS. */
 static void test_retry_halves_the_refused_move(void **state)
 {
     dmm_instance *in = &fx.inst;
@@ -475,10 +475,14 @@ static void test_retry_halves_the_refused_move(void **state)
     (void)dmm_test_step_start(in, NEXT_ACT);
     assert_true(in->step_limit == move / 2.0f);
     assert_true(in->step_limit < in->max_step / 2.0f);
-    in->first_move = move / 64.0f; /* the retry's own move: not the one halved */
+    assert_true(in->first_move == in->step_limit); /* until it moves */
+    in->first_move = move / 8.0f; /* the retry moved less than its limit */
     in->info.refused_run = 2u;
     (void)dmm_test_step_start(in, NEXT_ACT);
-    assert_true(in->step_limit == move / 4.0f);
+    assert_true(in->step_limit == move / 16.0f);
+    in->first_move = 0.0f; /* a refused step that did not move */
+    (void)dmm_test_step_start(in, NEXT_ACT);
+    assert_true(in->step_limit == in->max_step / (float)(1ul << DMM_RETRY_HALVINGS));
     in->info.refused_run = 0u;
     (void)dmm_test_step_start(in, NEXT_ACT);
     assert_true(in->step_limit == in->max_step);

@@ -32,18 +32,18 @@ static float ho_state[DMM_MAX_STATE_LEN], ho_work[DMM_MAX_WORK_LEN];
 static uint16_t ho_index[DMM_MAX_INDEX_LEN];
 static dmm_tick ho_tick;
 
-/* Runs class cls (hostile_classes.h) on the model in ho_in; the refused
- * ticks. */
-static uint32_t ho_run_at(int cls, uint16_t iterations, uint32_t schedule)
+/* Runs class cls (hostile_classes.h) on the model in ho_in at control
+ * period dt (s); the refused ticks. */
+static uint32_t ho_run_dt(int cls, uint16_t iterations, uint32_t schedule, float dt)
 {
-    dmm_tick_config c = dmm_tick_config_default(0.001f, iterations);
+    dmm_tick_config c = dmm_tick_config_default(dt, iterations);
     dmm_storage mem = DMM_STORAGE(ho_state, ho_work, ho_index);
     float l0 = fabsf(ho_in.model.muscle_len0);
     uint32_t refused = 0u;
     hostile_gen g;
     int k;
     c.core = ho_in.p.cfg;
-    c.core.dt = 0.001f;
+    c.core.dt = dt;
     c.core.integrator = (uint8_t)DMM_BDF2;
     c.core.iterations = iterations;
     c.core.schedule = schedule;
@@ -60,6 +60,11 @@ static uint32_t ho_run_at(int cls, uint16_t iterations, uint32_t schedule)
     }
     assert_int_equal(ho_tick.latched, 0);
     return refused;
+}
+
+static uint32_t ho_run_at(int cls, uint16_t iterations, uint32_t schedule)
+{
+    return ho_run_dt(cls, iterations, schedule, 0.001f);
 }
 
 /* The same at NC: one factorisation and one chord iteration. */
@@ -173,6 +178,27 @@ static void test_ankle_muscles_shortened(void **state)
     }
 }
 
+/* A Hill muscle with a long tendon (tests/unit/models/hill-long-tendon:
+ * dmm-mkmuscle from F0 1730 N, l_opt 32.6 mm, tendon slack 302 mm, 5
+ * degrees, 1 panel) at a 200 Hz control period, at NNN (dmmgen's choice
+ * there), shortened by a fifth in 20 ticks at full excitation: a step whose
+ * extrapolated start collapses is refused before it moves, and its
+ * retries from the committed state were refused after the same first move
+ * of 0.12 mm while their limit, the refused step's max_step halved, stayed
+ * above it (1,278 of 2,000 ticks refused, latched).  The limit halves each
+ * refused attempt's own move (core/dmm_step.c): no latch (asserted by
+ * ho_run_dt), 9 ticks refused. */
+static void test_long_tendon_at_200_hz(void **state)
+{
+    uint32_t refused;
+    (void)state;
+    ho_model("tests/unit/models/hill-long-tendon");
+    refused = ho_run_dt(HOSTILE_SHORTEN, 3u, 0u, 0.005f);
+    print_message("hill-long-tendon at 5 ms, shortened: %u of %d ticks refused\n",
+                  (unsigned)refused, HO_TICKS);
+    assert_true(refused <= 20u);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -181,6 +207,7 @@ int main(void)
         cmocka_unit_test(test_hill_muscle),
         cmocka_unit_test(test_hill_muscle_nbb),
         cmocka_unit_test(test_ankle_muscles_shortened),
+        cmocka_unit_test(test_long_tendon_at_200_hz),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -2,17 +2,20 @@
  * hostile.c - a muscle driven by its muscle-tendon length through the
  * tick API (dmm_tick_step_mtu) under the seven classes of valid but harsh
  * inputs of hostile_classes.h (the ones tests/unit/test_tick_hostile.c
- * asserts on for three muscles), 2,000 ticks at 1 kHz with bdf2 each, counting the ticks the
- * device solver refuses.  A measurement for docs/model.md and
+ * asserts on for three muscles), 2,000 ticks with bdf2 each (at 1 kHz
+ * unless told), counting the ticks the device solver refuses.  A measurement for docs/model.md and
  * docs/robustness.md (tools/bench/hostile.sh runs it over a set of
  * muscles), not a test: the benchmark's classes (bench_classes.h) are
  * the contract; these are what a limb's sensors and reflexes may do
  * beyond them.
  *
- *   hostile MODEL_DIR SCHEDULE [wilson]   (SCHEDULE: N, C, B letters, e.g. NC)
+ *   hostile MODEL_DIR SCHEDULE [wilson] [DT]   (SCHEDULE: N, C, B letters, e.g. NC)
  *
  * With "wilson" the runs use Wilson-theta (the thesis's integrator)
- * instead of bdf2 (the device's).
+ * instead of bdf2 (the device's); DT is the control period in seconds
+ * (default 0.001).  The classes are defined tick by tick (a tick is a
+ * millisecond of hostile_classes.c's time whatever DT is: at 5 ms the
+ * shortening by a fifth "in 20 ms" takes 20 ticks, 100 ms).
  *
  * Prints one line a class: "CLASS refused R first K latched 0|1
  * notconv N fmax F".  The model needs one driven DOF (the insertion, as
@@ -34,6 +37,7 @@ static float hs_state[DMM_MAX_STATE_LEN], hs_work[DMM_MAX_WORK_LEN];
 static uint16_t hs_index[DMM_MAX_INDEX_LEN];
 static dmm_tick hs_tick;
 static uint8_t hs_integrator = (uint8_t)DMM_BDF2;
+static float hs_dt = 0.001f; /* s: the control period */
 
 /* The schedule word of a string of N, C and B (dmm.h's DMM_ITER_*). */
 static int hs_schedule(const char *w, uint32_t *sched)
@@ -58,12 +62,12 @@ static int hs_schedule(const char *w, uint32_t *sched)
 static int hs_class(int cls, const char *w, uint32_t sched)
 {
     dmm_storage mem = DMM_STORAGE(hs_state, hs_work, hs_index);
-    dmm_tick_config c = dmm_tick_config_default(0.001f, (uint16_t)strlen(w));
+    dmm_tick_config c = dmm_tick_config_default(hs_dt, (uint16_t)strlen(w));
     float l0 = fabsf(hs_in.model.muscle_len0), fmax = 0.0f;
     int k, refused = 0, first = -1, notconv = 0;
     hostile_gen g;
     c.core = hs_in.p.cfg;
-    c.core.dt = 0.001f;
+    c.core.dt = hs_dt;
     c.core.integrator = hs_integrator;
     c.core.iterations = (uint16_t)strlen(w);
     c.core.schedule = sched;
@@ -88,17 +92,36 @@ static int hs_class(int cls, const char *w, uint32_t sched)
     return 0;
 }
 
+/* The optional arguments after MODEL_DIR SCHEDULE: "wilson" and a
+ * control period in seconds (0 < dt <= 0.1); 0 or -1. */
+static int hs_options(int argc, char **argv)
+{
+    int k;
+    for (k = 3; k < argc; k++) {
+        char *end;
+        double dt = strtod(argv[k], &end);
+        if (strcmp(argv[k], "wilson") == 0) {
+            hs_integrator = (uint8_t)DMM_WILSON;
+        } else if (end != argv[k] && *end == '\0' && dt > 0.0 && dt <= 0.1) {
+            hs_dt = (float)dt;
+        } else {
+            return -1;
+        }
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     dmm_err e;
     uint32_t sched;
     int cls;
-    int wilson = argc == 4 && strcmp(argv[3], "wilson") == 0;
-    if ((argc != 3 && !wilson) || hs_schedule(argv[2], &sched) != 0) {
-        fprintf(stderr, "usage: hostile MODEL_DIR SCHEDULE [wilson] (N, C, B letters, e.g. NC)\n");
+    if (argc < 3 || argc > 5 || hs_schedule(argv[2], &sched) != 0 ||
+        hs_options(argc, argv) != 0) {
+        fprintf(stderr, "usage: hostile MODEL_DIR SCHEDULE [wilson] [DT] (SCHEDULE: N, C, B "
+                        "letters, e.g. NC; DT: the control period, s, default 0.001)\n");
         return 2;
     }
-    hs_integrator = wilson ? (uint8_t)DMM_WILSON : (uint8_t)DMM_BDF2;
     if (dmm_read_model(argv[1], NULL, 0, &hs_in, &e) != 0) {
         fprintf(stderr, "%s\n", e.msg);
         return 2;

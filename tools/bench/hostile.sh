@@ -9,6 +9,8 @@
 # runs with a refused tick, latched runs.
 # usage: tools/bench/hostile.sh [BUILD_DIR]   (after make test-bins)
 #        HOSTILE_INTEGRATOR=wilson tools/bench/hostile.sh   (Wilson-theta instead of bdf2)
+#        HOSTILE_DT=0.005 tools/bench/hostile.sh   (another control period, s: dmmgen
+#                                                   chooses the schedules at it)
 set -eu
 BUILD=${1:-build}
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
@@ -25,7 +27,7 @@ while read -r f0 lopt lts pen panels; do
     d="$TMP/hill$i"
     "$BUILD/dmm-mkmuscle" --max-isometric-force "$f0" --optimal-fibre-length "$lopt" \
         --tendon-slack-length "$lts" --pennation "$pen" --panels "$panels" -o "$d" >/dev/null
-    "$BUILD/dmmgen" "$d" --name "hill$i" -o "$TMP" --set dt=0.001 --set integrator=bdf2 \
+    "$BUILD/dmmgen" "$d" --name "hill$i" -o "$TMP" --set dt="${HOSTILE_DT:-0.001}" --set integrator=bdf2 \
         >/dev/null 2>&1
     sched=$(sed -n 's|^/\* schedule = \([NCB]*\) \*/$|\1|p' "$TMP/hill${i}_model.h")
     echo "$d $sched" >>"$TMP/list"
@@ -47,7 +49,7 @@ EOF
 for d in tests/unit/models/hill-3panels examples/ankle/soleus examples/ankle/gastrocnemius \
          examples/ankle/tibialis-anterior examples/appendix-b-driven examples/mtu-driven; do
     n=$(basename "$d" | tr -- - _)
-    "$BUILD/dmmgen" "$d" --name "$n" -o "$TMP" --set dt=0.001 --set integrator=bdf2 \
+    "$BUILD/dmmgen" "$d" --name "$n" -o "$TMP" --set dt="${HOSTILE_DT:-0.001}" --set integrator=bdf2 \
         >/dev/null 2>&1
     sched=$(sed -n 's|^/\* schedule = \([NCB]*\) \*/$|\1|p' "$TMP/${n}_model.h")
     echo "$d $sched" >>"$TMP/list"
@@ -55,7 +57,8 @@ done
 
 while read -r d sched; do
     # shellcheck disable=SC2086
-    "$BUILD/bench/hostile" "$d" "$sched" ${HOSTILE_INTEGRATOR:-} | sed "s|^|$(basename "$d") $sched |"
+    "$BUILD/bench/hostile" "$d" "$sched" ${HOSTILE_INTEGRATOR:-} "${HOSTILE_DT:-0.001}" |
+        sed "s|^|$(basename "$d") $sched |"
 done <"$TMP/list" | tee "$TMP/runs"
 awk '{ n++; r += $5; if ($5 > 0) c++; if ($9 == 1) l++ }
      END { printf "%d runs: %d refused ticks, %d runs with a refused tick, %d latched\n", n, r, c, l }' \
