@@ -3,9 +3,11 @@
  * tick API (dmm_tick_step_mtu) under the seven classes of valid but harsh
  * inputs of hostile_classes.h (the ones tests/unit/test_tick_hostile.c
  * asserts on for three muscles), 2,000 ticks with bdf2 each (at 1 kHz
- * unless told), counting the ticks the device solver refuses.  A measurement for docs/model.md and
- * docs/robustness.md (tools/bench/hostile.sh runs it over a set of
- * muscles), not a test: the benchmark's classes (bench_classes.h) are
+ * unless told), counting the ticks the device solver refuses.  A
+ * measurement for docs/model.md and docs/robustness.md
+ * (tools/bench/hostile.sh runs it over a set of muscles;
+ * tests/checks/test_hostile_runs.sh asserts on that), not a test in
+ * itself: the benchmark's classes (bench_classes.h) are
  * the contract; these are what a limb's sensors and reflexes may do
  * beyond them.
  *
