@@ -157,6 +157,7 @@ void dmm_instance_constants(dmm_instance *s)
                                      : DMM_DEFAULT_STEP * dmm_mean_bar_length(s->model);
     s->step_limit = s->max_step;
     s->first_move = s->max_step;
+    s->drive_frac = 1.0f;
     s->jac_row = sh.stride; /* the LU's layout, for the assembly's rows */
     s->jac_off = sh.offset;
 }
@@ -279,6 +280,7 @@ static void dmm_instance_rest(dmm_instance *s)
     dmm_zero(s->lambda, m->n_panels);
     dmm_zero(s->lams, m->n_panels);
     dmm_zero(s->drive, m->n_driven);
+    s->drive_frac = 1.0f;
     for (k = 0; k < m->n_loads; k++) {
         s->load[k] = m->load[k].magnitude;
     }
@@ -295,6 +297,7 @@ static void dmm_info_clear(dmm_step_info *i)
     i->steps = 0u;
     i->failed_steps = 0u;
     i->refused_run = 0u;
+    i->drive_lag = 0.0f;
 }
 
 dmm_status dmm_reset(dmm_instance *s, float activation)

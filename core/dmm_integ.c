@@ -105,18 +105,26 @@ static void dmm_integ_history(dmm_instance *s)
     }
 }
 
+float dmm_integ_drive(const dmm_instance *s, const float *drive_next, uint32_t k)
+{
+    float d0 = s->drive[k];
+    return s->drive_frac >= 1.0f ? drive_next[k] : d0 + s->drive_frac * (drive_next[k] - d0);
+}
+
 /* A driven DOF moves linearly within the step (SPEC.md s. 6a): at the
- * solve point u = u_d(t) + h s, v = s, a = 0, s its slope over the step. */
+ * solve point u = u_d(t) + h s, v = s, a = 0, s its slope over the step
+ * to the drive the step applies (dmm_integ_drive). */
 static void dmm_integ_driven(dmm_instance *s, const float *drive_next)
 {
     const dmm_model *m = s->model;
     uint32_t k;
     for (k = 0; k < m->n_driven; k++) {
         uint32_t d = m->driven[k];
-        float slope = (drive_next[k] - s->drive[k]) / s->cfg.dt;
+        float next = dmm_integ_drive(s, drive_next, k);
+        float slope = (next - s->drive[k]) / s->cfg.dt;
         /* at t + dt (every integrator but Wilson) exactly the input, so
            that the solve point is the committed state to the bit */
-        s->us[d] = dmm_integ_commits_solve(s) ? drive_next[k] : s->drive[k] + s->ic.h * slope;
+        s->us[d] = dmm_integ_commits_solve(s) ? next : s->drive[k] + s->ic.h * slope;
         s->dus[d] = s->us[d] - s->u[d];
         s->vs[d] = slope;
     }
@@ -228,7 +236,7 @@ void dmm_integ_finish(dmm_instance *s, const float *drive_next)
     dmm_integ_finish_free(s);
     for (k = 0; k < m->n_driven; k++) {
         uint32_t d = m->driven[k];
-        s->un[d] = next[k];
+        s->un[d] = dmm_integ_drive(s, next, k);
         s->vn[d] = s->vs[d];
         s->an[d] = 0.0f;
     }

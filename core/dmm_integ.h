@@ -23,6 +23,11 @@ dmm_integ_coef dmm_integ_coefs(const dmm_settings *cfg);
 float dmm_integ_prepare(dmm_instance *inst, float act_next,
                         const float *drive_next);
 
+/* The drive the step applies to driven DOF k (mm) for the input
+ * drive_next[k]: the input itself while drive_frac is 1, else that part
+ * of the way to it from the committed drive (core/dmm_step.c). */
+float dmm_integ_drive(const dmm_instance *inst, const float *drive_next, uint32_t k);
+
 /* The candidate state un, vn, an at t + dt from the solve point (every
  * free and driven DOF; a fixed DOF stays 0). */
 void dmm_integ_finish(dmm_instance *inst, const float *drive_next);

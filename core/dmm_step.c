@@ -64,8 +64,12 @@ static void dmm_step_commit(dmm_instance *s, const dmm_inputs *in, float act)
     s->activation = act;
     s->excitation = in->excitation;
     s->relaxed = 0u;
-    for (k = 0; in->drive != 0 && k < m->n_driven; k++) {
-        s->drive[k] = in->drive[k];
+    s->info.drive_lag = 0.0f;
+    for (k = 0; k < m->n_driven; k++) {
+        s->drive[k] = s->u[m->driven[k]]; /* the input, or part of the way */
+        if (in->drive != 0) {
+            s->info.drive_lag = dmm_maxf(s->info.drive_lag, dmm_absf(in->drive[k] - s->drive[k]));
+        }
     }
     for (k = 0; in->load != 0 && k < m->n_loads; k++) {
         s->load[k] = in->load[k];
@@ -77,11 +81,35 @@ static void dmm_step_commit(dmm_instance *s, const dmm_inputs *in, float act)
     s->t = (float)s->info.steps * s->cfg.dt;
 }
 
+/* The part of the way to the inputs' drives that the next step on a fixed
+ * count takes (dmm_instance.drive_frac): after a refusal half that of the
+ * refused step (never below 2^-DMM_RETRY_HALVINGS), after a commit twice
+ * that of the committed one, up to the whole way.  A driven DOF that
+ * jumps is a kinematic step the structure next to it cannot follow in
+ * one tick: the 8th to the first element of appendix B driven from 0.8
+ * to 1.2 of its length in one tick was refused by every retry, with its
+ * residual growing as the retries' moves were halved, until the latch
+ * (tools/bench/hostile.sh).  Half of the jump on the retry, a quarter on
+ * the one after, commits a state on the way, flagged by info.drive_lag;
+ * the ticks after double the part back.  A converging solve (iterations
+ * 0) always takes the whole way. */
+static void dmm_step_drive_frac(dmm_instance *s, int committed)
+{
+    float f = s->drive_frac;
+    float floor = 1.0f / (float)(1ul << DMM_RETRY_HALVINGS);
+    if (s->cfg.iterations == 0u) {
+        s->drive_frac = 1.0f;
+    } else {
+        s->drive_frac = committed ? dmm_minf(1.0f, 2.0f * f) : dmm_maxf(0.5f * f, floor);
+    }
+}
+
 /* After Newton ended with outcome o and norms n: the candidate state and
  * its outputs, then the commit, or the failure with the state untouched. */
 static dmm_status dmm_step_end(dmm_instance *s, const dmm_inputs *in, float act,
                                dmm_outcome o, dmm_asm_norms *n)
 {
+    int committed;
     if (o == DMM_NEWTON_PENDING) {
         /* a fixed count that commits its solve point: the residual of
            its last iterate with the outputs of the candidate state */
@@ -101,7 +129,9 @@ static dmm_status dmm_step_end(dmm_instance *s, const dmm_inputs *in, float act,
     s->info.residual = n->residual;
     s->info.constraint = n->constraint;
     s->info.outcome = (uint8_t)o;
-    if (!dmm_step_commit_allowed(s, o)) {
+    committed = dmm_step_commit_allowed(s, o);
+    dmm_step_drive_frac(s, committed);
+    if (!committed) {
         s->info.failed_steps++;
         if (s->info.refused_run < 0xFFFFu) {
             s->info.refused_run++;

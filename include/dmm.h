@@ -423,6 +423,10 @@ typedef struct {
     uint32_t steps;          /* steps committed since init/reset */
     uint32_t failed_steps;   /* steps that failed since init/reset */
     uint16_t refused_run;    /* steps refused in a row, now */
+    float drive_lag;         /* mm: after the last commit, the largest
+                                |input - committed| of the driven DOFs (0:
+                                every drive is its input; more after
+                                refusals, dmm_instance.drive_frac) */
 } dmm_step_info;
 
 /* The integrator's coefficients (SPEC.md s. 6; core/dmm_integ.c): at the
@@ -451,6 +455,10 @@ typedef struct {
                              first iteration made (its step limit until it
                              moves); after a refusal the next step's limit
                              is half of it (dmm_step.c, dmm_step_limit) */
+    float drive_frac;     /* the part of the way from the committed drives to
+                             the inputs' that a step on a fixed count takes:
+                             1, halved by each refusal, doubled back by each
+                             commit (dmm_step.c, dmm_step_drive_frac) */
     uint32_t jac_row;     /* Jacobian entry (r, c) is jac[r jac_row + c + jac_off] */
     uint32_t jac_off;
     uint8_t laws;         /* how the laws apply: dmm_laws_flag bits */

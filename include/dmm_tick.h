@@ -83,6 +83,10 @@ typedef struct {
 #define DMM_FAULT_DIVERGED 0x0100u       /* beyond the divergence bound after
                                            the fixed iterations: not
                                            committed */
+#define DMM_FAULT_LAGGING 0x0200u       /* committed with a driven DOF short
+                                           of its input: after refused
+                                           ticks the drive catches up over
+                                           the next ones (drive_lag) */
 #define DMM_FAULT_HELD 0x0040u          /* outputs are the last good tick's */
 #define DMM_FAULT_LATCHED 0x0080u       /* outputs are the safe values until
                                            dmm_tick_reset() */
@@ -123,6 +127,9 @@ typedef struct {
     float residual;            /* max |R| (N) of the last step attempted */
     float constraint;          /* max |V/V0 - 1| at the solve point of the
                                   last step attempted */
+    float drive_lag;           /* mm: how far the committed driven DOFs are
+                                  from their inputs (0 but after refused
+                                  ticks; DMM_FAULT_LAGGING) */
     uint8_t outcome;           /* dmm_outcome of the last step attempted */
     uint16_t faults;           /* DMM_FAULT_* of this tick */
     uint16_t fault_history;    /* DMM_FAULT_* since init or reset */

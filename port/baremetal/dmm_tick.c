@@ -208,6 +208,7 @@ static void dmm_tick_clear(dmm_tick *t)
     dmm_tick_outputs *o = &t->out;
     o->residual = 0.0f;
     o->constraint = 0.0f;
+    o->drive_lag = 0.0f;
     o->outcome = (uint8_t)DMM_CONVERGED;
     o->faults = 0u;
     o->fault_history = 0u;
@@ -360,7 +361,9 @@ dmm_status dmm_tick_step_inputs(dmm_tick *t, const dmm_inputs *in)
     }
     o->committed++;
     o->consecutive = 0u;
-    o->faults = dmm_tick_outcome_fault(o->outcome);
+    o->drive_lag = t->core.info.drive_lag;
+    o->faults = (uint16_t)(dmm_tick_outcome_fault(o->outcome) |
+                           (o->drive_lag > 0.0f ? DMM_FAULT_LAGGING : 0u));
     o->inaccurate += o->faults != 0u;
     o->fault_history |= o->faults;
     dmm_tick_publish(t);

@@ -90,7 +90,10 @@ static void ho_classes(const char *dir)
             print_message("%s class %d: %u of %d ticks refused\n", dir, cls,
                           (unsigned)refused, HO_TICKS);
         }
-        assert_true(cls == HOSTILE_JUMPS ? refused <= 5u : refused == 0u);
+        /* a length jumping at random, or stepped by a fifth in a tick,
+           may be refused a few times (each step's first attempt) */
+        assert_true(cls == HOSTILE_JUMPS || cls == HOSTILE_STEP20 ? refused <= 5u
+                                                                   : refused == 0u);
     }
 }
 
@@ -199,6 +202,62 @@ static void test_long_tendon_at_200_hz(void **state)
     assert_true(refused <= 20u);
 }
 
+/* Appendix B driven from 0.8 to 1.2 of its muscle-tendon length in one
+ * tick (HOSTILE_STEP20, tick 600): every retry of that step was refused,
+ * its residual growing as the retries' moves were halved, and the muscle
+ * latched within 10 ticks.  A refused step's retry takes the drive part of
+ * the way (core/dmm_step.c, dmm_step_drive_frac): the first commit after
+ * the step is short of the input and says so (DMM_FAULT_LAGGING,
+ * drive_lag, less than the jump), and the drive is the input again, lag
+ * 0, within 20 ticks. */
+static void test_length_step_in_one_tick(void **state)
+{
+    dmm_tick_config c;
+    dmm_storage mem = DMM_STORAGE(ho_state, ho_work, ho_index);
+    float l0, jump, first_lag = -1.0f;
+    hostile_gen g;
+    int k, refused = 0, lagging = 0, back = -1;
+    (void)state;
+    ho_model("examples/appendix-b-driven");
+    l0 = fabsf(ho_in.model.muscle_len0);
+    jump = 0.4f * l0;
+    c = dmm_tick_config_default(0.001f, 2u);
+    c.core = ho_in.p.cfg;
+    c.core.dt = 0.001f;
+    c.core.integrator = (uint8_t)DMM_BDF2;
+    c.core.iterations = 2u;
+    c.core.schedule = (uint32_t)DMM_ITER_CHORD << 2;
+    hostile_start(&g, HOSTILE_STEP20);
+    assert_int_equal(dmm_tick_init(&ho_tick, &ho_in.model, &c, &mem), DMM_OK);
+    for (k = 1; k <= 700; k++) {
+        float len, x;
+        dmm_status st;
+        hostile_input(&g, k, l0, &len, &x);
+        st = dmm_tick_step_mtu(&ho_tick, x, len);
+        refused += st != DMM_OK;
+        assert_true(isfinite(ho_tick.out.muscle_force));
+        if (k < 600 || st != DMM_OK) {
+            continue;
+        }
+        if (ho_tick.out.drive_lag > 0.0f) {
+            assert_true((ho_tick.out.faults & DMM_FAULT_LAGGING) != 0u);
+            first_lag = first_lag < 0.0f ? ho_tick.out.drive_lag : first_lag;
+            lagging++;
+        } else if (back < 0) {
+            assert_true((ho_tick.out.faults & DMM_FAULT_LAGGING) == 0u);
+            back = k;
+        }
+    }
+    print_message("a step of 0.4 of the length in one tick: %d refused, %d ticks lagging "
+                  "(the first %g of %g mm), the input again at tick %d\n",
+                  refused, lagging, (double)first_lag, (double)jump, back);
+    assert_int_equal(ho_tick.latched, 0);
+    assert_true(refused >= 1 && refused <= 3);
+    assert_true(first_lag > 0.0f && first_lag < jump);
+    assert_true(back > 600 && back <= 620);
+    assert_true(ho_tick.out.drive_lag == 0.0f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -208,6 +267,7 @@ int main(void)
         cmocka_unit_test(test_hill_muscle_nbb),
         cmocka_unit_test(test_ankle_muscles_shortened),
         cmocka_unit_test(test_long_tendon_at_200_hz),
+        cmocka_unit_test(test_length_step_in_one_tick),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

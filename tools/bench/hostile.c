@@ -1,6 +1,6 @@
 /*
  * hostile.c - a muscle driven by its muscle-tendon length through the
- * tick API (dmm_tick_step_mtu) under the seven classes of valid but harsh
+ * tick API (dmm_tick_step_mtu) under the eight classes of valid but harsh
  * inputs of hostile_classes.h (the ones tests/unit/test_tick_hostile.c
  * asserts on for three muscles), 2,000 ticks with bdf2 each (at 1 kHz
  * unless told), counting the ticks the device solver refuses.  A

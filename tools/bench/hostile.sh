@@ -4,7 +4,7 @@
 # at random over F0 200-3,200 N, l_opt 30-110 mm, tendon slack length
 # 20-320 mm, pennation 5-30 degrees, 1-3 panels), each at the schedule
 # dmmgen chooses for it at 1 kHz with bdf2, and the shipped and test
-# muscles driven by their length, each under tools/bench/hostile.c's seven
+# muscles driven by their length, each under tools/bench/hostile.c's eight
 # classes.  Prints every run and, last, one line: runs, refused ticks,
 # runs with a refused tick, latched runs.
 # usage: tools/bench/hostile.sh [BUILD_DIR]   (after make test-bins)

@@ -7,7 +7,7 @@
 
 static const char *const hostile_names[HOSTILE_CLASSES] = {
     "gait+noise", "steps-2%", "stretch-10ms", "random-1.5%",
-    "shorten-20ms", "stretch-relax", "jumps-5%"};
+    "shorten-20ms", "stretch-relax", "jumps-5%", "steps-20%"};
 
 const char *hostile_class_name(int cls)
 {
@@ -61,6 +61,10 @@ void hostile_input(hostile_gen *g, int k, float l0, float *len, float *x)
     case HOSTILE_STRETCH_RELAX:
         *len = l0 * (1.0f + 0.08f * hostile_ramp(t, 0.2f, 0.005f));
         *x = t < 1.0f ? 1.0f : 0.0f;
+        break;
+    case HOSTILE_STEP20:
+        *len = l0 * (k < 300 ? 1.0f : (k < 600 ? 0.8f : (k < 900 ? 1.2f : 1.0f)));
+        *x = (k / 450) % 2 != 0 ? 1.0f : 0.3f;
         break;
     default:
         *len = l0 * (1.0f + 0.1f * (hostile_rand(g) - 0.5f));

@@ -19,6 +19,8 @@ typedef enum {
     HOSTILE_SHORTEN,      /* shortened 20 % in 20 ms at full excitation, then held */
     HOSTILE_STRETCH_RELAX, /* stretched 8 % in 5 ms, excitation off at 1 s */
     HOSTILE_JUMPS,        /* length within +-5 % and excitation at random every tick */
+    HOSTILE_STEP20,       /* the length stepped in one tick to 0.8, 1.2 and back to
+                             1 of its rest length, 0.3 s each; excitation 0.3 / 1 */
     HOSTILE_CLASSES
 } hostile_class;
 
