@@ -13,9 +13,11 @@
  *  - the call's validity (dmm_status) and what the step concluded
  *    (dmm_outcome, fault bits, counters) are reported apart;
  *  - inputs are checked before any arithmetic: an excitation (activation)
- *    that is not finite or outside [0, 1], a drive or load not finite or
- *    beyond the core's bounds, a muscle-tendon length not finite or <= 0,
- *    a configuration changed since init;
+ *    that is not finite, a drive or load not finite or beyond the core's
+ *    bounds, a muscle-tendon length not finite or <= 0, a configuration
+ *    changed since init; a step's finite excitation outside [0, 1] is
+ *    taken at the nearer end and flagged (DMM_FAULT_CLAMPED), not refused
+ *    (the resets still refuse it);
  *  - a tick's fixed iterations are committed whenever their iterate
  *    evaluates, converged or not (real-time iteration, SPEC.md s. 7: the
  *    next tick goes on from it; the fault bits say how far it was; a
@@ -64,8 +66,9 @@ typedef struct {
 /* Fault bits: of this tick (dmm_tick_outputs.faults) and of every tick
  * since the last reset (.fault_history). */
 #define DMM_FAULT_INPUT 0x0001u         /* an input not finite or out of
-                                           range (excitation outside [0, 1],
-                                           a drive or load beyond the core's
+                                           range (a reset's excitation
+                                           outside [0, 1], a drive or load
+                                           beyond the core's
                                            bounds, a muscle-tendon length
                                            <= 0 or for a model without one
                                            driven insertion x), or the
@@ -87,6 +90,9 @@ typedef struct {
                                            of its input: after refused
                                            ticks the drive catches up over
                                            the next ones (drive_lag) */
+#define DMM_FAULT_CLAMPED 0x0400u       /* the excitation (activation) was
+                                           finite but outside [0, 1]: the
+                                           tick took the nearer end */
 #define DMM_FAULT_HELD 0x0040u          /* outputs are the last good tick's */
 #define DMM_FAULT_LATCHED 0x0080u       /* outputs are the safe values until
                                            dmm_tick_reset() */
@@ -193,7 +199,8 @@ dmm_status dmm_tick_reset_mtu(dmm_tick *t, float excitation, float mtu_length_mm
 
 /* One control period with the inputs in at its end (dmm_inputs: the
  * excitation, the driven displacements in model->driven order, the load
- * magnitudes in model->load order; a NULL array holds them).
+ * magnitudes in model->load order; a NULL array holds them).  A finite
+ * excitation outside [0, 1] is taken as 0 or 1 (DMM_FAULT_CLAMPED).
  *  DMM_OK               outputs are those of the new state (faults may
  *                       still say DMM_FAULT_INACCURATE);
  *  DMM_ERR_STEP_FAILED  the step failed: outputs held (faults say why);

@@ -331,9 +331,23 @@ static dmm_status dmm_tick_fail(dmm_tick *t, uint16_t faults, dmm_status st)
     return st;
 }
 
-/* One tick with the inputs in; in NULL: inputs its caller found invalid
- * (as the core refuses them). */
-dmm_status dmm_tick_step_inputs(dmm_tick *t, const dmm_inputs *in)
+/* A finite excitation outside [0, 1] at the nearer end (a controller's
+ * sum of reflex gains is not kept within [0, 1] to the last ulp, and a
+ * refused tick there would count towards the latch); NaN and Inf as they
+ * are, for the core to refuse.  *clamped DMM_FAULT_CLAMPED when it moved,
+ * else 0.  (Each step call clamps the inputs it builds, so that none
+ * holds two copies of them: the stack bound is dmm_tick_step's.) */
+static float dmm_tick_clamp(float x, uint16_t *clamped)
+{
+    int over = x > 1.0f && x <= FLT_MAX, under = x < 0.0f && x >= -FLT_MAX;
+    *clamped = over || under ? DMM_FAULT_CLAMPED : 0u;
+    return over ? 1.0f : (under ? 0.0f : x);
+}
+
+/* One tick with the inputs in, their excitation clamped already
+ * (DMM_FAULT_CLAMPED in clamped); in NULL: inputs its caller found
+ * invalid (as the core refuses them). */
+static dmm_status dmm_tick_run(dmm_tick *t, const dmm_inputs *in, uint16_t clamped)
 {
     dmm_tick_outputs *o;
     dmm_status st;
@@ -357,7 +371,7 @@ dmm_status dmm_tick_step_inputs(dmm_tick *t, const dmm_inputs *in)
     o->constraint = t->core.info.constraint;
     o->outcome = t->core.info.outcome;
     if (st != DMM_OK) {
-        return dmm_tick_fail(t, dmm_tick_outcome_fault(o->outcome), st);
+        return dmm_tick_fail(t, (uint16_t)(dmm_tick_outcome_fault(o->outcome) | clamped), st);
     }
     o->committed++;
     o->consecutive = 0u;
@@ -365,15 +379,30 @@ dmm_status dmm_tick_step_inputs(dmm_tick *t, const dmm_inputs *in)
     o->faults = (uint16_t)(dmm_tick_outcome_fault(o->outcome) |
                            (o->drive_lag > 0.0f ? DMM_FAULT_LAGGING : 0u));
     o->inaccurate += o->faults != 0u;
+    o->faults = (uint16_t)(o->faults | clamped);
     o->fault_history |= o->faults;
     dmm_tick_publish(t);
     return DMM_OK;
 }
 
+dmm_status dmm_tick_step_inputs(dmm_tick *t, const dmm_inputs *in)
+{
+    dmm_inputs use;
+    uint16_t clamped = 0u;
+    if (in == 0) {
+        return dmm_tick_run(t, 0, 0u);
+    }
+    use = *in;
+    use.excitation = dmm_tick_clamp(in->excitation, &clamped);
+    return dmm_tick_run(t, &use, clamped);
+}
+
 dmm_status dmm_tick_step(dmm_tick *t, float activation)
 {
-    dmm_inputs in = {activation, 0, 0};
-    return dmm_tick_step_inputs(t, &in);
+    uint16_t clamped;
+    dmm_inputs in = {0.0f, 0, 0};
+    in.excitation = dmm_tick_clamp(activation, &clamped);
+    return dmm_tick_run(t, &in, clamped);
 }
 
 /* ---------------------------------------- the muscle-tendon length */
@@ -404,11 +433,12 @@ dmm_status dmm_tick_step_mtu(dmm_tick *t, float excitation, float mtu_length_mm)
 {
     float u = 0.0f;
     dmm_inputs in;
+    uint16_t clamped;
     int usable = dmm_tick_mtu_drive(t, mtu_length_mm, &u) == DMM_OK;
-    in.excitation = excitation;
+    in.excitation = dmm_tick_clamp(excitation, &clamped);
     in.drive = &u;
     in.load = 0;
-    return dmm_tick_step_inputs(t, usable ? &in : 0);
+    return dmm_tick_run(t, usable ? &in : 0, clamped);
 }
 
 const dmm_tick_outputs *dmm_tick_output(const dmm_tick *t)

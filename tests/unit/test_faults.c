@@ -4,6 +4,7 @@
  * committed state intact, outputs held), reported with its own status;
  * recovery; the latch and its reset.
  */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -82,19 +83,19 @@ static void ft_warm(void)
 
 static void test_bad_activations_are_refused_and_held(void **state)
 {
-    const float bad[6] = {NAN, INFINITY, -INFINITY, -0.1f, 1.0001f, -NAN};
+    const float bad[4] = {NAN, INFINITY, -INFINITY, -NAN};
     ft_snapshot snap;
     int i;
     (void)state;
     ft_warm();
-    for (i = 0; i < 6; i++) {
+    for (i = 0; i < 4; i++) {
         ft_snap(&snap);
         assert_int_equal(dmm_tick_step(&ft, bad[i]), DMM_ERR_ARGUMENT);
         assert_int_equal(dmm_tick_output(&ft)->faults, DMM_FAULT_INPUT | DMM_FAULT_HELD);
         ft_assert_intact(&snap);
         ft_assert_finite();
     }
-    assert_int_equal(dmm_tick_output(&ft)->consecutive, 6u);
+    assert_int_equal(dmm_tick_output(&ft)->consecutive, 4u);
     /* the fault clears: the next good tick recovers from the held state */
     assert_int_equal(dmm_tick_step(&ft, 0.4f), DMM_OK);
     assert_int_equal(dmm_tick_output(&ft)->faults, 0u);
@@ -103,6 +104,50 @@ static void test_bad_activations_are_refused_and_held(void **state)
     /* the core refuses the same activations before any arithmetic */
     assert_int_equal(dmm_step(&ft.core, NAN), DMM_ERR_ARGUMENT);
     assert_int_equal(dmm_step(&ft.core, 2.0f), DMM_ERR_ARGUMENT);
+}
+
+/* A finite activation outside [0, 1] (a controller's sum of reflex terms
+ * a little over 1, or under 0) is a tick at the nearer end, committed and
+ * flagged DMM_FAULT_CLAMPED, the same bits as the tick at 0 or 1 itself;
+ * before, it was refused and counted towards the latch (ten in a row
+ * switched the muscle off). */
+static void test_activations_outside_0_1_are_clamped(void **state)
+{
+    static dmm_tick twin;
+    static dmm_test_storage twin_store;
+    const float over[6] = {1.0001f, 3.0f, FLT_MAX, -0.1f, -1.0e-30f, -FLT_MAX};
+    dmm_tick_config c = dmm_tick_config_default(0.001f, 3);
+    dmm_storage mem = dmm_test_mem(&twin_store);
+    int i;
+    (void)state;
+    ft_warm();
+    assert_int_equal(dmm_tick_init(&twin, &appendix_b_model, &c, &mem), DMM_OK);
+    for (i = 1; i <= 20; i++) {
+        assert_int_equal(dmm_tick_step(&twin, 0.02f * (float)i), DMM_OK);
+    }
+    for (i = 0; i < 12; i++) {
+        float x = over[i % 6], end = x > 1.0f ? 1.0f : 0.0f;
+        const dmm_tick_outputs *o = dmm_tick_output(&ft);
+        assert_int_equal(dmm_tick_step(&ft, x), DMM_OK);
+        assert_int_equal(dmm_tick_step(&twin, end), DMM_OK);
+        assert_true((o->faults & DMM_FAULT_CLAMPED) != 0u);
+        assert_true((dmm_tick_output(&twin)->faults & DMM_FAULT_CLAMPED) == 0u);
+        assert_int_equal(o->faults & ~DMM_FAULT_CLAMPED, dmm_tick_output(&twin)->faults);
+        assert_true(o->activation == end && o->excitation == end);
+        assert_memory_equal(ft.core.u, twin.core.u,
+                            2u * appendix_b_model.n_nodes * sizeof(float));
+        assert_true(o->muscle_force == dmm_tick_output(&twin)->muscle_force);
+        ft_assert_finite();
+    }
+    assert_int_equal(ft.latched, 0);
+    assert_int_equal(dmm_tick_output(&ft)->failed, 0u);
+    assert_true(dmm_tick_output(&ft)->fault_history & DMM_FAULT_CLAMPED);
+    /* in range again: no bit */
+    assert_int_equal(dmm_tick_step(&ft, 0.5f), DMM_OK);
+    assert_true((dmm_tick_output(&ft)->faults & DMM_FAULT_CLAMPED) == 0u);
+    /* the core itself still refuses them, and so do the resets */
+    assert_int_equal(dmm_step(&ft.core, 1.0001f), DMM_ERR_ARGUMENT);
+    assert_int_equal(dmm_tick_reset(&ft, 1.5f), DMM_ERR_ARGUMENT);
 }
 
 static void test_changed_configuration_is_refused(void **state)
@@ -326,6 +371,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_bad_activations_are_refused_and_held),
+        cmocka_unit_test(test_activations_outside_0_1_are_clamped),
         cmocka_unit_test(test_changed_configuration_is_refused),
         cmocka_unit_test(test_unconverged_step_is_committed),
         cmocka_unit_test(test_mechanism_is_singular),

@@ -5,7 +5,8 @@
  * constraint, normalised per-bar arrays), bit for bit; a drive and a load
  * per tick; the muscle-tendon length of dmm_tick_step_mtu (a mirrored
  * muscle too) and the models it refuses; every bad drive, load, length
- * and excitation refused, held and counted towards the latch; the latch's
+ * and non-finite excitation refused, held and counted towards the latch
+ * (a finite one outside [0, 1] is clamped: tests/unit/test_faults.c); the latch's
  * safe values of the new outputs; dmm_tick_reset_inputs; a configuration
  * carrying a model hash refused with another model.
  *
@@ -295,7 +296,7 @@ static void test_bad_lengths_are_refused_and_held(void **state)
     }
     /* a bad excitation with a good length is refused the same way */
     ti_assert_refused(dmm_tick_step_mtu(&ti, NAN, fabsf(m.muscle_len0)), 7u);
-    ti_assert_refused(dmm_tick_step_mtu(&ti, 1.5f, fabsf(m.muscle_len0)), 8u);
+    ti_assert_refused(dmm_tick_step_mtu(&ti, INFINITY, fabsf(m.muscle_len0)), 8u);
     /* one good tick clears it */
     assert_int_equal(dmm_tick_step_mtu(&ti, 0.5f, fabsf(m.muscle_len0) + 0.05f), DMM_OK);
     assert_int_equal(dmm_tick_output(&ti)->faults, 0u);
@@ -304,7 +305,7 @@ static void test_bad_lengths_are_refused_and_held(void **state)
 }
 
 /* Drives and loads that are not finite or beyond the core's bounds (1e6
- * mm, 1e9 N), excitations outside [0, 1], no inputs at all: refused before
+ * mm, 1e9 N), excitations not finite, no inputs at all: refused before
  * any arithmetic, held, and they latch like any failure. */
 static void test_bad_drives_and_loads_are_refused_and_latch(void **state)
 {
@@ -334,7 +335,7 @@ static void test_bad_drives_and_loads_are_refused_and_latch(void **state)
     assert_int_equal(o->consecutive, 7u);
     {
         float u = 0.1f;
-        dmm_inputs e = {-0.5f, &u, NULL};
+        dmm_inputs e = {-INFINITY, &u, NULL};
         ti_assert_refused(dmm_tick_step_inputs(&ti, &e), n++);
         ti_assert_refused(dmm_tick_step_inputs(&ti, &e), n++);
         /* the tenth in a row latches: the safe values of the new outputs */
