@@ -1207,13 +1207,38 @@ static int mk_rescale(double k, double k0)
     return 0;
 }
 
-/* The Hill form: k until the check delivers the target (a fixed point of
- * k F_target / F, which converges as the force is nearly proportional to
- * the fibre area), CONNECT.DAT rewritten with it, read back and checked
+/* The next area scale: the fixed point k F_target / F while it at least
+ * halves the error a try (as it does where the force is nearly
+ * proportional to the fibre area, and the models written before stay the
+ * same to the bit), else the secant of ln F against ln k through the
+ * last two checks, its slope s within (0.05, 4) or taken as 1, the step
+ * in ln k within +-1.  The fixed point converges as |1 - s| a try, and s
+ * is not always near 1: 8,000 N on fibres of 10 mm with a tendon of
+ * 300 mm has s = 1.9, the tries swung about the target by 0.9 of their
+ * last error and were 0.2 % off after 40 (nothing written); the secant
+ * reaches 1e-4 in a few more. */
+static double mk_next_scale(double k, double f, double k_prev, double f_prev)
+{
+    double s = 1.0, step;
+    double err = fabs(f / mk_o.target - 1.0), err_prev = fabs(f_prev / mk_o.target - 1.0);
+    if (k_prev <= 0.0 || err <= 0.5 * err_prev) {
+        return k * (mk_o.target / f);
+    }
+    if (f_prev > 0.0 && k != k_prev) {
+        double slope = (log(f) - log(f_prev)) / (log(k) - log(k_prev));
+        s = slope > 0.05 && slope < 4.0 ? slope : 1.0;
+    }
+    step = (log(mk_o.target) - log(f)) / s;
+    step = step > 1.0 ? 1.0 : (step < -1.0 ? -1.0 : step);
+    return k * exp(step);
+}
+
+/* The Hill form: k until the check delivers the target
+ * (mk_next_scale), CONNECT.DAT rewritten with it, read back and checked
  * again: mk_result is what the written model does. */
 static int mk_calibrate(const char *dir)
 {
-    double k = 1.0, err = 0.0;
+    double k = 1.0, err = 0.0, k_prev = 0.0, f_prev = 0.0;
     int it;
     for (it = 0; it < 40; it++) {
         if (mk_hill_check(&mk_result) != 0) {
@@ -1228,7 +1253,12 @@ static int mk_calibrate(const char *dir)
                             "length; nothing written\n");
             return -1;
         }
-        k *= mk_o.target / mk_result.force;
+        {
+            double next = mk_next_scale(k, mk_result.force, k_prev, f_prev);
+            k_prev = k;
+            f_prev = mk_result.force;
+            k = next;
+        }
         if (mk_rescale(k, 1.0) != 0) {
             return -1;
         }

@@ -54,6 +54,17 @@ ok $? "at rest the muscle-tendon length is the slack length + l_opt cos(alpha): 
 grep -q "muscle-tendon length $(printf '%.6g' "$L") mm" "$TMP/out"
 ok $? "the check's length, $L mm, is the one it prints"
 
+# A muscle whose force grows faster than its fibre area (8,000 N on
+# fibres of 10 mm, a tendon of 300 mm, 3 panels: d ln F / d ln k = 1.9):
+# the fixed point k F0 / F swung about the target and was 0.2 % off after
+# 40 tries, and nothing was written; the secant that takes over reaches it.
+"$MK" --max-isometric-force 8000 --optimal-fibre-length 10 --tendon-slack-length 300 \
+    --pennation 25 --panels 3 -o "$TMP/stiff" >"$TMP/out" 2>"$TMP/err"
+ok $? "dmm-mkmuscle calibrates 8,000 N on 10 mm fibres with a 300 mm tendon $(head -c 120 "$TMP/err")"
+FT=$(sed -n 's/.*: force \([0-9.]*\) N = [0-9.]* F0 cos(pennation) (\([0-9.]*\) N).*/\1 \2/p' "$TMP/out")
+[ -n "$FT" ] && near $FT 1e-4
+ok $? "and its check delivers F0 cos(pennation) within the calibration's 1e-4: $FT N"
+
 # ------------------------------------------------------ what it writes
 m="$TMP/m"
 [ "$(param "$m" tendon_law)" = toe ] && [ "$(param "$m" sheath_law)" = toe ] &&
