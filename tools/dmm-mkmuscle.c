@@ -1050,8 +1050,22 @@ static int mk_write_motion(const char *dir)
 
 /* ------------------------------------------------- checking, replacing */
 
+/* A path of in that starts with the temporary directory dir, as it will
+ * be called: under mk_o.out. */
+static void mk_display_path(char *path, const char *dir)
+{
+    char buf[DMM_TEXT_PATH];
+    size_t n = strlen(dir);
+    if (strncmp(path, dir, n) == 0 &&
+        (size_t)snprintf(buf, sizeof buf, "%s%s", mk_o.out, path + n) < sizeof buf) {
+        memcpy(path, buf, strlen(buf) + 1u);
+    }
+}
+
 /* The model as `dmm check` sees it: the reader, the builder and the
- * mechanism check.  Messages name the temporary copy; say what it is. */
+ * mechanism check.  The reader's messages name the temporary copy, and
+ * so would the check's: both are told the name it will have (a user
+ * never sees out.tmp.XXXXXX, which is gone when the message is read). */
 static int mk_verify(const char *dir)
 {
     dmm_instance inst;
@@ -1064,6 +1078,13 @@ static int mk_verify(const char *dir)
                 tmp ? mk_o.out : "", e.msg + (tmp ? n : 0));
         return -1;
     }
+    mk_display_path(mk_in.dir, dir);
+    mk_display_path(mk_in.nodes_path, dir);
+    mk_display_path(mk_in.connect_path, dir);
+    mk_display_path(mk_in.support_path, dir);
+    mk_display_path(mk_in.force_path, dir);
+    mk_display_path(mk_in.panel_path, dir);
+    mk_display_path(mk_in.params_path, dir);
     if (dmm_cli_instance(&mk_in, &inst) != DMM_EXIT_OK || dmm_cli_probe(&mk_in, &inst) != DMM_EXIT_OK) {
         fprintf(stderr, "dmm-mkmuscle: the model fails dmm check; nothing written\n");
         return -1;

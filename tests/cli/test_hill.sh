@@ -344,6 +344,12 @@ refuse() { # WHAT PATTERN ARGS...
         --max-isometric-force 1200 --optimal-fibre-length 100 --tendon-slack-length 10 --pennation 30
     refuse "sheaths longer than the tendon" "leaves no free tendon" $HILL --sheath-length 300
     refuse "--calibrate maybe" "use off or on" $HILL --calibrate maybe
+    # the check's own message names the file as it would be called, not the
+    # temporary copy that is gone when it is read
+    refuse "a pinnation of 89.9 degrees, the check's message naming bad/PANEL.DAT" \
+        "^dmm: $TMP/bad/PANEL.DAT:9: panel 8: the reference configuration cannot be" \
+        --max-isometric-force 1000 --optimal-fibre-length 50 --tendon-slack-length 100 \
+        --pennation 89.9
 }
 
 # ------------------------------------------------------------------ help
