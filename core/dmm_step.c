@@ -86,21 +86,21 @@ static void dmm_step_commit(dmm_instance *s, const dmm_inputs *in, float act)
  * refused step (never below 2^-DMM_RETRY_HALVINGS), after a commit twice
  * that of the committed one, up to the whole way.  A driven DOF that
  * jumps is a kinematic step the structure next to it cannot follow in
- * one tick: the 8th to the first element of appendix B driven from 0.8
- * to 1.2 of its length in one tick was refused by every retry, with its
- * residual growing as the retries' moves were halved, until the latch
- * (tools/bench/hostile.sh).  Half of the jump on the retry, a quarter on
- * the one after, commits a state on the way, flagged by info.drive_lag;
- * the ticks after double the part back.  A converging solve (iterations
- * 0) always takes the whole way. */
+ * one tick: appendix B driven from 0.8 to 1.2 of its muscle-tendon
+ * length in one tick was refused by every retry, with its residual
+ * growing as the retries' free moves were halved, until the latch
+ * (tools/bench/hostile.sh, steps-20%).  Half of the jump on the retry, a
+ * quarter on the one after, commits a state on the way, flagged by
+ * info.drive_lag; the ticks after double the part back.  A converging
+ * solve (iterations 0) always takes the whole way. */
 static void dmm_step_drive_frac(dmm_instance *s, int committed)
 {
     float f = s->drive_frac;
-    float floor = 1.0f / (float)(1ul << DMM_RETRY_HALVINGS);
+    float least = 1.0f / (float)(1ul << DMM_RETRY_HALVINGS);
     if (s->cfg.iterations == 0u) {
         s->drive_frac = 1.0f;
     } else {
-        s->drive_frac = committed ? dmm_minf(1.0f, 2.0f * f) : dmm_maxf(0.5f * f, floor);
+        s->drive_frac = committed ? dmm_minf(1.0f, 2.0f * f) : dmm_maxf(0.5f * f, least);
     }
 }
 
