@@ -134,7 +134,7 @@ static inline int dmm_bar_eval_fvp(const dmm_bar *b, dmm_force_length fl,
     float dy = b->d0[1] + uy;
     float len = sqrtf(dx * dx + dy * dy);
     float inv, elong;
-    int is_fibre;
+    int is_fibre, flipped;
 
     if (!dmm_isfinite(len)) {
         return 2;
@@ -149,14 +149,29 @@ static inline int dmm_bar_eval_fvp(const dmm_bar *b, dmm_force_length fl,
      * 1 / (l (l + l0)) (a VDIV is 14 cycles on the M4F); a fibre only the
      * first (its force is of l itself). */
     is_fibre = b->type == (uint8_t)DMM_BAR_FIBRE;
+    flipped = b->type == (uint8_t)DMM_BAR_TENDON && !(b->d0[0] * dx + b->d0[1] * dy > 0.0f);
     if (is_fibre) {
         inv = 1.0f / len;
         elong = 0.0f;
-    } else {
+    } else if (!flipped) {
         float sum = len + b->len0;
         float t = 1.0f / (len * sum);
         inv = t * sum;
         elong = (2.0f * (b->d0[0] * ux + b->d0[1] * uy) + (ux * ux + uy * uy)) * (t * len);
+    } else {
+        /* A tendon whose ends have passed each other (an input that
+         * outruns the fibres: the insertion jumps past the junction) has
+         * gone through zero length: its length is signed, l < 0, and the
+         * law, direction and tangent follow from it (n = d / l, e = l - l0,
+         * no cancellation there).  A tension-only law is then slack, as
+         * the cable it models; a linear one is in the compression that
+         * continues the one before zero length.  Read unsigned, such a
+         * tendon was stretched the other way round and pulled the
+         * insertion away with thousands of newtons (docs/model.md,
+         * "Bars"). */
+        len = -len;
+        inv = 1.0f / len;
+        elong = len - b->len0;
     }
     s->len = len;
     s->inv = inv;

@@ -66,6 +66,9 @@ static void ref_bar(const dmm_bar *b, dmm_force_length fl, const double u[4],
     double dx = (double)b->d0[0] + u[2] - u[0];
     double dy = (double)b->d0[1] + u[3] - u[1];
     s->len = sqrt(dx * dx + dy * dy);
+    if (b->type == DMM_BAR_TENDON && (double)b->d0[0] * dx + (double)b->d0[1] * dy <= 0.0) {
+        s->len = -s->len; /* ends passed each other: a signed length (docs/model.md) */
+    }
     s->n[0] = dx / s->len;
     s->n[1] = dy / s->len;
     s->rate = s->n[0] * (v[2] - v[0]) + s->n[1] * (v[3] - v[1]);
@@ -261,6 +264,45 @@ static void test_collapsed_bar(void **state)
     assert_int_equal(dmm_bar_eval(&b, DMM_FL_PARABOLA, q.u, q.v, 0.0f, 0, &s), 2);
 }
 
+/* A tendon whose ends have passed each other (the insertion jumped past
+ * the junction) has gone through zero length: its length is signed and
+ * its direction stays the reference's.  Read unsigned, the bar was half
+ * its length in compression the other way round, and a tension-only
+ * tendon pulled the insertion with its whole stiffness.  A sheath, turned
+ * as far, is a sheath turned round (its panel tells a collapse). */
+static void test_flipped_tendon(void **state)
+{
+    dmm_bar b = make_bar(DMM_BAR_TENDON, 1.0);
+    bar_dofs q = {{0.0f, 0.0f, 0.0f, 0.0f}, {0}};
+    double u[4], v[4];
+    dmm_bar_state s = DMM_BAR_STATE_ZERO;
+    ref_state r;
+    double l0 = (double)b.len0, n0x = (double)b.d0[0] / l0, n0y = (double)b.d0[1] / l0;
+    (void)state;
+    q.u[2] = -1.5f * b.d0[0]; /* the end node now half a length behind the start */
+    q.u[3] = -1.5f * b.d0[1];
+    q.v[2] = -3.0f;
+    to_double(q.u, u, 4);
+    to_double(q.v, v, 4);
+    ref_bar(&b, DMM_FL_PARABOLA, u, v, 0.0, 0, &r);
+    eval_ok(&b, DMM_FL_PARABOLA, &q, 0.0f, 0, &s);
+    assert_close(s.len, -0.5 * l0, 4.0 * EPS * l0, 0.0);
+    assert_close(s.n[0], n0x, 4.0 * EPS, 0.0);
+    assert_close(s.n[1], n0y, 4.0 * EPS, 0.0);
+    assert_close(s.rate, r.rate, 8.0 * EPS * 3.0, 0.0);
+    /* linear: the compression that continues through zero length, e = -1.5 l0 */
+    assert_close(s.force, -1.5 * (double)b.stiff * l0, force_tol(&s, &q, &b), 0.0);
+    assert_close(s.force, r.force, force_tol(&s, &q, &b), 0.0);
+    /* tension only: slack, no force and no stiffness */
+    b.law = (uint8_t)DMM_LAW_TOE;
+    b.toe = 0.02f * b.len0;
+    eval_ok(&b, DMM_FL_PARABOLA, &q, 0.0f, 0, &s);
+    assert_true(s.force == 0.0f && s.k_len == 0.0f);
+    b.type = DMM_BAR_SHEATH;
+    eval_ok(&b, DMM_FL_PARABOLA, &q, 0.0f, 0, &s);
+    assert_close(s.len, 0.5 * l0, 4.0 * EPS * l0, 0.0);
+}
+
 /* ------------------------------------------------------------ tangent */
 
 typedef struct {
@@ -314,8 +356,9 @@ static void core_tangent(const tangent_case *t, float kb[4], dmm_bar_state *s)
 static double tangent_scale(const dmm_bar_state *s, double c_v)
 {
     double dv = fabs((double)s->dv[0]) + fabs((double)s->dv[1]);
-    return fabs((double)s->k_len) + 2.0 * fabs((double)s->force) / (double)s->len +
-           fabs((double)s->k_rate) * (dv / (double)s->len + c_v);
+    double len = fabs((double)s->len); /* signed when the bar has flipped */
+    return fabs((double)s->k_len) + 2.0 * fabs((double)s->force) / len +
+           fabs((double)s->k_rate) * (dv / len + c_v);
 }
 
 static void check_tangent_exact(const tangent_case *t)
@@ -334,7 +377,7 @@ static void check_tangent_exact(const tangent_case *t)
             /* kb's rounding, plus the core's inputs (k_len, k_rate, N)
              * which carry force_tol-sized errors of their own */
             double tol = 16.0 * EPS * tangent_scale(&s, t->c_v) +
-                         force_tol(&s, &t->q, &t->b) / (double)s.len;
+                         force_tol(&s, &t->q, &t->b) / fabs((double)s.len);
             assert_close(kb[2 * r + c], fd, tol, 0.0);
         }
     }
@@ -398,6 +441,10 @@ static void test_tangent_sheath(void **state)
     check_tangent(&t);
     t.q.u[2] = -0.4f; /* in compression: N < 0, geometric term negative */
     check_tangent(&t);
+    t.b.type = DMM_BAR_TENDON; /* through zero length: a signed length */
+    t.q.u[2] = -1.4f * t.b.d0[0];
+    t.q.u[3] = -1.4f * t.b.d0[1] + 0.3f;
+    check_tangent(&t);
 }
 
 static void test_tangent_fibre_no_fv(void **state)
@@ -451,6 +498,7 @@ int main(void)
         cmocka_unit_test(test_rigid_motion_fibre),
         cmocka_unit_test(test_fibre_force_spec),
         cmocka_unit_test(test_collapsed_bar),
+        cmocka_unit_test(test_flipped_tendon),
         cmocka_unit_test(test_tangent_sheath),
         cmocka_unit_test(test_tangent_fibre_no_fv),
         cmocka_unit_test(test_tangent_fibre_fv),

@@ -202,6 +202,55 @@ static void test_long_tendon_at_200_hz(void **state)
     assert_true(refused <= 20u);
 }
 
+/* A Hill muscle whose free tendon is a twelfth of its fibres
+ * (tests/unit/models/hill-short-tendon: dmm-mkmuscle from F0 300 N, l_opt
+ * 120 mm, tendon slack 20 mm, 5 degrees, 4 panels; NNN, dmmgen's choice),
+ * under a length within +-5 % at random every tick and stepped by a fifth
+ * in one tick: the insertion jumps past the junction faster than the
+ * fibres can follow.  Its tension-only tendon must then be slack; read
+ * unsigned, the bar was stretched the other way round and the committed
+ * tick 6 pulled the insertion away from the origin with 8,372 N (five
+ * ticks of the jumps and two of the steps below zero).  Its length is
+ * signed through zero (core/dmm_bar.h, docs/model.md "Bars").  This
+ * muscle still latches under the jumps (docs/robustness.md): the
+ * assertion is on the sign of what it reports, tick by tick. */
+static void test_tendon_never_pushes(void **state)
+{
+    static const int classes[] = {HOSTILE_JUMPS, HOSTILE_STEP20};
+    size_t i;
+    (void)state;
+    ho_model("tests/unit/models/hill-short-tendon");
+    for (i = 0; i < sizeof classes / sizeof classes[0]; i++) {
+        dmm_tick_config c = dmm_tick_config_default(0.001f, 3u);
+        dmm_storage mem = DMM_STORAGE(ho_state, ho_work, ho_index);
+        float l0 = fabsf(ho_in.model.muscle_len0);
+        hostile_gen g;
+        int k, pushed = 0, first = 0;
+        c.core = ho_in.p.cfg;
+        c.core.dt = 0.001f;
+        c.core.integrator = (uint8_t)DMM_BDF2;
+        c.core.iterations = 3u;
+        c.core.schedule = 0u; /* NNN */
+        hostile_start(&g, classes[i]);
+        assert_int_equal(dmm_tick_init(&ho_tick, &ho_in.model, &c, &mem), DMM_OK);
+        for (k = 1; k <= HO_TICKS; k++) {
+            float len, x;
+            hostile_input(&g, k, l0, &len, &x);
+            (void)dmm_tick_step_mtu(&ho_tick, x, len);
+            assert_true(isfinite(ho_tick.out.muscle_force));
+            if (ho_tick.out.muscle_force < 0.0f || ho_tick.out.tendon_force < 0.0f) {
+                pushed++;
+                first = first != 0 ? first : k;
+            }
+        }
+        if (pushed != 0) {
+            print_message("hill-short-tendon class %d: %d ticks pushing, the first %d\n",
+                          classes[i], pushed, first);
+        }
+        assert_int_equal(pushed, 0);
+    }
+}
+
 /* Appendix B driven from 0.8 to 1.2 of its muscle-tendon length in one
  * tick (HOSTILE_STEP20, tick 600): every retry of that step was refused,
  * its residual growing as the retries' moves were halved, and the muscle
@@ -267,6 +316,7 @@ int main(void)
         cmocka_unit_test(test_hill_muscle_nbb),
         cmocka_unit_test(test_ankle_muscles_shortened),
         cmocka_unit_test(test_long_tendon_at_200_hz),
+        cmocka_unit_test(test_tendon_never_pushes),
         cmocka_unit_test(test_length_step_in_one_tick),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
