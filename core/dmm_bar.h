@@ -99,7 +99,8 @@ static inline void dmm_bar_fibre(const dmm_bar *b, dmm_force_length fl, float ac
     float lam = s->len * b->inv_lopt;
     float dfl, dfp, dfv;
     float fl_val = dmm_law_active(fl, lam, &dfl);
-    float fp_val = dmm_law_passive_of(b->law, lam, &dfp);
+    float slack = (laws & (int)DMM_LAWS_SLACK) ? DMM_PASSIVE_SLACK_SLOPE : 0.0f;
+    float fp_val = dmm_law_passive_sat(b->law, lam, slack, &dfp);
     float fv_val = 1.0f;
     dfv = 0.0f;
     if (laws & (int)DMM_LAWS_FV) {

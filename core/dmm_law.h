@@ -84,17 +84,38 @@ static inline float dmm_law_passive(float lambda, float *deriv)
 }
 
 /* The passive law of a fibre (SPEC.md s. 3): the formula, or with
- * DMM_PASSIVE_TENSION_ONLY max(0, the formula) with slope 0 where it is
- * clipped (a relaxed fibre below its slack length carries nothing). */
-static inline float dmm_law_passive_of(uint8_t variant, float lambda, float *deriv)
+ * DMM_PASSIVE_TENSION_ONLY max(0, the formula) with slope slack_slope
+ * where it is clipped (a relaxed fibre below its slack length carries
+ * nothing): the law's own 0, or the equilibrium solve's
+ * DMM_PASSIVE_SLACK_SLOPE (below). */
+static inline float dmm_law_passive_sat(uint8_t variant, float lambda, float slack_slope,
+                                        float *deriv)
 {
     float f = dmm_law_passive(lambda, deriv);
     if (variant == (uint8_t)DMM_PASSIVE_TENSION_ONLY && !(f > 0.0f)) {
-        *deriv = 0.0f;
+        *deriv = slack_slope;
         return 0.0f;
     }
     return f;
 }
+
+/* The same with the law's own slope. */
+static inline float dmm_law_passive_of(uint8_t variant, float lambda, float *deriv)
+{
+    return dmm_law_passive_sat(variant, lambda, 0.0f, deriv);
+}
+
+/* The slope a clipped tension-only passive fibre takes in the static
+ * solve of dmm_reset_equilibrium (DMM_LAWS_SLACK) instead of 0: the
+ * formula's own slope where it crosses 0, 9.037 * 0.02766 (the limit of
+ * the clipped law's slope from the taut side).  The residual keeps the
+ * law's value, so the equilibrium found is the same; only the Jacobian
+ * differs.  Why: a relaxed Hill-built muscle at its reference has every
+ * fibre exactly at that point, with no activation, no force and no
+ * stiffness, and stretched by its muscle-tendon length the static
+ * solve's first Jacobian was singular at every stretch (docs/model.md,
+ * "the static solve's Jacobian where laws are clipped"). */
+#define DMM_PASSIVE_SLACK_SLOPE 0.25f
 
 /* e^3, the toe law's k = 3 (SPEC.md s. 3). */
 #define DMM_LAW_TOE_E3 20.0855369f

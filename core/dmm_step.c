@@ -307,6 +307,10 @@ dmm_status dmm_reset_equilibrium(dmm_instance *s, const dmm_inputs *in)
     keep = s->cfg;
     s->cfg = dmm_equilibrium_settings(&keep);
     dmm_instance_constants(s);
+    /* the slopes beyond the laws' kinks and where slack in the static
+       solve's Jacobian: a relaxed muscle stretched has fibres with no
+       force and no slope (dmm_law.h, DMM_PASSIVE_SLACK_SLOPE) */
+    s->laws |= (uint8_t)(DMM_LAWS_KINKS | DMM_LAWS_SLACK);
     st = dmm_equilibrium_from_rest(s, in, &rest);
     s->cfg = keep;
     dmm_instance_constants(s);

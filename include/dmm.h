@@ -138,12 +138,16 @@ typedef enum {
  * their first iteration's prediction (core/dmm_newton.c).  Set by
  * dmm_init from the settings (the last three with a fixed count, the
  * prediction only for dt <= DMM_FV_PREDICT_MAX_DT); a test or an
- * experiment may clear one after init to measure what it does. */
+ * experiment may clear one after init to measure what it does.
+ * DMM_LAWS_SLACK, with DMM_LAWS_KINKS, only in dmm_reset_equilibrium's
+ * static solve: a clipped tension-only passive fibre's slope
+ * DMM_PASSIVE_SLACK_SLOPE instead of 0 (core/dmm_law.h). */
 typedef enum {
     DMM_LAWS_FV = 1,
     DMM_LAWS_KINKS = 2,
     DMM_LAWS_PROJECT = 4,
-    DMM_LAWS_PREDICT = 8
+    DMM_LAWS_PREDICT = 8,
+    DMM_LAWS_SLACK = 16
 } dmm_laws_flag;
 
 /* How a fixed-schedule iteration evaluates each fibre's force-velocity

@@ -16,6 +16,9 @@
 #include <math.h>
 #include <string.h>
 
+#include "ankle_gas_model.h"
+#include "ankle_sol_model.h"
+#include "ankle_ta_model.h"
 #include "appendix_b_model.h"
 #include "dmm_test.h"
 #include "dmm_tick.h"
@@ -524,6 +527,44 @@ static void test_reset_mtu(void **state)
     assert_int_equal(dmm_tick_reset_mtu(&ti, 0.5f, 10.0f), DMM_ERR_ARGUMENT);
 }
 
+/* A relaxed Hill-built muscle (the ankle's three, as generated for the
+ * firmware) started at a muscle-tendon length a little beyond its
+ * reference: the equilibrium there, its fibres and tendon taking the
+ * stretch passively.  Every one of these was refused (DMM_ERR_STEP_FAILED)
+ * for any stretch: at the reference every tension-only passive fibre is
+ * exactly where its law is clipped, with no activation, no force and no
+ * slope, and the static solve's first Jacobian was singular; the solve
+ * now takes that point's slope (core/dmm_law.h, DMM_PASSIVE_SLACK_SLOPE),
+ * in the Jacobian only.  The start is an equilibrium: the force grows
+ * with the stretch and the next ticks at the same inputs hold it. */
+static void test_reset_mtu_relaxed(void **state)
+{
+    static const dmm_model *const models[] = {&ankle_sol_model, &ankle_gas_model,
+                                              &ankle_ta_model};
+    static const dmm_tick_config *const configs[] = {&ankle_sol_config, &ankle_gas_config,
+                                                     &ankle_ta_config};
+    static const float stretch[] = {0.001f, 0.01f, 0.05f};
+    size_t i, j;
+    (void)state;
+    for (i = 0; i < 3u; i++) {
+        dmm_storage mem = dmm_test_mem(&ti_store);
+        float l0 = fabsf(models[i]->muscle_len0), before = 0.0f;
+        assert_int_equal(dmm_tick_init(&ti, models[i], configs[i], &mem), DMM_OK);
+        for (j = 0; j < sizeof stretch / sizeof stretch[0]; j++) {
+            float len = l0 * (1.0f + stretch[j]), f0;
+            int k;
+            assert_int_equal(dmm_tick_reset_mtu(&ti, 0.0f, len), DMM_OK);
+            f0 = ti.out.muscle_force;
+            assert_true(f0 > before);
+            before = f0;
+            for (k = 0; k < 50; k++) {
+                assert_int_equal(dmm_tick_step_mtu(&ti, 0.0f, len), DMM_OK);
+                assert_close(ti.out.muscle_force, (double)f0, 1e-3 * (double)f0, 1e-3);
+            }
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -538,6 +579,7 @@ int main(void)
         cmocka_unit_test(test_generated_config_and_inputs),
         cmocka_unit_test(test_reset_equilibrium),
         cmocka_unit_test(test_reset_mtu),
+        cmocka_unit_test(test_reset_mtu_relaxed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -42,11 +42,11 @@ extern "C" {
  *   step-up    rest         0 (0)         0.00193  20
  *   step-up    held         0 (0)         0.00193  20
  *   step-down  rest         0 (0)        0.000212  0
- *   step-down  held         0 (0)        9.19e-06  0
+ *   step-down  held         0 (0)        9.06e-06  0
  *   step-mid   rest         0 (0)        0.000182  0
  *   step-mid   held         0 (0)        3.13e-06  0
  *   random     rest         0 (0)        0.000129  0
- *   random     held         0 (0)        6.54e-06  0
+ *   random     held         0 (0)        6.25e-06  0
  *   gait+noise rest         0 (0)          0.0424  205
  *   gait+noise held         0 (0)          0.0424  205
  *   gait+harsh rest         0 (1)           0.349  995

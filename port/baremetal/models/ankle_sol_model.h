@@ -42,15 +42,15 @@ extern "C" {
  *   step-up    rest         0 (0)         0.00156  12
  *   step-up    held         0 (0)         0.00156  12
  *   step-down  rest         0 (0)        5.98e-05  0
- *   step-down  held         0 (0)        1.09e-05  0
+ *   step-down  held         0 (0)        1.06e-05  0
  *   step-mid   rest         0 (0)        0.000122  0
  *   step-mid   held         0 (0)        3.15e-06  0
  *   random     rest         0 (0)         8.6e-05  0
- *   random     held         0 (0)        8.01e-06  0
+ *   random     held         0 (0)        8.82e-06  0
  *   gait+noise rest         0 (0)          0.0113  93
  *   gait+noise held         0 (0)          0.0113  93
  *   gait+harsh rest         0 (0)           0.407  995
- *   gait+harsh held         0 (0)           0.441  999
+ *   gait+harsh held         0 (2)            0.44  999
  */
 /* schedule = NC */
 #define ANKLE_SOL_SCHEDULE 0x00000004u

@@ -44,9 +44,9 @@ extern "C" {
  *   step-down  rest         0 (0)        0.000261  0
  *   step-down  held         0 (0)        1.03e-05  0
  *   step-mid   rest         0 (0)         0.00139  5
- *   step-mid   held         0 (0)        3.71e-06  0
+ *   step-mid   held         0 (0)        3.21e-06  0
  *   random     rest         0 (0)         0.00113  2
- *   random     held         0 (0)        9.59e-06  0
+ *   random     held         0 (0)        9.95e-06  0
  *   gait+noise rest         0 (0)          0.0108  43
  *   gait+noise held         0 (0)          0.0107  43
  *   gait+harsh rest         0 (0)           0.373  999

@@ -40,7 +40,7 @@ extern "C" {
  *   ramp       rest         0 (0)        1.29e-06  0
  *   ramp       held         0 (0)        1.05e-06  0
  *   step-up    rest         0 (0)         0.00523  11
- *   step-up    held         0 (0)        2.28e-06  0
+ *   step-up    held         0 (0)        2.53e-06  0
  *   step-down  rest         0 (0)            1.11  21
  *   step-down  held         0 (0)            1.08  21
  *   step-mid   rest         0 (0)        7.75e-07  0
