@@ -122,6 +122,34 @@ static int dmm_text_dos_eof(char *buf, size_t *n, const char *path, dmm_err *e)
     return 0;
 }
 
+/* Line ends are LF or CRLF (SPEC.md section 8; CRs before an LF, or at
+ * the end of the file, are trimmed with the line's blanks).  A CR with
+ * more of the line after it is refused on its line: read as a blank it
+ * let a file of classic Mac line ends, or one stray CR after a comment,
+ * lose the data lines that followed (the comment ran to the next LF). */
+static int dmm_text_bare_cr(const char *buf, size_t n, const char *path, dmm_err *e)
+{
+    size_t k;
+    uint32_t line = 1;
+    for (k = 0; k < n; k++) {
+        line += buf[k] == '\n';
+        if (buf[k] == '\r') {
+            size_t j = k;
+            while (j < n && buf[j] == '\r') {
+                j++;
+            }
+            if (j < n && buf[j] != '\n') {
+                dmm_err_set(e, path, line,
+                            "a carriage return (CR) inside a line: line ends must be LF or "
+                            "CRLF (a file saved with old Mac line ends?)");
+                return -1;
+            }
+            k = j - 1u;
+        }
+    }
+    return 0;
+}
+
 /* The whole of f into a NUL-terminated buffer (at most 64 MiB). */
 static char *dmm_text_slurp(FILE *f, size_t *size, const char *path, dmm_err *e)
 {
@@ -178,6 +206,10 @@ int dmm_text_open(dmm_text *t, const char *path, dmm_err *e)
     if (memchr(buf, '\0', n) != NULL) {
         free(buf);
         dmm_err_set(e, path, 0, "not a text file (contains a NUL byte)");
+        return -1;
+    }
+    if (dmm_text_bare_cr(buf, n, path, e) != 0) {
+        free(buf);
         return -1;
     }
     t->data = buf;

@@ -42,6 +42,19 @@ refuse long-line 'CONNECT\.DAT:1: expected 5 fields .*found 6'
 m=$(model short-support); printf '1 1 0\n1 2\n4 1 0\n4 2 0\n' >"$m/SUPPORT.DAT"
 refuse short-support 'SUPPORT\.DAT:2: expected 3 fields'
 
+# A CR with more of its line after it (old Mac line ends, or one stray CR
+# after a comment, which let the comment swallow the next line: the load
+# below was silently dropped, and an activation file lost its first sample)
+m=$(model cr-after-comment); printf '# load on the free corner\r3 1 5\n' >"$m/FORCE.DAT"
+refuse cr-after-comment 'FORCE\.DAT:1: a carriage return \(CR\) inside a line'
+m=$(model cr-only); printf '1 0 0\r2 10.686 3.288\r3 19.728 -3.288\r4 30.414 0\r' >"$m/N2.DAT"
+refuse cr-only 'N2\.DAT:1: a carriage return \(CR\) inside a line'
+m=$(model cr-act); printf 'activation_file = act.txt\n' >>"$m/PARAMS.DAT"
+printf '# t a\n0 0\n0.05 0.5\r0.1 1\n' >"$m/act.txt"
+refuse cr-act 'act\.txt:3: a carriage return \(CR\) inside a line'
+m=$(model cr-params); printf '# run\rdt = 0.025\nduration = 0.1\n' >"$m/PARAMS.DAT"
+refuse cr-params 'PARAMS\.DAT:1: a carriage return \(CR\) inside a line'
+
 # ---------------------------------------------------------------- nodes
 m=$(model node-gap); printf '1 0 0\n2 10.686 3.288\n4 19.728 -3.288\n5 30.414 0\n' >"$m/N2.DAT"
 refuse node-gap 'N2\.DAT:3: node 4 where node 3 was expected'
