@@ -71,6 +71,11 @@ static float dmm_run_interp(const float *t, const float *x, uint32_t len, float 
         }
     }
     w = (at - t[lo]) / (t[hi] - t[lo]);
+    if (!dmm_isfinite(t[hi] - t[lo])) {
+        /* samples more than FLT_MAX apart: the span overflowed, and w was
+           0; halved, both differences are finite (the same w otherwise) */
+        w = (0.5f * at - 0.5f * t[lo]) / (0.5f * t[hi] - 0.5f * t[lo]);
+    }
     return x[lo] + w * (x[hi] - x[lo]);
 }
 

@@ -117,8 +117,9 @@ typedef enum {
     DMM_BUILD_DRIVEN,           /* DOF item: driven but not out of the
                                    unknowns (fixed), out of range, or twice */
     DMM_BUILD_DRIVEN_LOAD,      /* DOF item: driven and loaded */
-    DMM_BUILD_LOAD              /* DOF item: a load list entry out of range
+    DMM_BUILD_LOAD,             /* DOF item: a load list entry out of range
                                    or twice */
+    DMM_BUILD_PANEL_DUPLICATE   /* panel item has the fibres of panel other */
 } dmm_build_error;
 
 typedef struct {

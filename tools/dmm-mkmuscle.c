@@ -549,7 +549,9 @@ static int mk_check_hill(void)
     mk_opts *o = &mk_o;
     int bad = 0;
     bad |= mk_require(o->out != NULL, "no output directory (-o MODEL_DIR)");
-    bad |= mk_require(o->f0 > 0, "--max-isometric-force must be > 0");
+    bad |= mk_require(o->f0 >= 1e-6 && o->f0 <= 1e9,
+                      "--max-isometric-force must be between 1e-6 and 1e9 N (the range of "
+                      "PARAMS.DAT's max_isometric_force)");
     bad |= mk_require(mk_given(o->l_opt) && o->l_opt > 0,
                       "--optimal-fibre-length must be given and > 0");
     bad |= mk_require(mk_given(o->l_slack) && o->l_slack > 0,

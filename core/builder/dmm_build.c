@@ -122,25 +122,44 @@ static dmm_build_error dmm_build_check_nodes(const dmm_desc *d,
     return DMM_BUILD_OK;
 }
 
-/* Largest coordinate magnitude: the length scale of "zero length". */
-static float dmm_build_size(const dmm_desc *d)
+/* The length scale of bar k's "zero length": its nodes' largest
+ * coordinate magnitude (the float spacing there is what a length below
+ * 1e-6 of it cannot be told from).  The bar's own, not the model's: with
+ * one node far away, every short bar elsewhere was refused as of zero
+ * length (and the first of them named). */
+static float dmm_build_bar_scale(const dmm_desc *d, uint32_t i, uint32_t j)
 {
-    float big = 0.0f;
-    uint32_t k;
-    for (k = 0; k < 2u * d->n_nodes; k++) {
-        big = dmm_maxf(big, dmm_absf(d->xy[k]));
+    float a = dmm_maxf(dmm_absf(d->xy[2 * i]), dmm_absf(d->xy[2 * i + 1]));
+    float b = dmm_maxf(dmm_absf(d->xy[2 * j]), dmm_absf(d->xy[2 * j + 1]));
+    return dmm_maxf(a, b);
+}
+
+/* A bar whose cross-section, or whose largest force or axial stiffness,
+ * is 0 in single precision although its sizes are positive (a diameter
+ * of 1e-40 mm: sigma_max pi D^2 / 4 underflows), would carry nothing. */
+static int dmm_build_bar_underflows(const dmm_desc *d, const dmm_desc_bar *b, float len)
+{
+    const dmm_material *m = &d->mat;
+    if (b->type == (uint8_t)DMM_BAR_FIBRE) {
+        float area = 0.25f * DMM_PI * b->diameter * b->diameter;
+        return !(area > 0.0f) || (m->sigma_max > 0.0f && !(m->sigma_max * area > 0.0f));
     }
-    return big > 0.0f ? big : 1.0f;
+    {
+        float area = b->diameter * b->depth;
+        float e = b->type == (uint8_t)DMM_BAR_SHEATH ? m->e_sheath : m->e_tendon;
+        /* a length that is not finite is told apart later (dmm_model_check) */
+        return !(area > 0.0f) || (dmm_isfinite(len) && !(e * area / len > 0.0f));
+    }
 }
 
 static dmm_build_error dmm_build_check_bar(const dmm_desc *d, uint32_t k,
-                                           float tiny, dmm_build_report *r)
+                                           dmm_build_report *r)
 {
     const dmm_desc_bar *b = &d->bar[k];
     uint32_t i = b->node[0];
     uint32_t j = b->node[1];
     uint32_t m;
-    float dx, dy;
+    float dx, dy, len;
     if (i >= d->n_nodes || j >= d->n_nodes) {
         return dmm_build_fail(r, DMM_BUILD_BAR_NODE, (int32_t)k, 0,
                               "bar refers to a node that does not exist");
@@ -155,9 +174,14 @@ static dmm_build_error dmm_build_check_bar(const dmm_desc *d, uint32_t k,
     }
     dx = d->xy[2 * j] - d->xy[2 * i];
     dy = d->xy[2 * j + 1] - d->xy[2 * i + 1];
-    if (i == j || !(sqrtf(dx * dx + dy * dy) > tiny)) {
+    len = sqrtf(dx * dx + dy * dy);
+    if (i == j || !(len > 1.0e-6f * dmm_build_bar_scale(d, i, j))) {
         return dmm_build_fail(r, DMM_BUILD_BAR_ZERO_LENGTH, (int32_t)k, 0,
                               "bar has zero length");
+    }
+    if (dmm_build_bar_underflows(d, b, len)) {
+        return dmm_build_fail(r, DMM_BUILD_BAR_SIZE, (int32_t)k, 1,
+                              "bar cross-section or stiffness is 0 in single precision");
     }
     for (m = 0; m < k; m++) {
         if (dmm_desc_bar_joins(&d->bar[m], b->node[0], b->node[1])) {
@@ -204,6 +228,12 @@ static dmm_build_error dmm_build_check_panel_geometry(const dmm_desc *d,
     return DMM_BUILD_OK;
 }
 
+/* Do the node pairs (a, b) and (c, e) name the same bar? */
+static int dmm_build_same_pair(uint32_t a, uint32_t b, uint32_t c, uint32_t e)
+{
+    return (a == c && b == e) || (a == e && b == c);
+}
+
 static dmm_build_error dmm_build_check_panel(const dmm_desc *d, uint32_t k,
                                              dmm_build_report *r)
 {
@@ -228,6 +258,19 @@ static dmm_build_error dmm_build_check_panel(const dmm_desc *d, uint32_t k,
         if (!dmm_build_has_bar(d, n[edge[a][0]], n[edge[a][1]], edge[a][2])) {
             return dmm_build_fail(r, DMM_BUILD_PANEL_EDGE, (int32_t)k, a,
                                   "panel edge is not the bar SPEC.md requires");
+        }
+    }
+    for (b = 0; b < (int)k; b++) {
+        const uint16_t *o = d->panel[b].node;
+        /* the same two fibres, in either order or direction: its volume
+           and constraint counted twice */
+        int f1 = dmm_build_same_pair(o[0], o[1], n[0], n[1]) ||
+                 dmm_build_same_pair(o[0], o[1], n[2], n[3]);
+        int f2 = dmm_build_same_pair(o[2], o[3], n[0], n[1]) ||
+                 dmm_build_same_pair(o[2], o[3], n[2], n[3]);
+        if (f1 && f2) {
+            return dmm_build_fail(r, DMM_BUILD_PANEL_DUPLICATE, (int32_t)k, b,
+                                  "panel repeats an earlier panel");
         }
     }
     return dmm_build_check_panel_geometry(d, k, r);
@@ -297,7 +340,6 @@ static dmm_build_error dmm_build_validate(const dmm_desc *d, uint32_t *origin,
                                           dmm_build_report *r)
 {
     dmm_build_error e = dmm_build_check_counts(d, r);
-    float tiny;
     uint32_t k;
     if (e == DMM_BUILD_OK) {
         e = dmm_build_check_material(&d->mat, r);
@@ -308,9 +350,8 @@ static dmm_build_error dmm_build_validate(const dmm_desc *d, uint32_t *origin,
     if (e != DMM_BUILD_OK) {
         return e;
     }
-    tiny = 1.0e-6f * dmm_build_size(d);
     for (k = 0; k < d->n_bars && e == DMM_BUILD_OK; k++) {
-        e = dmm_build_check_bar(d, k, tiny, r);
+        e = dmm_build_check_bar(d, k, r);
     }
     for (k = 0; k < d->n_panels && e == DMM_BUILD_OK; k++) {
         e = dmm_build_check_panel(d, k, r);

@@ -91,9 +91,9 @@ static int dmm_run_options(char **rest, int n, dmm_run_out *o)
             o->dest = rest[i];
         } else if (strcmp(rest[i], "--format") == 0 && i + 1 < n) {
             i++;
-            if (strcmp(rest[i], "sto") == 0) {
-                o->sto = 1;
-            } else if (strcmp(rest[i], "csv") != 0) {
+            if (strcmp(rest[i], "sto") == 0 || strcmp(rest[i], "csv") == 0) {
+                o->sto = strcmp(rest[i], "sto") == 0; /* the last one given wins */
+            } else {
                 fprintf(stderr, "dmm run: --format '%s': use csv or sto\n", rest[i]);
                 return DMM_EXIT_INPUT;
             }

@@ -474,14 +474,18 @@ static int dmm_params_schedule(const dmm_pctx *c)
 }
 
 /* max_isometric_force: F0 (N) of the normalised force column force_norm =
- * muscle_force / F0 (docs/file-formats.md); it changes nothing else. */
+ * muscle_force / F0 (docs/file-formats.md); it changes nothing else.  At
+ * least 1e-6 N, so that the column is finite for every force a run can
+ * give (below 1e-37 it was inf from the second row on); at most 1e9 N,
+ * the bound of a load. */
 static int dmm_params_outputs(const dmm_pctx *c)
 {
     float f0 = 0.0f;
     if (dmm_pfloat(c, DMM_KEY_MAX_ISOMETRIC_FORCE, &f0) != 0 ||
         dmm_prange(c, DMM_KEY_MAX_ISOMETRIC_FORCE,
-                   !c->in->p.given[DMM_KEY_MAX_ISOMETRIC_FORCE] || f0 > 0.0f,
-                   "must be > 0 (N)")) {
+                   !c->in->p.given[DMM_KEY_MAX_ISOMETRIC_FORCE] ||
+                       (f0 >= 1.0e-6f && f0 <= 1.0e9f),
+                   "must be between 1e-6 and 1e9 (N)")) {
         return -1;
     }
     c->in->p.max_isometric_force = f0;

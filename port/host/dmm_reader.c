@@ -363,6 +363,13 @@ static int dmm_read_build_error(const dmm_input *in, const dmm_build_report *r,
     int32_t k = r->item;
     switch (r->error) {
     case DMM_BUILD_BAR_SIZE:
+        if (r->other == 1) {
+            dmm_err_set(e, in->connect_path, in->bar_line[k],
+                        "bar %d: diameter (%g) and depth (%g) are too small: its "
+                        "cross-section, largest force or stiffness is 0 in single precision",
+                        k + 1, (double)in->bar[k].diameter, (double)in->bar[k].depth);
+            break;
+        }
         dmm_err_set(e, in->connect_path, in->bar_line[k],
                     "bar %d: diameter (%g) and depth (%g) must be positive", k + 1,
                     (double)in->bar[k].diameter, (double)in->bar[k].depth);
@@ -377,6 +384,11 @@ static int dmm_read_build_error(const dmm_input *in, const dmm_build_report *r,
                     "bar %d joins nodes %u and %u again (bar %d on line %u)", k + 1,
                     in->bar[k].node[0] + 1u, in->bar[k].node[1] + 1u, r->other + 1,
                     (unsigned)in->bar_line[r->other]);
+        break;
+    case DMM_BUILD_PANEL_DUPLICATE:
+        dmm_err_set(e, in->panel_path, in->panel_line[k],
+                    "panel %d has the two fibres of panel %d (line %u): the same panel "
+                    "twice", k + 1, r->other + 1, (unsigned)in->panel_line[r->other]);
         break;
     case DMM_BUILD_PANEL_NODE:
         dmm_err_set(e, in->panel_path, in->panel_line[k],
@@ -443,6 +455,12 @@ int dmm_read_model(const char *dir, const char *const *sets, int n_sets,
     in->desc.no_lu_small = in->p.no_lu_small;
     if (dmm_build(&in->desc, &in->store, &in->model, &r) != DMM_BUILD_OK) {
         return dmm_read_build_error(in, &r, e);
+    }
+    if (in->model.n_unknowns == 0u) {
+        dmm_err_set(e, in->support_path, 0,
+                    "every degree of freedom is fixed or driven and there is no panel: "
+                    "nothing moves, there is nothing to solve");
+        return -1;
     }
     return dmm_diag_model(in, e);
 }

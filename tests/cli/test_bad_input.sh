@@ -55,6 +55,15 @@ refuse cr-act 'act\.txt:3: a carriage return \(CR\) inside a line'
 m=$(model cr-params); printf '# run\rdt = 0.025\nduration = 0.1\n' >"$m/PARAMS.DAT"
 refuse cr-params 'PARAMS\.DAT:1: a carriage return \(CR\) inside a line'
 
+# sizes whose products are 0 in single precision: the bar carried nothing
+m=$(model tiny-diameter); printf '1 2 1e-40 1 14.2\n1 3 .1 2 14.2\n2 4 .1 2 14.2\n3 4 14.2 1 14.2\n' >"$m/CONNECT.DAT"
+refuse tiny-diameter 'CONNECT\.DAT:1: bar 1: diameter .* are too small: its cross-section, largest force or stiffness is 0'
+m=$(model tiny-sheath); printf '1 2 14.2 1 14.2\n1 3 1e-30 2 1e-30\n2 4 .1 2 14.2\n3 4 14.2 1 14.2\n' >"$m/CONNECT.DAT"
+refuse tiny-sheath 'CONNECT\.DAT:2: bar 2: diameter .* are too small'
+# a normalising force so small that force_norm overflowed to inf
+m=$(model f0-tiny); printf 'max_isometric_force = 1e-40\n' >>"$m/PARAMS.DAT"
+refuse f0-tiny 'PARAMS\.DAT:3: max_isometric_force = 1e-40: must be between 1e-6 and 1e9'
+
 # ---------------------------------------------------------------- nodes
 m=$(model node-gap); printf '1 0 0\n2 10.686 3.288\n4 19.728 -3.288\n5 30.414 0\n' >"$m/N2.DAT"
 refuse node-gap 'N2\.DAT:3: node 4 where node 3 was expected'
@@ -113,6 +122,11 @@ m=$(model panel-flat); printf '1 0 0\n2 10 0\n3 20 0\n4 30 0\n' >"$m/N2.DAT"
 refuse panel-flat 'PANEL\.DAT:1: panel 1 is degenerate'
 m=$(model panel-twisted); printf '1 0 0\n2 10.686 3.288\n3 19.728 -3.288\n4 8 0\n' >"$m/N2.DAT"
 refuse panel-twisted 'PANEL\.DAT:1: panel 1 is twisted'
+m=$(model panel-twice); printf '1 1 2 3 4\n2 3 4 1 2\n' >"$m/PANEL.DAT"
+refuse panel-twice 'PANEL\.DAT:2: panel 2 has the two fibres of panel 1 \(line 1\): the same panel twice'
+m=$(model all-fixed); printf '1 1 0\n1 2 0\n2 1 0\n2 2 0\n3 1 0\n3 2 0\n4 1 0\n4 2 0\n' >"$m/SUPPORT.DAT"
+: >"$m/PANEL.DAT"
+refuse all-fixed 'SUPPORT\.DAT: every degree of freedom is fixed or driven and there is no panel'
 
 # --------------------------------------------------------------- params
 m=$(model unknown-key); printf 'dtt = 0.01\n' >>"$m/PARAMS.DAT"

@@ -336,7 +336,7 @@ refuse() { # WHAT PATTERN ARGS...
         --max-isometric-force 1200 --optimal-fibre-length 60 --pennation 20
     refuse "pennation 0" "pennation must be given, between 0 and 90" \
         --max-isometric-force 1200 --optimal-fibre-length 60 --tendon-slack-length 250 --pennation 0
-    refuse "a negative F0" "max-isometric-force must be > 0" --max-isometric-force -1 \
+    refuse "a negative F0" "max-isometric-force must be between 1e-6 and 1e9 N" --max-isometric-force -1 \
         --optimal-fibre-length 60 --tendon-slack-length 250 --pennation 20
     refuse "a tendon strain of 0.6" "tendon-strain-at-f0 must be between" $HILL \
         --tendon-strain-at-f0 0.6

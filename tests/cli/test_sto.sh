@@ -46,6 +46,9 @@ refused() {
 B="$ROOT/examples/appendix-b"
 run ref.csv "$B" && run ref.sto "$B" --format sto
 ok $? "dmm run writes the appendix-B model as CSV and as .sto"
+# the last --format given wins, as every other option (sto then csv wrote .sto)
+run last.csv "$B" --format sto --format csv && cmp -s "$TMP/last.csv" "$TMP/ref.csv"
+ok $? "--format sto --format csv writes the CSV"
 grammar "$TMP/ref.sto" "the default .sto keeps to the storage header grammar (strict)"
 
 # the header of before this fix: a comment with '=' in it became a key

@@ -79,6 +79,17 @@ static int strictly_increasing(const dmm_schedule *s, uint32_t steps)
 }
 
 /* Grids that are accepted step through, all the way. */
+/* Samples more than FLT_MAX apart: the span overflowed to inf and every
+ * value between them was the first sample's; now the line between. */
+static void test_series_wider_than_the_float_range(void **state)
+{
+    static const float t[2] = {-2.0e38f, 2.0e38f}, v[2] = {0.0f, 1.0f};
+    dmm_series s = {t, v, 2u, 1u};
+    (void)state;
+    assert_close(dmm_run_series_at(&s, 0u, 0.0f), 0.5, 1e-6, 0.0);
+    assert_close(dmm_run_series_at(&s, 0u, 1.0e38f), 0.75, 1e-6, 0.0);
+}
+
 static void test_accepted_grids_increase(void **state)
 {
     static const float cases[][3] = {
@@ -124,6 +135,7 @@ int main(void)
         cmocka_unit_test(test_steps_round_to_nearest),
         cmocka_unit_test(test_times_and_ramp),
         cmocka_unit_test(test_table_interpolated_and_held),
+        cmocka_unit_test(test_series_wider_than_the_float_range),
         cmocka_unit_test(test_accepted_grids_increase),
         cmocka_unit_test(test_refused_grids),
     };
