@@ -198,6 +198,21 @@ int dmm_out_target(const char *prog, const char *dest, mode_t *mode)
     return 0;
 }
 
+/* The mkstemp template of a temporary beside dest: dest.tmp.XXXXXX, or,
+ * when that name would pass the longest file name (255 bytes: a legal
+ * dest of 245 or more was refused), .dmm.tmp.XXXXXX in dest's directory.
+ * 0, or -1 when the path does not fit in cap. */
+static int dmm_out_tmp_name(const char *dest, char *out, size_t cap)
+{
+    const char *slash = strrchr(dest, '/');
+    const char *base = slash != NULL ? slash + 1 : dest;
+    size_t dir = (size_t)(base - dest);
+    if (strlen(base) + sizeof ".tmp.XXXXXX" - 1u <= 255u) {
+        return (size_t)snprintf(out, cap, "%s.tmp.XXXXXX", dest) < cap ? 0 : -1;
+    }
+    return (size_t)snprintf(out, cap, "%.*s.dmm.tmp.XXXXXX", (int)dir, dest) < cap ? 0 : -1;
+}
+
 /* ---------------------------------------------------------------- output */
 
 int dmm_out_open(dmm_out *o, const char *prog, const char *dest)
@@ -220,7 +235,7 @@ int dmm_out_open(dmm_out *o, const char *prog, const char *dest)
         return -1;
     }
     snprintf(o->dest, sizeof o->dest, "%s", dest);
-    if ((size_t)snprintf(o->tmp, sizeof o->tmp, "%s.tmp.XXXXXX", dest) >= sizeof o->tmp) {
+    if (dmm_out_tmp_name(dest, o->tmp, sizeof o->tmp) != 0) {
         fprintf(stderr, "%s: %s: the path is too long\n", prog, dest);
         o->tmp[0] = '\0';
         return -1;
@@ -290,7 +305,10 @@ static int dmm_out_backup(const char *dest, char *bak)
     if (lstat(dest, &st) != 0) {
         return errno == ENOENT ? 0 : -1;
     }
-    snprintf(bak, DMM_OUT_PATH, "%s.tmp.XXXXXX", dest);
+    if (dmm_out_tmp_name(dest, bak, DMM_OUT_PATH) != 0) {
+        bak[0] = '\0';
+        return -1;
+    }
     fd = mkstemp(bak);
     if (fd < 0) {
         bak[0] = '\0';

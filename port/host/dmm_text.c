@@ -32,6 +32,17 @@ void dmm_err_set(dmm_err *e, const char *path, uint32_t line, const char *fmt,
     } else {
         snprintf(e->msg, sizeof e->msg, "%s:%u: %s", path, (unsigned)line, what);
     }
+    {
+        /* a message quotes the input: its control bytes (an escape
+           sequence, a CR that would return over "file:line:") go to the
+           terminal as '?' */
+        char *p;
+        for (p = e->msg; *p != '\0'; p++) {
+            if ((unsigned char)*p < 0x20u || (unsigned char)*p == 0x7Fu) {
+                *p = '?';
+            }
+        }
+    }
 }
 
 int dmm_text_ieq(const char *a, const char *b)

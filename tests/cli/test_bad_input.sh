@@ -269,6 +269,15 @@ rm -f "$TMP/fig.svg"
 judge $? "plot config refuses --xmin (an option of plot series)" \
     'dmm plot config: --xmin is an option of dmm plot series' "$TMP/fig.svg"
 
+# A message quotes its input: control bytes reach the terminal as '?'
+# (an escape sequence in PARAMS.DAT cleared the screen)
+m=$(model escape-in-value); printf 'dt = 0.025\nintegrator = \033[2Jstatic\n' >"$m/PARAMS.DAT"
+"$DMM" check "$m" >"$TMP/stdout" 2>"$TMP/stderr"
+rc=$?
+[ $rc -eq 2 ] && grep -q "integrator '?\[2Jstatic'" "$TMP/stderr" &&
+    [ "$(tr -d '\000-\011\013-\037\177' <"$TMP/stderr")" = "$(cat "$TMP/stderr")" ]
+ok $? "a control byte in the input is written as '?' in the message"
+
 # docs/robustness.md counts the kinds of model refused here.
 kinds=$(grep -c '^refuse ' "$0")
 grep -q "| $kinds kinds × run and check |" "$(dirname "$0")/../../docs/robustness.md"

@@ -53,4 +53,14 @@ failed "dmm table with standard output closed" $? "dmm: $closed"
 "$DMM" check "$m" >&- 2>"$TMP/stderr"
 failed "dmm check with standard output closed" $? "dmm: $closed"
 
+# A legal output name of 250 bytes: its temporary "NAME.tmp.XXXXXX" would
+# pass the longest file name, and the run was refused; the temporary is
+# then .dmm.tmp.XXXXXX beside it, and nothing else is left there.
+long=$(printf '%0250d' 0 | tr 0 r).csv
+mkdir -p "$TMP/long"
+"$DMM" run "$m" -o "$TMP/long/$long" >"$TMP/stdout" 2>"$TMP/stderr"
+rc=$?
+[ $rc -eq 0 ] && cmp -s "$TMP/long/$long" "$TMP/r.csv" && [ "$(ls -A "$TMP/long" | wc -l)" -eq 1 ]
+ok $? "a 254-byte output name is written (its temporary under a shorter name)"
+
 finish
