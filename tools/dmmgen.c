@@ -147,8 +147,12 @@ static void gen_choose(const dmm_model *m, dmm_settings *cfg, int given)
         gen_pf.word[k] = '\0';
         (void)gen_prove(m, cfg, refs, &gen_pf);
     } else {
+        int best = -1;
+        uint32_t best_refused = 0u;
         for (i = 0; i < GEN_CANDIDATES; i++) {
             dmm_settings c = *cfg;
+            uint32_t refused = 0u;
+            int k;
             c.iterations = (uint16_t)strlen(gen_candidates[i]);
             c.schedule = gen_word_schedule(gen_candidates[i]);
             if (gen_prove(m, &c, refs, &gen_pf)) {
@@ -157,15 +161,25 @@ static void gen_choose(const dmm_model *m, dmm_settings *cfg, int given)
                 gen_pf.chosen = 1;
                 break;
             }
+            for (k = 0; k < gen_pf.cases; k++) {
+                refused += gen_pf.dev[k].refused;
+            }
+            if (best < 0 || refused < best_refused) {
+                best = i;
+                best_refused = refused;
+            }
         }
         if (!gen_pf.chosen) {
-            cfg->iterations = (uint16_t)DMM_TICK_ITERATIONS;
-            cfg->schedule = 0u;
-            snprintf(gen_pf.word, sizeof gen_pf.word, "NNN");
+            /* the cheapest of those that refuse the fewest ticks of the
+               proof (before, exact Newton at 3 whatever it refused) */
+            cfg->iterations = (uint16_t)strlen(gen_candidates[best]);
+            cfg->schedule = gen_word_schedule(gen_candidates[best]);
+            snprintf(gen_pf.word, sizeof gen_pf.word, "%s", gen_candidates[best]);
             (void)gen_prove(m, cfg, refs, &gen_pf);
             fprintf(stderr, "dmmgen: no schedule refuses no tick of the proof's classes and "
-                            "stays within 1e-4 on the ramp: exact Newton, K = %u\n",
-                    (unsigned)DMM_TICK_ITERATIONS);
+                            "stays within 1e-4 on the ramp: %s, the cheapest of those that "
+                            "refuse the fewest (%u ticks of the proof; see the header's proof)\n",
+                    gen_pf.word, (unsigned)best_refused);
         }
     }
     for (i = 0; i < GEN_CASES; i++) {

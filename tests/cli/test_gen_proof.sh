@@ -71,4 +71,23 @@ ok $? "a driven muscle generated with wilson gets a note that a controller shoul
     "$GEN" "$ROOT/examples/appendix-b" --name a -o "$TMP" >/dev/null 2>>"$TMP/err"
 [ ! -s "$TMP/err" ]
 ok $? "with bdf2, and for a model that drives no DOF (appendix B with wilson), none"
+# A muscle no schedule passes (a Hill muscle with a 10 mm tendon and
+# 45 mm fibres at 25 degrees, 2 panels, at 5 ms): the fallback is the
+# cheapest candidate refusing the fewest ticks of the proof, named on
+# stderr; it was exact Newton at 3 whatever that refused (45 ticks here,
+# against 34).
+"$1/dmm-mkmuscle" --max-isometric-force 1500 --optimal-fibre-length 45 \
+    --tendon-slack-length 10 --pennation 25 --panels 2 -o "$TMP/short" >/dev/null
+"$GEN" "$TMP/short" --name s -o "$TMP" --set dt=0.005 --set integrator=bdf2 >/dev/null 2>"$TMP/err"
+rc=$?
+word=$(sed -n 's|^/\* schedule = \([NCB]*\) \*/$|\1|p' "$TMP/s_model.h")
+total() { awk '$1 == "*" && $3 ~ /^(rest|held)$/ { r += $4 } END { print r + 0 }' "$1"; }
+fell=$(total "$TMP/s_model.h")
+"$GEN" "$TMP/short" --name n -o "$TMP" --set dt=0.005 --set integrator=bdf2 \
+    --set schedule=NNN >/dev/null 2>&1
+nnn=$(total "$TMP/n_model.h")
+[ $rc -eq 0 ] && grep -q "no schedule refuses no tick.*: $word, the cheapest of those that refuse the fewest ($fell ticks" "$TMP/err" &&
+    [ "$fell" -lt "$nnn" ]
+ok $? "no schedule passes: the fallback $word refuses $fell ticks of the proof, NNN $nnn"
+
 finish
