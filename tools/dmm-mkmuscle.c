@@ -321,7 +321,9 @@ static int mk_option(const char *opt, const char *val)
         if (mk_number(opt, val, &v) != 0) {
             return -1;
         }
-        if (v != floor(v) || v < 1 || v > MK_MAX_PANELS) {
+        /* digits only, as dmm-osim --panels: strtod took 0x10 for 16 */
+        if (v != floor(v) || v < 1 || v > MK_MAX_PANELS ||
+            strspn(val, "0123456789") != strlen(val)) {
             fprintf(stderr, "dmm-mkmuscle: --panels '%s': a whole number 1..%d\n", val,
                     (int)MK_MAX_PANELS);
             return -1;

@@ -340,6 +340,10 @@ refuse() { # WHAT PATTERN ARGS...
         --optimal-fibre-length 60 --tendon-slack-length 250 --pennation 20
     refuse "a tendon strain of 0.6" "tendon-strain-at-f0 must be between" $HILL \
         --tendon-strain-at-f0 0.6
+    refuse "--panels in hex (strtod took 0x10 for 16)" "a whole number" $HILL --panels 0x10
+    refuse "F0 of 1e-40 (was refused as a mechanism)" \
+        "max-isometric-force must be between 1e-6 and 1e9 N" --max-isometric-force 1e-40 \
+        --optimal-fibre-length 60 --tendon-slack-length 250 --pennation 20
     refuse "a tendon too short for the fibres' slant" "too short for fibres" \
         --max-isometric-force 1200 --optimal-fibre-length 100 --tendon-slack-length 10 --pennation 30
     refuse "sheaths longer than the tendon" "leaves no free tendon" $HILL --sheath-length 300
