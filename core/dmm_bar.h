@@ -100,6 +100,9 @@ static inline void dmm_bar_fibre(const dmm_bar *b, dmm_force_length fl, float ac
     float dfl, dfp, dfv;
     float fl_val = dmm_law_active(fl, lam, &dfl);
     float slack = (laws & (int)DMM_LAWS_SLACK) ? DMM_PASSIVE_SLACK_SLOPE : 0.0f;
+    if ((laws & (int)DMM_LAWS_KINKS) && !(fl_val > 0.0f)) {
+        dfl = lam < 1.0f ? DMM_FL_KINK_SLOPE : -DMM_FL_KINK_SLOPE; /* dmm_law.h */
+    }
     float fp_val = dmm_law_passive_sat(b->law, lam, slack, &dfp);
     float fv_val = 1.0f;
     dfv = 0.0f;

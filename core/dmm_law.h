@@ -211,6 +211,22 @@ static inline float dmm_law_velocity(float r, float *deriv)
  * "The saturations"). */
 #define DMM_FV_KINK_SLOPE 0.2f
 
+/* The slope the fixed-schedule iterations take for a fibre's force-length
+ * law where it is 0 (outside the parabola's (0.6, 1.4), or the piecewise
+ * line's (0.6, 1.72)) instead of 0: 1 per l_opt, rising towards the law's
+ * range on either side (the law's own slope at the parabola's roots is
+ * 5).  The residual keeps the law's value, so the fixed point is the
+ * same; only the Jacobian of such a fibre differs.  Why: with its
+ * tendon slack, a Hill-built muscle's fibres shorten past 0.6 l_opt, and
+ * there an active fibre has no force, no stiffness and no damping; with
+ * every element slack the rows keep only the masses, and a fixed count's
+ * corrections ran away (a 4,000 N muscle with 12 mm fibres and a 350 mm
+ * tendon in a gait at 20 ms, fully active: 14 refused ticks of 20,000
+ * and a committed panel volume half off; none and 2.5 % with it).  The
+ * value 1 was measured against 0.2, 2 and 5 on tools/bench/hostile.sh
+ * (docs/robustness.md, "the force-length law's kink slope"). */
+#define DMM_FL_KINK_SLOPE 1.0f
+
 /* The same for a toe-law sheath or tendon gone slack (e <= 0, force and
  * slope 0): the toe's slope at e = 0+, e^0 / e^3 of E A / l0.  A slack
  * tendon's row otherwise keeps only the structure around it, and a

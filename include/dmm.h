@@ -132,7 +132,7 @@ typedef enum {
 /* How the laws are applied (dmm_instance.laws), flags: DMM_LAWS_FV the
  * force-velocity law (f_V = 1 without it: velocity dependence off, or
  * static); DMM_LAWS_KINKS the fixed schedules' slopes beyond the laws'
- * kinks (core/dmm_law.h: DMM_FV_KINK_SLOPE,
+ * kinks (core/dmm_law.h: DMM_FV_KINK_SLOPE, DMM_FL_KINK_SLOPE,
  * DMM_TOE_KINK_SLOPE) instead of 0; DMM_LAWS_PROJECT the fixed
  * schedules' force-velocity projection (core/dmm_bar.h), DMM_LAWS_PREDICT
  * their first iteration's prediction (core/dmm_newton.c).  Set by

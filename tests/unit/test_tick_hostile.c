@@ -251,6 +251,48 @@ static void test_tendon_never_pushes(void **state)
     }
 }
 
+/* A Hill muscle whose fibres are short beside its tendon
+ * (tests/unit/models/hill-slack-gait: dmm-mkmuscle from F0 4000 N, l_opt
+ * 12 mm, tendon slack 350 mm, 35 degrees, 3 panels) fully active in a
+ * gait of +-4 % of its length at 1 Hz, at a 20 ms control period and NNNB
+ * (dmmgen's choice there): at the short end of each cycle its tendon is
+ * slack and its fibres shorten past 0.6 l_opt, where the force-length law
+ * and its slope are 0.  With that slope 0 in the fixed count's Jacobian,
+ * 14 of 20,000 ticks were refused and a commit had a panel volume 0.486
+ * off (12 and 0.499 with the generated tables, where a helper found it);
+ * with the law's kink slope (core/dmm_law.h, DMM_FL_KINK_SLOPE) none, and
+ * 0.025 at most. */
+static void test_slack_gait_at_20_ms(void **state)
+{
+    const uint32_t nnnb = (uint32_t)DMM_ITER_BROYDEN << 6;
+    dmm_tick_config c = dmm_tick_config_default(0.02f, 4u);
+    dmm_storage mem = DMM_STORAGE(ho_state, ho_work, ho_index);
+    float l0, worst = 0.0f;
+    uint32_t refused = 0u;
+    int k;
+    (void)state;
+    ho_model("tests/unit/models/hill-slack-gait");
+    l0 = fabsf(ho_in.model.muscle_len0);
+    c.core = ho_in.p.cfg;
+    c.core.dt = 0.02f;
+    c.core.integrator = (uint8_t)DMM_BDF2;
+    c.core.iterations = 4u;
+    c.core.schedule = nnnb;
+    assert_int_equal(dmm_tick_init(&ho_tick, &ho_in.model, &c, &mem), DMM_OK);
+    for (k = 1; k <= 20000; k++) {
+        float len = l0 * (1.0f + 0.04f * sinf(6.2831853f * 0.02f * (float)k));
+        if (dmm_tick_step_mtu(&ho_tick, 1.0f, len) != DMM_OK) {
+            refused++;
+        } else if (ho_tick.out.committed_constraint > worst) {
+            worst = ho_tick.out.committed_constraint;
+        }
+    }
+    print_message("hill-slack-gait at 20 ms: %u of 20000 ticks refused, committed volume "
+                  "off by %g at most\n", (unsigned)refused, (double)worst);
+    assert_int_equal(refused, 0);
+    assert_true(worst < 0.1f);
+}
+
 /* Appendix B driven from 0.8 to 1.2 of its muscle-tendon length in one
  * tick (HOSTILE_STEP20, tick 600): every retry of that step was refused,
  * its residual growing as the retries' moves were halved, and the muscle
@@ -317,6 +359,7 @@ int main(void)
         cmocka_unit_test(test_ankle_muscles_shortened),
         cmocka_unit_test(test_long_tendon_at_200_hz),
         cmocka_unit_test(test_tendon_never_pushes),
+        cmocka_unit_test(test_slack_gait_at_20_ms),
         cmocka_unit_test(test_length_step_in_one_tick),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -47,8 +47,8 @@ extern "C" {
  *   step-mid   held         0 (0)        3.13e-06  0
  *   random     rest         0 (0)        0.000129  0
  *   random     held         0 (0)        6.25e-06  0
- *   gait+noise rest         0 (0)          0.0424  205
- *   gait+noise held         0 (0)          0.0424  205
+ *   gait+noise rest         0 (0)           0.051  204
+ *   gait+noise held         0 (0)          0.0509  204
  *   gait+harsh rest         0 (1)           0.349  995
  *   gait+harsh held         0 (0)           0.265  999
  */

@@ -49,8 +49,8 @@ extern "C" {
  *   random     held         0 (0)        8.82e-06  0
  *   gait+noise rest         0 (0)          0.0113  93
  *   gait+noise held         0 (0)          0.0113  93
- *   gait+harsh rest         0 (0)           0.407  995
- *   gait+harsh held         0 (2)            0.44  999
+ *   gait+harsh rest         0 (0)           0.454  995
+ *   gait+harsh held         0 (2)           0.455  999
  */
 /* schedule = NC */
 #define ANKLE_SOL_SCHEDULE 0x00000004u
