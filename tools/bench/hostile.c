@@ -20,7 +20,11 @@
  * shortening by a fifth "in 20 ms" takes 20 ticks, 100 ms).
  *
  * Prints one line a class: "CLASS refused R first K latched 0|1
- * notconv N fmax F".  The model needs one driven DOF (the insertion, as
+ * notconv N fmax F".  HOSTILE_TRACE=C (a class's number) prints that
+ * class's ticks HOSTILE_FROM..HOSTILE_TO (default 1..60) to stderr: the
+ * length / l0, excitation, fault bits, outcome, residual, force, tendon
+ * strain, mean fibre length and velocity (normalised), drive lag and the
+ * step's start residual.  The model needs one driven DOF (the insertion, as
  * dmm-mkmuscle writes a Hill-built muscle).
  */
 #include <math.h>
@@ -61,6 +65,25 @@ static int hs_schedule(const char *w, uint32_t *sched)
     return 0;
 }
 
+/* HOSTILE_TRACE: one line to stderr for tick k of class cls. */
+static void hs_trace(int cls, int k, float len, float l0, float x)
+{
+    const char *c = getenv("HOSTILE_TRACE"), *from = getenv("HOSTILE_FROM");
+    const char *to = getenv("HOSTILE_TO");
+    const dmm_tick_outputs *o = &hs_tick.out;
+    if (c == NULL || atoi(c) != cls || k < (from != NULL ? atoi(from) : 1) ||
+        k > (to != NULL ? atoi(to) : 60)) {
+        return;
+    }
+    fprintf(stderr,
+            "%d len %.4f x %.3f faults %#x outcome %d res %.3g F %.5g ts %.4f lf %.4f "
+            "vf %.3f lag %.3g start %.3g\n",
+            k, (double)(len / l0), (double)x, o->faults, o->outcome, (double)o->residual,
+            (double)o->muscle_force, (double)o->tendon_strain, (double)o->fibre_length_norm,
+            (double)o->fibre_velocity_norm, (double)o->drive_lag,
+            (double)hs_tick.core.info.start_residual);
+}
+
 static int hs_class(int cls, const char *w, uint32_t sched)
 {
     dmm_storage mem = DMM_STORAGE(hs_state, hs_work, hs_index);
@@ -85,6 +108,7 @@ static int hs_class(int cls, const char *w, uint32_t sched)
             refused++;
             first = first < 0 ? k : first;
         }
+        hs_trace(cls, k, len, l0, x);
         notconv += hs_tick.out.outcome == DMM_NOT_CONVERGED;
         fmax = fabsf(hs_tick.out.muscle_force) > fmax ? fabsf(hs_tick.out.muscle_force) : fmax;
     }
