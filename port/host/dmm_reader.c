@@ -206,6 +206,12 @@ static int dmm_read_force(dmm_input *in, const char *path, uint32_t line,
         dmm_text_float(f[2], "force", path, line, &x, e) != 0) {
         return -1;
     }
+    if (!(x >= -1.0e9f && x <= 1.0e9f)) {
+        /* load_file's bound, and the core's (DMM_INPUTS_MAX_LOAD): 3e38 N
+           was read and the run failed later, with exit status 1 */
+        dmm_err_set(e, path, line, "force %g N: beyond +-1e9 N", (double)x);
+        return -1;
+    }
     q = 2u * node + dir;
     if (dmm_read_is_driven(in, q)) {
         dmm_err_set(e, path, line,

@@ -60,6 +60,9 @@ m=$(model tiny-diameter); printf '1 2 1e-40 1 14.2\n1 3 .1 2 14.2\n2 4 .1 2 14.2
 refuse tiny-diameter 'CONNECT\.DAT:1: bar 1: diameter .* are too small: its cross-section, largest force or stiffness is 0'
 m=$(model tiny-sheath); printf '1 2 14.2 1 14.2\n1 3 1e-30 2 1e-30\n2 4 .1 2 14.2\n3 4 14.2 1 14.2\n' >"$m/CONNECT.DAT"
 refuse tiny-sheath 'CONNECT\.DAT:2: bar 2: diameter .* are too small'
+# a load beyond load_file's and the core's bound (the run failed later, exit 1)
+m=$(model huge-load); printf '3 1 3e38\n' >"$m/FORCE.DAT"
+refuse huge-load 'FORCE\.DAT:1: force 3e\+38 N: beyond \+-1e9 N'
 # a normalising force so small that force_norm overflowed to inf
 m=$(model f0-tiny); printf 'max_isometric_force = 1e-40\n' >>"$m/PARAMS.DAT"
 refuse f0-tiny 'PARAMS\.DAT:3: max_isometric_force = 1e-40: must be between 1e-6 and 1e9'
