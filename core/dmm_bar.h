@@ -99,11 +99,10 @@ static inline void dmm_bar_fibre(const dmm_bar *b, dmm_force_length fl, float ac
     float lam = s->len * b->inv_lopt;
     float dfl, dfp, dfv;
     float fl_val = dmm_law_active(fl, lam, &dfl);
-    float slack = (laws & (int)DMM_LAWS_SLACK) ? DMM_PASSIVE_SLACK_SLOPE : 0.0f;
+    float fp_val = dmm_law_passive_laws(b->law, lam, laws, &dfp);
     if ((laws & (int)DMM_LAWS_KINKS) && !(fl_val > 0.0f)) {
         dfl = lam < 1.0f ? DMM_FL_KINK_SLOPE : -DMM_FL_KINK_SLOPE; /* dmm_law.h */
     }
-    float fp_val = dmm_law_passive_sat(b->law, lam, slack, &dfp);
     float fv_val = 1.0f;
     dfv = 0.0f;
     if (laws & (int)DMM_LAWS_FV) {
@@ -153,7 +152,8 @@ static inline int dmm_bar_eval_fvp(const dmm_bar *b, dmm_force_length fl,
      * 1 / (l (l + l0)) (a VDIV is 14 cycles on the M4F); a fibre only the
      * first (its force is of l itself). */
     is_fibre = b->type == (uint8_t)DMM_BAR_FIBRE;
-    flipped = b->type == (uint8_t)DMM_BAR_TENDON && !(b->d0[0] * dx + b->d0[1] * dy > 0.0f);
+    flipped = !is_fibre && b->type == (uint8_t)DMM_BAR_TENDON &&
+              !(b->d0[0] * dx + b->d0[1] * dy > 0.0f);
     if (is_fibre) {
         inv = 1.0f / len;
         elong = 0.0f;

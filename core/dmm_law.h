@@ -117,6 +117,20 @@ static inline float dmm_law_passive_of(uint8_t variant, float lambda, float *der
  * "the static solve's Jacobian where laws are clipped"). */
 #define DMM_PASSIVE_SLACK_SLOPE 0.25f
 
+/* The passive law with the slope laws (dmm_laws_flag) asks for where it
+ * is clipped: the flag is read there only, so a law never clipped (the
+ * thesis's) costs nothing for it. */
+static inline float dmm_law_passive_laws(uint8_t variant, float lambda, int laws,
+                                         float *deriv)
+{
+    float f = dmm_law_passive(lambda, deriv);
+    if (variant == (uint8_t)DMM_PASSIVE_TENSION_ONLY && !(f > 0.0f)) {
+        *deriv = (laws & (int)DMM_LAWS_SLACK) ? DMM_PASSIVE_SLACK_SLOPE : 0.0f;
+        return 0.0f;
+    }
+    return f;
+}
+
 /* e^3, the toe law's k = 3 (SPEC.md s. 3). */
 #define DMM_LAW_TOE_E3 20.0855369f
 
