@@ -83,28 +83,6 @@ static inline float dmm_law_passive(float lambda, float *deriv)
     return (e - offset) + k * e * (lambda - DMM_LAW_PASSIVE_KNEE);
 }
 
-/* The passive law of a fibre (SPEC.md s. 3): the formula, or with
- * DMM_PASSIVE_TENSION_ONLY max(0, the formula) with slope slack_slope
- * where it is clipped (a relaxed fibre below its slack length carries
- * nothing): the law's own 0, or the equilibrium solve's
- * DMM_PASSIVE_SLACK_SLOPE (below). */
-static inline float dmm_law_passive_sat(uint8_t variant, float lambda, float slack_slope,
-                                        float *deriv)
-{
-    float f = dmm_law_passive(lambda, deriv);
-    if (variant == (uint8_t)DMM_PASSIVE_TENSION_ONLY && !(f > 0.0f)) {
-        *deriv = slack_slope;
-        return 0.0f;
-    }
-    return f;
-}
-
-/* The same with the law's own slope. */
-static inline float dmm_law_passive_of(uint8_t variant, float lambda, float *deriv)
-{
-    return dmm_law_passive_sat(variant, lambda, 0.0f, deriv);
-}
-
 /* The slope a clipped tension-only passive fibre takes in the static
  * solve of dmm_reset_equilibrium (DMM_LAWS_SLACK) instead of 0: the
  * formula's own slope where it crosses 0, 9.037 * 0.02766 (the limit of
@@ -117,9 +95,13 @@ static inline float dmm_law_passive_of(uint8_t variant, float lambda, float *der
  * "the static solve's Jacobian where laws are clipped"). */
 #define DMM_PASSIVE_SLACK_SLOPE 0.25f
 
-/* The passive law with the slope laws (dmm_laws_flag) asks for where it
- * is clipped: the flag is read there only, so a law never clipped (the
- * thesis's) costs nothing for it. */
+/* The passive law of a fibre (SPEC.md s. 3): the formula, or with
+ * DMM_PASSIVE_TENSION_ONLY max(0, the formula), a relaxed fibre below its
+ * slack length carrying nothing; where it is clipped the slope is 0, or
+ * with DMM_LAWS_SLACK in laws (dmm_laws_flag) DMM_PASSIVE_SLACK_SLOPE.
+ * The flag is read in the clipped branch only, so a law never clipped
+ * (the thesis's) pays nothing for it (397 instructions of the 8-panel
+ * tick when it was read for every fibre). */
 static inline float dmm_law_passive_laws(uint8_t variant, float lambda, int laws,
                                          float *deriv)
 {
@@ -129,6 +111,12 @@ static inline float dmm_law_passive_laws(uint8_t variant, float lambda, int laws
         return 0.0f;
     }
     return f;
+}
+
+/* The same with the law's own slope. */
+static inline float dmm_law_passive_of(uint8_t variant, float lambda, float *deriv)
+{
+    return dmm_law_passive_laws(variant, lambda, 0, deriv);
 }
 
 /* e^3, the toe law's k = 3 (SPEC.md s. 3). */
@@ -238,7 +226,7 @@ static inline float dmm_law_velocity(float r, float *deriv)
  * tendon in a gait at 20 ms, fully active: 14 refused ticks of 20,000
  * and a committed panel volume half off; none and 2.5 % with it).  The
  * value 1 was measured against 0.2, 2 and 5 on tools/bench/hostile.sh
- * (docs/robustness.md, "the force-length law's kink slope"). */
+ * (docs/model.md, "The force-length law's ends"). */
 #define DMM_FL_KINK_SLOPE 1.0f
 
 /* The same for a toe-law sheath or tendon gone slack (e <= 0, force and
