@@ -100,11 +100,11 @@ static inline void dmm_bar_fibre(const dmm_bar *b, dmm_force_length fl, float ac
     float dfl, dfp, dfv;
     float fl_val = dmm_law_active(fl, lam, &dfl);
     float fp_val = dmm_law_passive_laws(b->law, lam, laws, &dfp);
+    float fv_val = 1.0f;
+    dfv = 0.0f;
     if ((laws & (int)DMM_LAWS_KINKS) && !(fl_val > 0.0f)) {
         dfl = lam < 1.0f ? DMM_FL_KINK_SLOPE : -DMM_FL_KINK_SLOPE; /* dmm_law.h */
     }
-    float fv_val = 1.0f;
-    dfv = 0.0f;
     if (laws & (int)DMM_LAWS_FV) {
         float sat = (laws & (int)DMM_LAWS_KINKS) ? DMM_FV_KINK_SLOPE : 0.0f;
         float r = s->rate * b->inv_vmax, rp = r;

@@ -134,21 +134,31 @@ static float dmm_build_bar_scale(const dmm_desc *d, uint32_t i, uint32_t j)
     return dmm_maxf(a, b);
 }
 
+/* A bar's cross-section (mm^2): a fibre bundle's pi D^2 / 4, a sheath's
+ * or tendon's D h (SPEC.md s. 3). */
+static float dmm_build_bar_area(const dmm_desc_bar *b)
+{
+    return b->type == (uint8_t)DMM_BAR_FIBRE ? 0.25f * DMM_PI * b->diameter * b->diameter
+                                             : b->diameter * b->depth;
+}
+
 /* A bar whose cross-section, or whose largest force or axial stiffness,
  * is 0 in single precision although its sizes are positive (a diameter
  * of 1e-40 mm: sigma_max pi D^2 / 4 underflows), would carry nothing. */
 static int dmm_build_bar_underflows(const dmm_desc *d, const dmm_desc_bar *b, float len)
 {
     const dmm_material *m = &d->mat;
+    float area = dmm_build_bar_area(b);
+    if (!(area > 0.0f)) {
+        return 1;
+    }
     if (b->type == (uint8_t)DMM_BAR_FIBRE) {
-        float area = 0.25f * DMM_PI * b->diameter * b->diameter;
-        return !(area > 0.0f) || (m->sigma_max > 0.0f && !(m->sigma_max * area > 0.0f));
+        return m->sigma_max > 0.0f && !(m->sigma_max * area > 0.0f);
     }
     {
-        float area = b->diameter * b->depth;
         float e = b->type == (uint8_t)DMM_BAR_SHEATH ? m->e_sheath : m->e_tendon;
         /* a length that is not finite is told apart later (dmm_model_check) */
-        return !(area > 0.0f) || (dmm_isfinite(len) && !(e * area / len > 0.0f));
+        return dmm_isfinite(len) && !(e * area / len > 0.0f);
     }
 }
 
@@ -389,9 +399,9 @@ static void dmm_build_bars(const dmm_desc *d, float lambda0,
         o->d0[1] = d->xy[2 * j + 1] - d->xy[2 * i + 1];
         len = sqrtf(o->d0[0] * o->d0[0] + o->d0[1] * o->d0[1]);
         o->len0 = len;
+        area = dmm_build_bar_area(b);
         if (b->type == (uint8_t)DMM_BAR_FIBRE) {
             float lopt = len / lambda0;
-            area = 0.25f * DMM_PI * b->diameter * b->diameter;
             o->stiff = m->sigma_max * area;
             o->inv_lopt = 1.0f / lopt;
             o->inv_vmax = 1.0f / (m->vmax * lopt);
@@ -399,7 +409,6 @@ static void dmm_build_bars(const dmm_desc *d, float lambda0,
         } else {
             int sheath = b->type == (uint8_t)DMM_BAR_SHEATH;
             float e = sheath ? m->e_sheath : m->e_tendon;
-            area = b->diameter * b->depth;
             o->stiff = e * area / len;
             o->inv_lopt = 0.0f;
             o->inv_vmax = 0.0f;
