@@ -507,6 +507,11 @@ static int os_number(const os_doc *d, os_params *r, int p, const char *label, do
         t = os_trim(text);
         errno = 0;
         v = strtod(t, &end);
+        if (t[0] != '\0' && end != t && *end == '\0' && errno == ERANGE && fabs(v) < 1.0) {
+            /* 1e-320: finite, but it underflows (it was called not finite) */
+            snprintf(msg, sizeof msg, "%s '%s' is too small to be told from 0", label, t);
+            return os_error(d, val->line, msg);
+        }
         if (t[0] == '\0' || end == t || *end != '\0' || errno == ERANGE || !isfinite(v)) {
             snprintf(msg, sizeof msg, "%s '%s' is not a finite number", label, t);
             return os_error(d, val->line, msg);
@@ -828,8 +833,9 @@ static int os_run(const os_cmd *c)
     }
     if (WIFEXITED(status)) {
         if (WEXITSTATUS(status) != 0) {
-            fprintf(stderr, "dmm-osim: dmm-mkmuscle refused the imported numbers "
-                            "(status %d): nothing written\n",
+            fprintf(stderr, "dmm-osim: dmm-mkmuscle refused (status %d; its message above: "
+                            "the imported numbers or the output directory): nothing "
+                            "written\n",
                     WEXITSTATUS(status));
         }
         return WEXITSTATUS(status);

@@ -118,7 +118,7 @@ ok $? "it says what it runs"
 echo 2 >"$TMP/status"
 "$TMP/bin/dmm-osim" "$D/leg.osim" --muscle soleus_r -o "$TMP/out" 2>"$TMP/err"
 rc=$?
-[ $rc -eq 2 ] && grep -q "dmm-mkmuscle refused the imported numbers (status 2): nothing written" "$TMP/err"
+[ $rc -eq 2 ] && grep -q "dmm-mkmuscle refused (status 2; its message above: the imported numbers or the output directory): nothing written" "$TMP/err"
 ok $? "dmm-mkmuscle's refusal is dmm-osim's, with its status"
 rm -f "$TMP/bin/dmm-mkmuscle"
 "$TMP/bin/dmm-osim" "$D/leg.osim" --muscle soleus_r -o "$TMP/out" 2>"$TMP/err"
@@ -202,6 +202,10 @@ for v in abc '' ' ' nan inf 1e999 '1200 N' 0x; do
     refuses "$TMP/f0-$v.osim" soleus_r "$TMP/f0-$v.osim:$f0: max_isometric_force '$(echo "$v" | sed 's/^ *//')' is not a finite number" \
         "max_isometric_force '$v' is not a number: its line"
 done
+# a denormal is finite: it underflows (it was called not finite)
+var f0-den "${f0}s|>1200<|>1e-320<|" '<max_isometric_force>1200<'
+refuses "$TMP/f0-den.osim" soleus_r "$TMP/f0-den.osim:$f0: max_isometric_force '1e-320' is too small to be told from 0" \
+    "max_isometric_force 1e-320: too small, its line"
 # bad NAME LINE-PATTERN 'OLD' 'NEW' MUSCLE 'MESSAGE AFTER FILE:LINE: '
 bad() {
     line=$(grep -n -m1 -- "$2" "$L" | cut -d: -f1)
