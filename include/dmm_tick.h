@@ -14,7 +14,8 @@
  *    (dmm_outcome, fault bits, counters) are reported apart;
  *  - inputs are checked before any arithmetic: an excitation (activation)
  *    that is not finite, a drive or load not finite or beyond the core's
- *    bounds, a muscle-tendon length not finite or <= 0, a configuration
+ *    bounds, a muscle-tendon length not finite, <= 0 or beyond three times
+ *    its reference (DMM_TICK_MTU_MAX_STRETCH), a configuration
  *    changed since init; a step's finite excitation outside [0, 1] is
  *    taken at the nearer end and flagged (DMM_FAULT_CLAMPED), not refused
  *    (the resets still refuse it);
@@ -70,7 +71,8 @@ typedef struct {
                                            outside [0, 1], a drive or load
                                            beyond the core's
                                            bounds, a muscle-tendon length
-                                           <= 0 or for a model without one
+                                           <= 0 or beyond three reference
+                                           lengths or for a model without one
                                            driven insertion x), or the
                                            configuration changed since init:
                                            nothing done */
@@ -225,14 +227,23 @@ int dmm_tick_mtu_model(const dmm_model *model);
  * mirrored muscle, muscle_len0 < 0, whose insertion lies at smaller x).
  * DMM_OK and *drive = u; DMM_ERR_ARGUMENT for another model (driven DOFs
  * not exactly the insertion's x, or the origin free in x) or a length that
- * is not finite and > 0.  Books nothing: for dmm_tick_reset_inputs, or a
- * step that also has loads. */
+ * is not > 0 and at most DMM_TICK_MTU_MAX_STRETCH times |muscle_len0|.
+ * Books nothing: for dmm_tick_reset_inputs, or a step that also has
+ * loads. */
 dmm_status dmm_tick_mtu_drive(const dmm_tick *t, float mtu_length_mm, float *drive);
+
+/* The longest muscle-tendon length dmm_tick_mtu_drive takes, in reference
+ * lengths: no muscle-tendon unit stretches to three times its length, so
+ * a longer one is a sensor's fault, refused as an input (DMM_FAULT_INPUT)
+ * instead of a muscle torn apart committed (a length 1e6 mm beyond the
+ * reference was: 7e8 N). */
+#define DMM_TICK_MTU_MAX_STRETCH 3.0f
 
 /* One control period from an excitation and the muscle-tendon length at
  * its end (dmm_tick_mtu_drive; loads held): as dmm_tick_step_inputs.  A
- * model dmm_tick_mtu_drive refuses, or a length not finite or <= 0, is an
- * invalid input: DMM_ERR_ARGUMENT, DMM_FAULT_INPUT, outputs held. */
+ * model dmm_tick_mtu_drive refuses, or a length it refuses (not finite,
+ * <= 0, beyond DMM_TICK_MTU_MAX_STRETCH reference lengths), is an invalid
+ * input: DMM_ERR_ARGUMENT, DMM_FAULT_INPUT, outputs held. */
 dmm_status dmm_tick_step_mtu(dmm_tick *t, float excitation, float mtu_length_mm);
 
 /* The outputs, in place. */

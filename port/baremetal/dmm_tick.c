@@ -418,13 +418,18 @@ int dmm_tick_mtu_model(const dmm_model *m)
 dmm_status dmm_tick_mtu_drive(const dmm_tick *t, float mtu_length_mm, float *drive)
 {
     float len0;
-    if (t == 0 || drive == 0 || !dmm_tick_mtu_model(t->core.model) ||
-        !(mtu_length_mm > 0.0f && mtu_length_mm <= FLT_MAX)) { /* NaN fails */
+    if (t == 0 || drive == 0 || !dmm_tick_mtu_model(t->core.model)) {
+        return DMM_ERR_ARGUMENT;
+    }
+    len0 = t->core.model->muscle_len0;
+    /* a length beyond DMM_TICK_MTU_MAX_STRETCH times the reference is no
+       measurement (l0 + 1e6 mm was committed at 7e8 N); NaN fails too */
+    if (!(mtu_length_mm > 0.0f &&
+          mtu_length_mm <= DMM_TICK_MTU_MAX_STRETCH * (len0 > 0.0f ? len0 : -len0))) {
         return DMM_ERR_ARGUMENT;
     }
     /* x_ins - x_org = len0 + u: for len0 > 0 the length is len0 + u, for
        a mirrored muscle -(len0 + u); L - |len0| and its negation, exact */
-    len0 = t->core.model->muscle_len0;
     *drive = len0 > 0.0f ? mtu_length_mm - len0 : -(mtu_length_mm + len0);
     return DMM_OK;
 }

@@ -283,18 +283,23 @@ static void test_mtu_refuses_other_models(void **state)
 static void test_bad_lengths_are_refused_and_held(void **state)
 {
     static dmm_model_store store;
-    /* the last is finite and > 0, but its drive is beyond the core's bound */
-    const float bad[7] = {NAN, INFINITY, -INFINITY, 0.0f, -0.0f, -30.0f, 1.0e30f};
+    /* the last is finite and > 0, but beyond three times the reference
+       length (DMM_TICK_MTU_MAX_STRETCH: 1e30, beyond the core's bound for
+       a drive, was refused there; the reference plus 1e6 mm was
+       committed) */
+    float bad[7] = {NAN, INFINITY, -INFINITY, 0.0f, -0.0f, -30.0f, 0.0f};
     dmm_model m;
     uint32_t i;
+    float u;
     (void)state;
     ti_build(TI_DRIVE_X, &store, &m);
+    bad[6] = 3.01f * fabsf(m.muscle_len0);
     ti_warm(&m);
+    assert_int_equal(dmm_tick_mtu_drive(&ti, 2.99f * fabsf(m.muscle_len0), &u), DMM_OK);
+    assert_int_equal(dmm_tick_mtu_drive(&ti, fabsf(m.muscle_len0) + 1.0e6f, &u),
+                     DMM_ERR_ARGUMENT);
     for (i = 0; i < 7u; i++) {
-        float u;
-        if (i < 6u) {
-            assert_int_equal(dmm_tick_mtu_drive(&ti, bad[i], &u), DMM_ERR_ARGUMENT);
-        }
+        assert_int_equal(dmm_tick_mtu_drive(&ti, bad[i], &u), DMM_ERR_ARGUMENT);
         ti_assert_refused(dmm_tick_step_mtu(&ti, 0.5f, bad[i]), i);
     }
     /* a bad excitation with a good length is refused the same way */
