@@ -14,6 +14,8 @@
  */
 #include "dmm_panel.h"
 
+#include "dmm.h"
+
 #include <stdint.h>
 
 #include "dmm_math.h"
@@ -319,6 +321,24 @@ int dmm_panel_eval_into(const float p[8], dmm_panel_geom *g, float hscale,
     }
     if (sink != 0) {
         dmm_panel_hessian(&w, hscale, sink);
+    }
+    return 0;
+}
+
+int dmm_panel_reference_gradient(const dmm_model *model, uint32_t k, float grad[8])
+{
+    dmm_panel_geom g;
+    float x[8];
+    int r;
+    if (model == 0 || k >= model->n_panels) {
+        return -1;
+    }
+    dmm_panel_gather(model->panel[k].node, model->x0, 0, x);
+    if (dmm_panel_eval_into(x, &g, 0.0f, 0) != 0) {
+        return -1;
+    }
+    for (r = 0; r < 8; r++) {
+        grad[r] = g.grad[r];
     }
     return 0;
 }

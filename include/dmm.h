@@ -577,6 +577,13 @@ void dmm_outputs_rest(const dmm_model *model, dmm_outputs *o);
  * unknown (see dmm_unknown_describe), or DMM_COLLAPSED. */
 dmm_status dmm_probe_mechanism(dmm_instance *inst);
 
+/* The gradient of panel k's volume (mm^2) with respect to its corners'
+ * coordinates x1, y1, ..., x4, y4 at the reference configuration, as the
+ * constraint rows use it.  0, or -1 for a panel out of range or one whose
+ * reference does not evaluate.  (For the host's double-precision second
+ * look at the mechanism probe, port/host/dmm_diag.c.) */
+int dmm_panel_reference_gradient(const dmm_model *model, uint32_t k, float grad[8]);
+
 /* Unknown index -> what it is: sets *node (0-based) and *dir (0 = x,
  * 1 = y) for a displacement DOF and returns 0; sets *node to the panel
  * (0-based) and returns 1 for a multiplier; returns -1 if out of range. */

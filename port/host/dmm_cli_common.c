@@ -109,6 +109,18 @@ int dmm_cli_probe(const dmm_input *in, dmm_instance *inst)
         return DMM_EXIT_OK;
     }
     if (inst->info.outcome == (uint8_t)DMM_SINGULAR) {
+        /* single precision cannot tell a long, nearly parallel muscle's
+           small pivot from a mechanism's rounding: double decides
+           (dmm_diag.h, dmm_diag_mechanism) */
+        int failed = -1;
+        if (dmm_diag_mechanism(&in->model, &failed) == 0) {
+            return DMM_EXIT_OK;
+        }
+        if (failed >= 0) {
+            inst->info.failed_unknown = (int16_t)failed;
+        }
+    }
+    if (inst->info.outcome == (uint8_t)DMM_SINGULAR) {
         char what[128];
         dmm_cli_unknown_name(&in->model, inst->info.failed_unknown, what, sizeof what);
         if (strncmp(what, "node", 4) == 0) {

@@ -7,6 +7,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 static int dmm_diag_pos(float x)
 {
@@ -162,4 +163,100 @@ void dmm_diag_initial(const dmm_input *in, const char *outcome, dmm_err *e)
                 (unsigned)at + 1u, outcome, asin(worst > 1.0 ? 1.0 : worst) * 180.0 / 3.14159265358979,
                 worst >= 0.99999 ? "; the core needs it below 89.74 (a mean sine below 0.99999)"
                                  : ", the nearest to 90 of the panels (check their nodes)");
+}
+
+/* ------------------------------------------------ the mechanism, in double */
+
+/* a[i n + j] += v for unknowns i, j (DMM_FIXED: nothing). */
+static void dmm_diag_add(double *a, uint32_t n, int16_t i, int16_t j, double v)
+{
+    if (i >= 0 && j >= 0) {
+        a[(uint32_t)i * n + (uint32_t)j] += v;
+    }
+}
+
+/* The rigidity matrix of core/dmm_assemble.c (dmm_asm_rigidity) at the
+ * reference, in double: each bar a spring of c = E A / l0 (sigma_max A /
+ * l_opt for a fibre) along its direction, each panel's constraint
+ * gradient as a row and a column. */
+static void dmm_diag_rigidity(const dmm_model *m, double *a, uint32_t n)
+{
+    uint32_t k;
+    int r, c;
+    for (k = 0; k < m->n_bars; k++) {
+        const dmm_bar *b = &m->bar[k];
+        double len = hypot((double)b->d0[0], (double)b->d0[1]);
+        double d[2] = {(double)b->d0[0] / len, (double)b->d0[1] / len};
+        double st = b->type == (uint8_t)DMM_BAR_FIBRE ? (double)b->stiff * (double)b->inv_lopt
+                                                      : (double)b->stiff;
+        for (r = 0; r < 4; r++) {
+            for (c = 0; c < 4; c++) {
+                double v = st * d[r & 1] * d[c & 1];
+                dmm_diag_add(a, n, b->unk[r], b->unk[c], (r < 2) == (c < 2) ? v : -v);
+            }
+        }
+    }
+    for (k = 0; k < m->n_panels; k++) {
+        const dmm_panel *p = &m->panel[k];
+        float grad[8];
+        if (dmm_panel_reference_gradient(m, k, grad) != 0) {
+            continue; /* told apart by the float probe (collapsed) */
+        }
+        /* the gradient rounded to float moves a mechanism's zero pivot by
+           the square of its relative rounding, 1e-14: far below the
+           tolerance */
+        for (r = 0; r < 8; r++) {
+            dmm_diag_add(a, n, p->lam, p->unk[r], (double)grad[r]);
+            dmm_diag_add(a, n, p->unk[r], p->lam, (double)grad[r]);
+        }
+    }
+}
+
+int dmm_diag_mechanism(const dmm_model *m, int *failed_unknown)
+{
+    const uint32_t n = m->n_unknowns;
+    double *a = calloc((size_t)n * n + n, sizeof *a), *s;
+    uint32_t i, j, k;
+    int bad = -1;
+    if (a == NULL) {
+        return -1;
+    }
+    s = a + (size_t)n * n;
+    dmm_diag_rigidity(m, a, n);
+    for (i = 0; i < n; i++) { /* symmetric scaling, as the float probe's */
+        double big = 0.0;
+        for (j = 0; j < n; j++) {
+            big = fmax(big, fabs(a[i * n + j]));
+        }
+        s[i] = big > 0.0 ? 1.0 / sqrt(big) : 1.0;
+    }
+    for (i = 0; i < n; i++) {
+        for (j = 0; j < n; j++) {
+            a[i * n + j] *= s[i] * s[j];
+        }
+    }
+    for (k = 0; k < n && bad < 0; k++) { /* LU with partial pivoting */
+        uint32_t p = k;
+        for (i = k + 1u; i < n; i++) {
+            p = fabs(a[i * n + k]) > fabs(a[p * n + k]) ? i : p;
+        }
+        if (!(fabs(a[p * n + k]) > DMM_DIAG_PIVOT_TOL)) {
+            bad = (int)k;
+            break;
+        }
+        for (j = 0; j < n; j++) {
+            double t = a[k * n + j];
+            a[k * n + j] = a[p * n + j];
+            a[p * n + j] = t;
+        }
+        for (i = k + 1u; i < n; i++) {
+            double l = a[i * n + k] / a[k * n + k];
+            for (j = k + 1u; j < n; j++) {
+                a[i * n + j] -= l * a[k * n + j];
+            }
+        }
+    }
+    free(a);
+    *failed_unknown = bad;
+    return bad >= 0 ? 1 : 0;
 }

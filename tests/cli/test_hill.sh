@@ -54,6 +54,22 @@ ok $? "at rest the muscle-tendon length is the slack length + l_opt cos(alpha): 
 grep -q "muscle-tendon length $(printf '%.6g' "$L") mm" "$TMP/out"
 ok $? "the check's length, $L mm, is the one it prints"
 
+# Long strap muscles at small pennation, from OpenSim's models: the
+# gracilis of gait2392 (162 N, 352 mm, 126 mm, 3 degrees) and the
+# sartorius of Rajagopal2016 (249.4 N, 403 mm, 124 mm, 1.5 degrees) were
+# refused as mechanisms: in single precision their sheath nodes' sideways
+# pivot (~3e-7 of the scaled rigidity) cannot be told from a mechanism's
+# rounding; the probe's second look in double (port/host/dmm_diag.c)
+# builds them, and their checks deliver F0 cos(pennation).
+for m in "grac 162 352 126 3" "sart 249.4 403 124 1.5"; do
+    set -- $m
+    rm -rf "$TMP/$1"
+    "$MK" --max-isometric-force "$2" --optimal-fibre-length "$3" --tendon-slack-length "$4" \
+        --pennation "$5" -o "$TMP/$1" >"$TMP/out" 2>&1 &&
+        grep -q "check: full activation.*= 1.0000 F0 cos(pennation)" "$TMP/out"
+    ok $? "the $1 of OpenSim's models ($2 N, $3 mm fibres at $5 degrees) builds, not a mechanism"
+done
+
 # A muscle whose force grows faster than its fibre area (8,000 N on
 # fibres of 10 mm, a tendon of 300 mm, 3 panels: d ln F / d ln k = 1.9):
 # the fixed point k F0 / F swung about the target and was 0.2 % off after
