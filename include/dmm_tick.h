@@ -31,7 +31,11 @@
  *    outputs go to the safe values (no force, the muscle at rest) and stay
  *    there, and the ticks do nothing, until dmm_tick_reset() or
  *    dmm_tick_reset_inputs();
- *  - a failed or latched tick costs no more than a good one.
+ *  - a failed or latched tick costs no more than a good one, but for the
+ *    one tick that latches: it also writes the safe values (the panels'
+ *    rest pinnation evaluated again), about 3,500 instructions at 8
+ *    panels, measured 1.4 % above the dearest good tick of a Hill muscle
+ *    (docs/porting.md, "What a tick costs").
  *
  * Outputs are read in place through dmm_tick_output() (no copy is made):
  * the pointers it holds are valid until the next call on the instance.
