@@ -186,7 +186,7 @@ static void dmm_diag_rigidity(const dmm_model *m, double *a, uint32_t n)
     for (k = 0; k < m->n_bars; k++) {
         const dmm_bar *b = &m->bar[k];
         double len = hypot((double)b->d0[0], (double)b->d0[1]);
-        double d[2] = {(double)b->d0[0] / len, (double)b->d0[1] / len};
+        const double d[2] = {(double)b->d0[0] / len, (double)b->d0[1] / len};
         double st = b->type == (uint8_t)DMM_BAR_FIBRE ? (double)b->stiff * (double)b->inv_lopt
                                                       : (double)b->stiff;
         for (r = 0; r < 4; r++) {
