@@ -235,7 +235,7 @@ int dmm_diag_mechanism(const dmm_model *m, int *failed_unknown)
             a[i * n + j] *= s[i] * s[j];
         }
     }
-    for (k = 0; k < n && bad < 0; k++) { /* LU with partial pivoting */
+    for (k = 0; k < n; k++) { /* LU with partial pivoting, to the first small pivot */
         uint32_t p = k;
         for (i = k + 1u; i < n; i++) {
             p = fabs(a[i * n + k]) > fabs(a[p * n + k]) ? i : p;
