@@ -3,6 +3,7 @@
  * directory, through the Hill-parameter options of dmm-mkmuscle.
  *
  *   dmm-osim MODEL.osim --muscle NAME -o MODEL_DIR [--panels N] [--dry-run]
+ *            [--pennation DEG] [--ignore-wrapping]
  *
  * Reads, with libexpat, the one Millard2012EquilibriumMuscle,
  * Thelen2003Muscle or DeGrooteFregly2016Muscle element whose name attribute
@@ -42,8 +43,9 @@
  * OpenSimDocument; length or force units other than meters and newtons;
  * no muscle NAME (the message lists the muscles there); two forces NAME; a
  * force NAME of another type; path wrapping (a PathWrap in the muscle's
- * path: DMM's muscle is straight); a required property missing; a value
- * that is not a number or out of range.  Exit status 0, or 2 (or
+ * path: DMM's muscle is straight), unless --ignore-wrapping (a note then);
+ * a required property missing; a value that is not a number or out of
+ * range (a pennation of 0, unless --pennation DEG builds it at DEG).  Exit status 0, or 2 (or
  * dmm-mkmuscle's own status).
  */
 #include <errno.h>
@@ -128,6 +130,10 @@ typedef struct {
     int n_names;
     unsigned long forceset_line;
     os_value length_units, force_units;
+    /* --ignore-wrapping: the muscle's PathWraps, counted, not refused */
+    int ignore_wrapping, n_wraps;
+    unsigned long wrap_line;
+    char wrap_name[OS_TAG];
     /* the first error, with its line */
     char err[512];
     unsigned long err_line;
@@ -241,9 +247,17 @@ static void os_start_inside(os_doc *d, const char *tag, const XML_Char **atts, i
         char what[2 * OS_TAG];
         snprintf(what, sizeof what, "%s%s%s", wrap != NULL ? "PathWrap '" : "a PathWrap",
                  wrap != NULL ? wrap : "", wrap != NULL ? "'" : "");
+        if (d->ignore_wrapping) {
+            if (d->n_wraps++ == 0) {
+                d->wrap_line = os_line(d);
+                snprintf(d->wrap_name, sizeof d->wrap_name, "%s", what);
+            }
+            return;
+        }
         os_fail(d, os_line(d),
                 "muscle '%s' wraps over an obstacle (%s): DMM's muscle is straight from "
-                "origin to insertion; path wrapping is not supported",
+                "origin to insertion; path wrapping is not supported (--ignore-wrapping "
+                "imports its Hill parameters all the same)",
                 d->want, what);
         return;
     }
@@ -613,7 +627,30 @@ static int os_found(const os_doc *d)
     return os_error(d, d->forceset_line, msg);
 }
 
-static int os_values(const os_doc *d, os_params *r)
+/* The pennation: the file's, or --pennation's (pen_deg, degrees; NAN:
+ * none) in place of it, the file's still read and range-checked, 0
+ * allowed: the option is for OpenSim's parallel-fibred muscles. */
+static int os_pennation(const os_doc *d, os_params *r, double pen_deg)
+{
+    char file[96];
+    if (isnan(pen_deg)) {
+        return os_number(d, r, P_PEN, "pennation_angle_at_optimal", 0.0, 0.0, 0, OS_PI / 2.0,
+                         "must be > 0 and < pi/2 rad: DMM's muscle is pennate panels between "
+                         "two sheaths, and fibres parallel to them (0) enclose no volume "
+                         "(--pennation DEG builds it at DEG degrees instead)");
+    }
+    if (os_number(d, r, P_PEN, "pennation_angle_at_optimal", 0.0, 0.0, 1, OS_PI / 2.0,
+                  "must be >= 0 and < pi/2 rad") != 0) {
+        return -1;
+    }
+    snprintf(file, sizeof file, "%s", r->where[P_PEN]);
+    snprintf(r->where[P_PEN], sizeof r->where[P_PEN], "--pennation %.15g; the file's %.8g, %s",
+             pen_deg, r->v[P_PEN], file);
+    r->v[P_PEN] = pen_deg * (OS_PI / 180.0);
+    return 0;
+}
+
+static int os_values(const os_doc *d, os_params *r, double pen_deg)
 {
     int t = d->muscle.type;
     if (os_number(d, r, P_F0, "max_isometric_force", NAN, 0.0, 0, HUGE_VAL, "must be > 0 (N)") ||
@@ -621,9 +658,7 @@ static int os_values(const os_doc *d, os_params *r)
                   "must be > 0 (m)") ||
         os_number(d, r, P_LTS, "tendon_slack_length", NAN, 0.0, 0, HUGE_VAL,
                   "must be > 0 (m): DMM's tendon is slack at this length") ||
-        os_number(d, r, P_PEN, "pennation_angle_at_optimal", 0.0, 0.0, 0, OS_PI / 2.0,
-                  "must be > 0 and < pi/2 rad: DMM's muscle is pennate panels between two "
-                  "sheaths, and fibres parallel to them (0) enclose no volume") ||
+        os_pennation(d, r, pen_deg) ||
         os_number(d, r, P_VMAX, "max_contraction_velocity", 10.0, 0.0, 0, HUGE_VAL,
                   "must be > 0 (optimal fibre lengths per second)") ||
         os_number(d, r, P_TAU_A, "activation_time_constant", os_default_tau_a[t], 0.0, 0,
@@ -641,19 +676,27 @@ static int os_values(const os_doc *d, os_params *r)
 /* ------------------------------------------------------------ options */
 
 typedef struct {
-    const char *osim, *muscle, *out, *panels;
-    int dry_run;
+    const char *osim, *muscle, *out, *panels, *pennation;
+    int dry_run, ignore_wrapping;
+    double pen_deg; /* --pennation, degrees; NAN: the file's */
 } os_opts;
 
 static void os_usage(FILE *f)
 {
     fputs("usage: dmm-osim MODEL.osim --muscle NAME -o MODEL_DIR [--panels N] [--dry-run]\n"
+          "                [--pennation DEG] [--ignore-wrapping]\n"
           "  imports a Millard2012EquilibriumMuscle, Thelen2003Muscle or\n"
           "  DeGrooteFregly2016Muscle of an OpenSim model: runs dmm-mkmuscle with its\n"
           "  Hill parameters (F0, optimal fibre length, tendon slack length, pennation,\n"
           "  maximum contraction velocity, time constants, tendon strain at F0)\n"
           "  --panels N   panels along the sheaths (dmm-mkmuscle's default otherwise)\n"
-          "  --dry-run    print the dmm-mkmuscle command instead of running it\n",
+          "  --dry-run    print the dmm-mkmuscle command instead of running it\n"
+          "  --pennation DEG   build the muscle at DEG degrees (0 < DEG < 90) instead of\n"
+          "               its pennation_angle_at_optimal: for a parallel-fibred muscle\n"
+          "               (0), which DMM's pennate panels cannot hold\n"
+          "  --ignore-wrapping import a muscle whose path wraps over obstacles: the\n"
+          "               wrapping is OpenSim's geometry of the muscle-tendon length,\n"
+          "               which DMM takes as its input (a driven insertion)\n",
           f);
 }
 
@@ -662,6 +705,7 @@ static int os_options(int argc, char **argv, os_opts *o)
 {
     int i;
     memset(o, 0, sizeof *o);
+    o->pen_deg = NAN;
     for (i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (strcmp(a, "-h") == 0 || strcmp(a, "--help") == 0) {
@@ -669,9 +713,15 @@ static int os_options(int argc, char **argv, os_opts *o)
             return 1;
         } else if (strcmp(a, "--dry-run") == 0) {
             o->dry_run = 1;
+        } else if (strcmp(a, "--ignore-wrapping") == 0) {
+            o->ignore_wrapping = 1;
         } else if ((strcmp(a, "--muscle") == 0 || strcmp(a, "-o") == 0 ||
-                    strcmp(a, "--panels") == 0) && i + 1 < argc) {
-            const char **dst = a[1] == 'o' ? &o->out : a[2] == 'm' ? &o->muscle : &o->panels;
+                    strcmp(a, "--panels") == 0 || strcmp(a, "--pennation") == 0) &&
+                   i + 1 < argc) {
+            const char **dst = a[1] == 'o'   ? &o->out
+                               : a[2] == 'm' ? &o->muscle
+                               : a[3] == 'a' ? &o->panels
+                                             : &o->pennation;
             *dst = argv[++i];
         } else if (a[0] != '-' && o->osim == NULL) {
             o->osim = a;
@@ -698,6 +748,17 @@ static int os_options(int argc, char **argv, os_opts *o)
         n = strtol(o->panels, &end, 10);
         if (end == o->panels || *end != '\0' || errno != 0 || n < 1 || n > 1000) {
             fprintf(stderr, "dmm-osim: --panels '%s': a whole number from 1\n", o->panels);
+            return -1;
+        }
+    }
+    if (o->pennation != NULL) {
+        char *end = NULL;
+        errno = 0;
+        o->pen_deg = strtod(o->pennation, &end);
+        if (end == o->pennation || *end != '\0' || errno != 0 || !(o->pen_deg > 0.0) ||
+            !(o->pen_deg < 90.0)) {
+            fprintf(stderr, "dmm-osim: --pennation '%s': degrees, more than 0 and less than 90\n",
+                    o->pennation);
             return -1;
         }
     }
@@ -875,6 +936,14 @@ static void os_report(const os_doc *d, const os_params *r)
         fprintf(stderr, "dmm-osim: note: ignore_activation_dynamics is true: the model gets "
                         "activation_dynamics = off (the input is the activation)\n");
     }
+    if (d->n_wraps > 0) {
+        fprintf(stderr,
+                "dmm-osim: note: %s:%lu: the path wraps over %d obstacle%s (%s%s), ignored "
+                "(--ignore-wrapping): DMM is straight between its ends; give it the "
+                "muscle-tendon length OpenSim's path has\n",
+                d->path, d->wrap_line, d->n_wraps, d->n_wraps == 1 ? "" : "s",
+                d->n_wraps == 1 ? "" : "the first ", d->wrap_name);
+    }
 }
 
 static int os_main(int argc, char **argv)
@@ -890,7 +959,9 @@ static int os_main(int argc, char **argv)
     }
     d->path = o.osim;
     d->want = o.muscle;
-    if (os_parse(d) != 0 || os_units(d) != 0 || os_found(d) != 0 || os_values(d, &r) != 0) {
+    d->ignore_wrapping = o.ignore_wrapping;
+    if (os_parse(d) != 0 || os_units(d) != 0 || os_found(d) != 0 ||
+        os_values(d, &r, o.pen_deg) != 0) {
         return DMM_EXIT_INPUT;
     }
     os_report(d, &r);

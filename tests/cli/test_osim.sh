@@ -250,6 +250,44 @@ for p in 0 -1 x 2.5 ''; do
     [ $? -eq 2 ] && grep -q -- "--panels '$p': a whole number from 1" "$TMP/err"
     ok $? "--panels '$p' is refused"
 done
+# --pennation DEG: a parallel-fibred muscle (0) built at DEG instead
+line=$(grep -n -m1 '<pennation_angle_at_optimal>0.174' "$L" | cut -d: -f1)
+sed "${line}s|>0.1745[0-9]*<|>0<|" "$L" >"$TMP/pen0.osim"
+"$OSIM" "$TMP/pen0.osim" --muscle soleus_r -o "$TMP/out" --dry-run 2>"$TMP/err" >/dev/null
+grep -qF -- "$TMP/pen0.osim:$line: pennation_angle_at_optimal = 0: must be > 0 and < pi/2 rad: DMM's muscle is pennate panels between two sheaths, and fibres parallel to them (0) enclose no volume (--pennation DEG builds it at DEG degrees instead)" "$TMP/err"
+ok $? "pennation 0 without --pennation: refused, and the refusal names the option"
+"$OSIM" "$TMP/pen0.osim" --muscle soleus_r -o "$TMP/out" --pennation 8 --dry-run \
+    >"$TMP/cmd" 2>"$TMP/err"
+[ $? -eq 0 ] && [ "$(cut -d' ' -f2- "$TMP/cmd")" = "--max-isometric-force 1200 --optimal-fibre-length 60 --tendon-slack-length 250 --pennation 8 --tendon-strain-at-f0 0.045 --vmax 8 --tau-act 0.012 --tau-deact 0.055 --set max_isometric_force=1200 $SET -o $TMP/out" ] &&
+    grep -qF -- "(--pennation 8; the file's 0, line $line)" "$TMP/err"
+ok $? "--pennation 8 on a muscle at 0: built at 8 degrees, the report says the file's 0 and its line"
+"$OSIM" "$L" --muscle soleus_r -o "$TMP/out" --pennation 20 --dry-run >"$TMP/cmd" 2>"$TMP/err"
+[ $? -eq 0 ] && grep -q -- '--pennation 20 ' "$TMP/cmd" &&
+    grep -qF -- "(--pennation 20; the file's 0.17453" "$TMP/err"
+ok $? "--pennation replaces a pennate muscle's angle too, and says which it replaced"
+sed "${line}s|>0.1745[0-9]*<|>abc<|" "$L" >"$TMP/pen-abc.osim"
+"$OSIM" "$TMP/pen-abc.osim" --muscle soleus_r -o "$TMP/out" --pennation 8 --dry-run \
+    >"$TMP/cmd" 2>"$TMP/err"
+[ $? -eq 2 ] && [ ! -s "$TMP/cmd" ] &&
+    grep -qF -- "$TMP/pen-abc.osim:$line: pennation_angle_at_optimal 'abc' is not a finite number" "$TMP/err"
+ok $? "--pennation does not excuse a file whose pennation is not a number"
+for p in 0 90 -5 x '' nan inf 1e999 '8 deg'; do
+    "$OSIM" "$L" --muscle soleus_r -o "$TMP/out" --pennation "$p" --dry-run >"$TMP/cmd" 2>"$TMP/err"
+    [ $? -eq 2 ] && [ ! -s "$TMP/cmd" ] &&
+        grep -qF -- "--pennation '$p': degrees, more than 0 and less than 90" "$TMP/err"
+    ok $? "--pennation '$p' is refused"
+done
+# --ignore-wrapping: the Hill parameters of a muscle whose path wraps
+"$OSIM" "$L" --muscle semiten_r -o "$TMP/out" --ignore-wrapping --dry-run >"$TMP/cmd" 2>"$TMP/err"
+[ $? -eq 0 ] && [ "$(cut -d' ' -f2- "$TMP/cmd")" = "--max-isometric-force 410 --optimal-fibre-length 201 --tendon-slack-length 256 --pennation 5 --tendon-strain-at-f0 0.049 --vmax 10 --tau-act 0.01 --tau-deact 0.04 --set max_isometric_force=410 $SET -o $TMP/out" ] &&
+    grep -qF -- "dmm-osim: note: $L:322: the path wraps over 1 obstacle (PathWrap 'semiten_r-wrap'), ignored (--ignore-wrapping)" "$TMP/err"
+ok $? "--ignore-wrapping: semiten_r imported, with a note naming the PathWrap's line"
+"$OSIM" "$L" --muscle semiten_r -o "$TMP/out" --dry-run >"$TMP/cmd" 2>"$TMP/err"
+[ $? -eq 2 ] && grep -qF -- "(--ignore-wrapping imports its Hill parameters all the same)" "$TMP/err"
+ok $? "without it the refusal names --ignore-wrapping"
+"$OSIM" "$L" --muscle soleus_r -o "$TMP/out" --ignore-wrapping --dry-run >/dev/null 2>"$TMP/err"
+[ $? -eq 0 ] && ! grep -q "wraps" "$TMP/err"
+ok $? "--ignore-wrapping on a muscle that does not wrap: no note"
 "$OSIM" "$L" "$L" --muscle soleus_r -o "$TMP/out" 2>"$TMP/err"
 [ $? -eq 2 ] && grep -q "one MODEL.osim only" "$TMP/err"
 ok $? "two model files are refused"
