@@ -225,7 +225,7 @@ static void dmm_asm_panel_add(dmm_instance *inst, const dmm_panel *p,
     }
     {
         float *lrow = dmm_asm_row(inst, p->lam);
-        float big = inst->jac_scale;
+        float big = inst->jac_gscale;
         int r;
         for (r = 0; r < 8; r++) {
             if (k->row[r] != 0) {
@@ -234,7 +234,7 @@ static void dmm_asm_panel_add(dmm_instance *inst, const dmm_panel *p,
                 big = dmm_maxf(big, dmm_absf(g->grad[r]));
             }
         }
-        inst->jac_scale = big;
+        inst->jac_gscale = big;
     }
 }
 
@@ -296,7 +296,7 @@ static void dmm_asm_jac_scale(dmm_instance *inst)
 {
     const float *a = inst->jac + inst->jac_off;
     const uint32_t step = inst->jac_row + 1u, n = inst->model->n_unknowns;
-    float big = inst->jac_scale;
+    float big = 0.0f, g = inst->jac_gscale;
     uint32_t i;
     for (i = 0; i < n; i++) {
         float x = dmm_absf(a[i * step]);
@@ -304,7 +304,8 @@ static void dmm_asm_jac_scale(dmm_instance *inst)
             big = x; /* keeps a NaN */
         }
     }
-    inst->jac_scale = big;
+    inst->jac_kscale = big; /* the multipliers' diagonal is 0 */
+    inst->jac_scale = !(big <= g) ? big : g;
 }
 
 dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
@@ -312,6 +313,7 @@ dmm_outcome dmm_asm_eval(dmm_instance *inst, float act, int want_jac,
 {
     dmm_outcome o;
     inst->jac_scale = 0.0f;
+    inst->jac_gscale = 0.0f;
     dmm_asm_trial_velocity(inst);
     dmm_asm_clear(inst, want_jac);
     o = dmm_asm_bars(inst, act, want_jac);

@@ -114,10 +114,55 @@ uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv)
     if (DMM_LU_SMALL > 0u && s->small != 0) {
         return s->small->factor(a, piv);
     }
-    return dmm_lu_factor_at(a, s, piv, dmm_lu_matrix_scale(a, s));
+    return dmm_lu_factor_at(a, s, piv, dmm_lu_matrix_scale(a, s), 0);
 }
 
-uint32_t dmm_lu_factor_at(float *a, const dmm_lu_shape *s, uint16_t *piv, float scale)
+/* Whether unknown i is a multiplier (an equation i a constraint). */
+static int dmm_lu_is_multiplier(const dmm_lu_units *u, uint32_t i)
+{
+    uint32_t q;
+    for (q = 0; q < u->n_panels; q++) {
+        if (u->panel[q].lam == (int16_t)i) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* The second look of dmm_lu_factor_at (dmm_lu.h): the pivot big, of the
+ * row at position p at step k, against the scale of its block.  The row's
+ * equation is found by undoing the exchanges of steps k - 1 .. 0. */
+static int dmm_lu_units_pass(const dmm_lu_units *u, const uint16_t *piv, uint32_t k,
+                             uint32_t p, float big)
+{
+    uint32_t r = p, j = k;
+    int row_c, col_m;
+    float sc;
+    while (j-- > 0u) {
+        if (r == j) {
+            r = piv[j];
+        } else if (r == piv[j]) {
+            r = j;
+        }
+    }
+    row_c = dmm_lu_is_multiplier(u, r);
+    col_m = dmm_lu_is_multiplier(u, k);
+    if (row_c != col_m) {
+        sc = u->g_scale;
+    } else if (row_c) {
+        sc = u->g_scale * (u->g_scale / u->k_scale);
+    } else {
+        sc = u->k_scale;
+    }
+    /* fails for a NaN or Inf scale or pivot, and where the stiffness is
+       nothing beside the gradients (k_scale 0): beyond 1e12 between the
+       two blocks' units there is no second look */
+    return !DMM_LU_PIVOT_FAILS(big, DMM_LU_PIVOT_TOL * sc) && dmm_isfinite(sc) &&
+           u->k_scale > DMM_LU_PIVOT_TOL * DMM_LU_PIVOT_TOL * u->g_scale;
+}
+
+uint32_t dmm_lu_factor_at(float *a, const dmm_lu_shape *s, uint16_t *piv, float scale,
+                          const dmm_lu_units *units)
 {
     float thr;
     uint32_t k;
@@ -135,7 +180,8 @@ uint32_t dmm_lu_factor_at(float *a, const dmm_lu_shape *s, uint16_t *piv, float 
         float big, inv;
         dmm_lu_limits(s, k, &rows, &last);
         p = dmm_lu_pivot(a, s->stride, s->offset, k, rows, &big);
-        if (DMM_LU_PIVOT_FAILS(big, thr)) {
+        if (DMM_LU_PIVOT_FAILS(big, thr) &&
+            (units == 0 || !dmm_lu_units_pass(units, piv, k, p, big))) {
             return k + 1u;
         }
         piv[k] = (uint16_t)p;

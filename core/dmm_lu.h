@@ -110,11 +110,37 @@ void dmm_lu_clear(float *a, uint32_t n);
  * holds a partial factorisation). */
 uint32_t dmm_lu_factor(float *a, const dmm_lu_shape *s, uint16_t *piv);
 
+/* The units of a muscle's Jacobian, for the pivot test's second look: its
+ * rows are forces (N) or volume constraints (mm^3), its columns
+ * displacements (mm) or multipliers (N/mm^2), and the multipliers are the
+ * unknowns panel[k].lam.  k_scale is the largest |a_ii| of a displacement
+ * (N/mm), g_scale the largest constraint gradient entry (mm^2). */
+typedef struct {
+    const dmm_panel *panel;
+    uint32_t n_panels;
+    float k_scale, g_scale;
+} dmm_lu_units;
+
 /* The same with the pivot test's scale given (the largest magnitude the
  * caller knows the matrix to have; a NaN or Inf fails at column 0) instead
  * of scanned: a Newton step's Jacobian, whose assembly knows it
- * (dmm_assemble.h).  The unrolled small path scans all the same. */
-uint32_t dmm_lu_factor_at(float *a, const dmm_lu_shape *s, uint16_t *piv, float scale);
+ * (dmm_assemble.h).  The unrolled small path scans all the same.
+ *
+ * units (NULL: none) gives a pivot that fails the test a second look in
+ * its own units: a row keeps its equation's units through the
+ * elimination (a row less a multiple of another, the multiple in the
+ * ratio of their units) and a column its unknown's, so the pivot (p, k)
+ * is compared with DMM_LU_PIVOT_TOL times the scale of its block: k_scale
+ * (a force and a displacement), g_scale (a force and a multiplier, a
+ * constraint and a displacement), g_scale^2 / k_scale (a constraint and a
+ * multiplier: the Schur complement's).  One scale for the whole matrix
+ * mixes N/mm with mm^2: a weak muscle with long fibres (20 N, 250 mm, a
+ * 400 mm tendon) has gradients of 3,000 mm^2 and a soft direction of
+ * 0.002 N/mm at a twentieth of its activation, which that test called
+ * singular.  The second look costs nothing where the first passes, so a
+ * factorisation that passed costs and gives what it did. */
+uint32_t dmm_lu_factor_at(float *a, const dmm_lu_shape *s, uint16_t *piv, float scale,
+                          const dmm_lu_units *units);
 
 /* Solves A x = b in place (b becomes x) from dmm_lu_factor's output. */
 void dmm_lu_solve(const float *lu, const dmm_lu_shape *s, const uint16_t *piv,

@@ -46,7 +46,13 @@ static dmm_outcome dmm_newton_back(dmm_instance *s, const dmm_lu_shape *sh)
 static dmm_outcome dmm_newton_solve(dmm_instance *s)
 {
     dmm_lu_shape sh = dmm_asm_shape(s);
-    uint32_t bad = dmm_lu_factor_at(s->jac, &sh, s->piv, s->jac_scale);
+    dmm_lu_units u;
+    uint32_t bad;
+    u.panel = s->model->panel;
+    u.n_panels = s->model->n_panels;
+    u.k_scale = s->jac_kscale;
+    u.g_scale = s->jac_gscale;
+    bad = dmm_lu_factor_at(s->jac, &sh, s->piv, s->jac_scale, &u);
     if (bad != 0u) {
         s->info.failed_unknown = (int16_t)(bad - 1u);
         return DMM_SINGULAR;

@@ -509,6 +509,9 @@ typedef struct {
     float *inv_diag;      /* [n_unknowns] 1 / U's diagonal (dmm_lu.h) */
     float jac_scale;      /* the assembled Jacobian's pivot scale: max |a_ii|
                              and |grad V| (scratch of an iteration) */
+    float jac_kscale, jac_gscale; /* those two apart: max |a_ii| (N/mm),
+                             max |grad V| (mm^2), the pivot test's second
+                             look (core/dmm_lu.h, dmm_lu_units) */
     float *bro;           /* [(2 DMM_BROYDEN_MAX + 1) n_unknowns] Broyden
                              updates: the directions since the last
                              factorisation, then the update vectors */

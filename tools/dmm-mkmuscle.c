@@ -663,6 +663,16 @@ static int mk_hill_design(void)
             }
         }
         o->sheath_len = mk_round12(hi);
+        if (!(o->sheath_len > 1e-6 * o->l_opt)) {
+            /* the slant takes all but a rounding error of half the path
+               (60 degrees and a tendon as long as the fibres: exactly half):
+               sheaths of no length, their nodes at one point */
+            fprintf(stderr, "dmm-mkmuscle: --tendon-slack-length %g mm is too short for "
+                            "fibres of %g mm at %g degrees: their own slant takes %g mm of "
+                            "the path, half of it, and leaves the aponeuroses %g mm\n",
+                    o->l_slack, o->l_opt, o->pennation, mk_hill_excess(0.0), o->sheath_len);
+            return -1;
+        }
     }
     o->excess = mk_hill_excess(o->sheath_len);
     if (o->excess >= o->l_slack) {

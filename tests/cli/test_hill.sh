@@ -70,6 +70,21 @@ for m in "grac 162 352 126 3" "sart 249.4 403 124 1.5"; do
     ok $? "the $1 of OpenSim's models ($2 N, $3 mm fibres at $5 degrees) builds, not a mechanism"
 done
 
+# Weak muscles with long fibres and tendons: their Jacobian's constraint
+# gradients (mm^2) are a million times their softest stiffness (N/mm) at
+# the check's first activation, and one pivot scale for the matrix called
+# it singular ("static step 1 of 20 (activation 0.05): singular
+# Jacobian"); the LU's second look in each block's units (core/dmm_lu.h)
+# builds them.
+for m in "20 250 400 30" "1 100 400 30" "50 250 400 45" "1 50 400 5"; do
+    set -- $m
+    rm -rf "$TMP/weak"
+    "$MK" --max-isometric-force "$1" --optimal-fibre-length "$2" --tendon-slack-length "$3" \
+        --pennation "$4" -o "$TMP/weak" >"$TMP/out" 2>&1 &&
+        grep -q "check: full activation.*= 1.0000 F0 cos(pennation)" "$TMP/out"
+    ok $? "a weak muscle, $1 N on $2 mm fibres with a $3 mm tendon at $4 degrees, builds and delivers F0 cos(pennation)"
+done
+
 # A muscle whose force grows faster than its fibre area (8,000 N on
 # fibres of 10 mm, a tendon of 300 mm, 3 panels: d ln F / d ln k = 1.9):
 # the fixed point k F0 / F swung about the target and was 0.2 % off after
@@ -362,6 +377,9 @@ refuse() { # WHAT PATTERN ARGS...
         --optimal-fibre-length 60 --tendon-slack-length 250 --pennation 20
     refuse "a tendon too short for the fibres' slant" "too short for fibres" \
         --max-isometric-force 1200 --optimal-fibre-length 100 --tendon-slack-length 10 --pennation 30
+    refuse "a tendon exactly twice the fibres' slant (60 degrees, as long as the fibres): no sheath" \
+        "half of it, and leaves the aponeuroses" \
+        --max-isometric-force 20 --optimal-fibre-length 100 --tendon-slack-length 100 --pennation 60
     refuse "sheaths longer than the tendon" "leaves no free tendon" $HILL --sheath-length 300
     refuse "--calibrate maybe" "use off or on" $HILL --calibrate maybe
     # the check's own message names the file as it would be called, not the

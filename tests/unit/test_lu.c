@@ -449,6 +449,84 @@ static void test_pivot_threshold(void **state)
     assert_int_equal(factor_of(bad, 2), 2);
 }
 
+/* The pivot test's second look in the units of a muscle's Jacobian
+ * (dmm_lu.h, dmm_lu_units): unknowns u0, u1 (mm) and a multiplier (the
+ * panel's lam = 2), stiffnesses of 1e-3 and 2e-3 N/mm against gradients
+ * of 3,000 and 1,000 mm^2.  The pivot of u1 is 2e-3, under 1e-6 of the
+ * largest entry (3e-3): one scale for the whole matrix calls it singular,
+ * its own block's (the stiffness, 2e-3) does not, and the solution is the
+ * one double precision gives.  A matrix that is singular (u1 in no
+ * equation; u0 - u1 free of stiffness and volume) still fails. */
+static float lu_units_factor(float *a, float k_scale, float g_scale, int with_units)
+{
+    static dmm_panel panel;
+    dmm_lu_shape sh = dmm_lu_dense(3u, NULL);
+    dmm_lu_units u;
+    uint16_t piv[3];
+    panel.lam = 2;
+    u.panel = &panel;
+    u.n_panels = 1u;
+    u.k_scale = k_scale;
+    u.g_scale = g_scale;
+    return (float)dmm_lu_factor_at(a, &sh, piv, g_scale, with_units ? &u : NULL);
+}
+
+static void test_pivot_units(void **state)
+{
+    static const float a0[9] = {1e-3f, 0.0f, 3000.0f, 0.0f, 2e-3f, 1000.0f, 3000.0f, 1000.0f, 0.0f};
+    static const float zero_col[9] = {1e-3f, 0.0f, 3000.0f, 0.0f, 0.0f, 0.0f, 3000.0f, 0.0f, 0.0f};
+    static const float free_mode[9] = {1e-3f, 1e-3f, 3000.0f, 1e-3f, 1e-3f, 3000.0f,
+                                       3000.0f, 3000.0f, 0.0f};
+    const double b[3] = {1.0, -2.0, 0.5};
+    double det, x[3], ad[9];
+    float a[9], bf[3];
+    dmm_lu_shape sh = dmm_lu_dense(3u, NULL);
+    static dmm_panel panel;
+    dmm_lu_units u;
+    uint16_t piv[3];
+    int i;
+    (void)state;
+    memcpy(a, a0, sizeof a);
+    assert_int_equal((int)lu_units_factor(a, 2e-3f, 3000.0f, 0), 2); /* one scale: column 1 */
+    memcpy(a, a0, sizeof a);
+    panel.lam = 2;
+    u.panel = &panel;
+    u.n_panels = 1u;
+    u.k_scale = 2e-3f;
+    u.g_scale = 3000.0f;
+    assert_int_equal((int)dmm_lu_factor_at(a, &sh, piv, 3000.0f, &u), 0);
+    for (i = 0; i < 3; i++) {
+        bf[i] = (float)b[i];
+    }
+    dmm_lu_solve(a, &sh, piv, bf);
+    /* Cramer's rule in double */
+    for (i = 0; i < 9; i++) {
+        ad[i] = (double)a0[i];
+    }
+#define DET3(m) ((m)[0] * ((m)[4] * (m)[8] - (m)[5] * (m)[7]) - \
+                 (m)[1] * ((m)[3] * (m)[8] - (m)[5] * (m)[6]) + \
+                 (m)[2] * ((m)[3] * (m)[7] - (m)[4] * (m)[6]))
+    det = DET3(ad);
+    for (i = 0; i < 3; i++) {
+        double c[9];
+        int r;
+        memcpy(c, ad, sizeof c);
+        for (r = 0; r < 3; r++) {
+            c[r * 3 + i] = b[r];
+        }
+        x[i] = DET3(c) / det;
+        assert_close((double)bf[i], x[i], 1e-6, 1e-4);
+    }
+#undef DET3
+    memcpy(a, zero_col, sizeof a);
+    assert_int_equal((int)lu_units_factor(a, 1e-3f, 3000.0f, 1), 2);
+    memcpy(a, free_mode, sizeof a);
+    assert_true(lu_units_factor(a, 1e-3f, 3000.0f, 1) != 0.0f);
+    /* no second look when the stiffness is nothing beside the gradients */
+    memcpy(a, a0, sizeof a);
+    assert_int_equal((int)lu_units_factor(a, 1e-10f, 3000.0f, 1), 2);
+}
+
 static void test_nonfinite_entries(void **state)
 {
     static const float vals[3] = {NAN, INFINITY, -INFINITY};
@@ -513,6 +591,7 @@ int main(void)
         cmocka_unit_test(test_needs_row_exchange),
         cmocka_unit_test(test_singular_reports_column),
         cmocka_unit_test(test_pivot_threshold),
+        cmocka_unit_test(test_pivot_units),
         cmocka_unit_test(test_nonfinite_entries),
         cmocka_unit_test(test_overflow_during_elimination),
         cmocka_unit_test(test_scale),
