@@ -132,7 +132,7 @@ static int dmm_lu_is_multiplier(const dmm_lu_units *u, uint32_t i)
 /* The second look of dmm_lu_factor_at (dmm_lu.h): the pivot big, of the
  * row at position p at step k, against the scale of its block.  The row's
  * equation is found by undoing the exchanges of steps k - 1 .. 0. */
-static int dmm_lu_units_pass(const dmm_lu_units *u, const uint16_t *piv, uint32_t k,
+DMM_NOINLINE int dmm_lu_units_pass(const dmm_lu_units *u, const uint16_t *piv, uint32_t k,
                              uint32_t p, float big)
 {
     uint32_t r = p, j = k;
