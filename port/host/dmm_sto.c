@@ -237,13 +237,17 @@ void dmm_sto_si_header(FILE *f, const dmm_sto_si *w, unsigned rows)
     fputc('\n', f);
 }
 
-/* The mean pennation over the panels (radians). */
+/* The mean pennation over the panels (radians), of each panel's angle
+ * taken positive as OpenSim's is: alpha<p> is signed by the panel's
+ * orientation, so a muscle drawn below its line of action has negative
+ * angles and the two halves of a bipennate one cancel (a mean of 0, a
+ * cosine of 1, where every panel is pennate). */
 static double dmm_sto_pennation(const dmm_instance *s)
 {
     double sum = 0.0;
     unsigned k, n = s->model->n_panels;
     for (k = 0; k < n; k++) {
-        sum += (double)s->out.panel_alpha[k];
+        sum += fabs((double)s->out.panel_alpha[k]);
     }
     return n > 0u ? sum / (double)n * (3.14159265358979323846 / 180.0) : 0.0;
 }

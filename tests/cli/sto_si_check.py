@@ -88,7 +88,7 @@ def main(argv):
                 same("fiber_velocity", g("fibre_velocity") / 1000.0)
                 same("normalized_fiber_velocity", g("fibre_velocity_norm"))
             if panels:
-                pen = sum(g(h) for h in panels) / len(panels) * (math.pi / 180.0)
+                pen = sum(abs(g(h)) for h in panels) / len(panels) * (math.pi / 180.0)
                 same("pennation_angle", pen, 1.2e-7)
                 same("cos_pennation_angle", math.cos(pen), 1.2e-7)
             if "tendon_length" in col:

@@ -148,6 +148,23 @@ si "$ROOT/tests/models/trap2-drive-bdf2-toe" trap2-drive-bdf2-toe 0
 si "$TMP/truss" truss 0
 si "$TMP/truss/" truss 10
 
+# a bipennate muscle: two panels mirrored about a central aponeurosis,
+# alpha1 = +26.57 and alpha2 = -26.57 degrees.  OpenSim's pennation is
+# positive: the mean was of the signed angles, 0 rad with a cosine of 1
+# (docs/file-formats.md, "In OpenSim's terms")
+mkdir -p "$TMP/bipennate"
+printf '1 0 0\n2 10 5\n3 30 5\n4 20 0\n5 10 -5\n6 30 -5\n' >"$TMP/bipennate/N2.DAT"
+printf '1 2 5 1 10\n4 3 5 1 10\n1 4 .1 2 10\n2 3 .1 2 10\n1 5 5 1 10\n4 6 5 1 10\n5 6 .1 2 10\n' \
+    >"$TMP/bipennate/CONNECT.DAT"
+printf '1 1 2 4 3\n2 1 5 4 6\n' >"$TMP/bipennate/PANEL.DAT"
+printf '2 1 0\n2 2 0\n3 1 0\n3 2 0\n5 1 0\n5 2 0\n6 1 0\n6 2 0\n4 1 0\n' >"$TMP/bipennate/SUPPORT.DAT"
+printf 'origin_node = 3\ninsertion_node = 4\nintegrator = static\nduration = 0.1\n' \
+    >"$TMP/bipennate/PARAMS.DAT"
+si "$TMP/bipennate" bipennate 0
+pen=$(awk -F'\t' '/^time/ {for (i = 1; i <= NF; i++) if ($i == "bipennate|pennation_angle") c = i; next} c && NF > 1 {v = $c} END {print v}' "$TMP/si.sto")
+awk -v p="$pen" 'BEGIN {exit !(p > 0.46 && p < 0.47)}'
+ok $? "SI .sto of a bipennate muscle: pennation_angle is the mean of the panels' angles taken positive (0.4636 rad at rest, got $pen)"
+
 # the name: the directory's last component, sanitised; --name checked
 mkdir -p "$TMP/m/my model+1" && cp "$B"/* "$TMP/m/my model+1/"
 "$DMM" run "$TMP/m/my model+1" --format sto --units si -o "$TMP/n.sto" 2>"$TMP/err"
