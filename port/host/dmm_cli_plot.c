@@ -236,18 +236,55 @@ static int plot_read_series(plot_series *s, const char *name)
 
 /* ----------------------------------------------------------- SVG output */
 
-/* Text with XML's five special characters escaped. */
+/* The length of the well-formed UTF-8 sequence at s (1 to 4), or 0: a
+ * stray continuation byte, a truncated or overlong sequence, a surrogate
+ * or a code point beyond U+10FFFF (what XML refuses as "not well-formed"). */
+static int plot_utf8_len(const unsigned char *s)
+{
+    int n = s[0] >= 0xF0u ? 4 : s[0] >= 0xE0u ? 3 : s[0] >= 0xC2u ? 2 : 0;
+    int k;
+    if (n == 0 || s[0] > 0xF4u) {
+        return 0;
+    }
+    for (k = 1; k < n; k++) {
+        if ((s[k] & 0xC0u) != 0x80u) {
+            return 0;
+        }
+    }
+    if ((s[0] == 0xE0u && s[1] < 0xA0u) || (s[0] == 0xEDu && s[1] >= 0xA0u) ||
+        (s[0] == 0xF0u && s[1] < 0x90u) || (s[0] == 0xF4u && s[1] >= 0x90u)) {
+        return 0;
+    }
+    return n;
+}
+
+/* Text with XML's five special characters escaped, and what XML 1.0 does
+ * not allow in a document (control bytes, bytes that are not UTF-8: a
+ * model directory named in Latin-1, a title with an escape) as '?'. */
 static void plot_text(FILE *f, const char *s)
 {
-    for (; *s != '\0'; s++) {
-        switch (*s) {
+    while (*s != '\0') {
+        unsigned char c = (unsigned char)*s;
+        int len = 1;
+        switch (c) {
         case '&': fputs("&amp;", f); break;
         case '<': fputs("&lt;", f); break;
         case '>': fputs("&gt;", f); break;
         case '"': fputs("&quot;", f); break;
         case '\'': fputs("&apos;", f); break;
-        default: fputc(*s, f);
+        default:
+            if (c < 0x20u || c == 0x7Fu) {
+                fputc('?', f);
+            } else if (c < 0x80u) {
+                fputc(c, f);
+            } else if ((len = plot_utf8_len((const unsigned char *)s)) > 0) {
+                fwrite(s, 1, (size_t)len, f);
+            } else {
+                len = 1;
+                fputc('?', f);
+            }
         }
+        s += len;
     }
 }
 

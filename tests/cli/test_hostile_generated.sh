@@ -48,6 +48,23 @@ name() {
 }
 name dmm "NAME_model would be the type dmm_model"
 name dmm_tick "NAME_config would be the type dmm_tick_config"
+# The SVG figures are XML: a model directory named in Latin-1 (0xE9, not
+# UTF-8), and a title and a legend label with control bytes and broken
+# UTF-8 were written as they were, and no XML reader would open the figure.
+lat="$TMP/$(printf 'lat\351')"
+mkdir -p "$lat"
+cp "$BASE"/* "$lat/"
+"$DMM" run "$lat" -o "$TMP/lat.csv" 2>"$TMP/stderr" &&
+    "$DMM" plot config "$lat" "$TMP/lat.csv" -o "$TMP/lat.svg" 2>>"$TMP/stderr" &&
+    "$DMM" plot series "$TMP/lat.csv=$(printf 'a\377\355\240\200 \303\274')" --column muscle_force \
+        --title "$(printf 'x\033[2J\001 \342\202\254')" -o "$TMP/lat2.svg" 2>>"$TMP/stderr" &&
+    python3 -c 'import sys, xml.dom.minidom
+for f in sys.argv[1:]: xml.dom.minidom.parse(f)' "$TMP/lat.svg" "$TMP/lat2.svg" 2>>"$TMP/stderr" &&
+    grep -q 'configuration: .*lat? (t = ' "$TMP/lat.svg" && grep -q ">a???? $(printf '\303\274')<" "$TMP/lat2.svg" &&
+    grep -q "<title>x?\\[2J? $(printf '\342\202\254')</title>" "$TMP/lat2.svg"
+ok $? "dmm plot: a Latin-1 model directory, control bytes and broken UTF-8 in a title and a label: well-formed XML, every byte of a bad sequence a '?', UTF-8 kept"
+[ -s "$TMP/stderr" ] && sed 's/^/# /' "$TMP/stderr" | head -5
+
 name dmm_x "the library's prefix; macros DMM_X_..."
 name int "a C keyword"
 name bool "a C23 keyword"
