@@ -546,6 +546,35 @@ static int os_number(const os_doc *d, os_params *r, int p, const char *label, do
     return 0;
 }
 
+/* A boolean as OpenSim reads one (SimTK::String::tryConvertToBool):
+ * true or false in any case, or the whole number 0 or 1; 1, 0, or -1. */
+static int os_bool_word(const char *t)
+{
+    static const char *const word[2] = {"false", "true"};
+    int w;
+    for (w = 0; w < 2; w++) {
+        const char *a = t, *b = word[w];
+        while (*a != '\0' && *b != '\0' && (*a | 0x20) == *b) {
+            a++;
+            b++;
+        }
+        if (*a == '\0' && *b == '\0') {
+            return w;
+        }
+    }
+    {
+        char *end = NULL;
+        long v;
+        errno = 0;
+        v = strtol(t, &end, 10);
+        if (end != t && *end == '\0' && errno == 0 && (v == 0 || v == 1) &&
+            t[0] != ' ' && t[0] != '\t') {
+            return (int)v;
+        }
+    }
+    return -1;
+}
+
 static int os_bool(const os_doc *d, os_params *r, int p)
 {
     const char *from;
@@ -558,14 +587,14 @@ static int os_bool(const os_doc *d, os_params *r, int p)
     }
     snprintf(text, sizeof text, "%s", val->text);
     t = os_trim(text);
-    if (strcmp(t, "true") == 0 || strcmp(t, "false") == 0) {
-        r->v[p] = t[0] == 't' ? 1.0 : 0.0;
+    if (os_bool_word(t) >= 0) {
+        r->v[p] = (double)os_bool_word(t);
         snprintf(r->where[p], sizeof r->where[p], "line %lu%s", val->line, from);
         return 0;
     }
     {
         char msg[300];
-        snprintf(msg, sizeof msg, "%s '%s': use true or false", os_prop_name[p], t);
+        snprintf(msg, sizeof msg, "%s '%s': use true or false (in any case), or 1 or 0", os_prop_name[p], t);
         return os_error(d, val->line, msg);
     }
 }

@@ -224,7 +224,20 @@ bad taud-neg '<deactivation_time_constant>0.055<' '>0.055<' '>-1<' soleus_r 'dea
 bad strain-big '<FmaxTendonStrain>' '>0.045<' '>1.5<' soleus_r 'FmaxTendonStrain = 1.5: must be > 0 and < 1'
 bad curve-strain '<strain_at_one_norm_force>0.0599' '>0.0599[0-9]*<' '>0<' gasmed_r 'TendonForceLengthCurve strain_at_one_norm_force = 0: must be > 0 and < 1'
 bad dg-strain '<tendon_strain_at_one_norm_force>' '>0.04[0-9]*<' '>abc<' tibant_r "tendon_strain_at_one_norm_force 'abc' is not a finite number"
-bad bool '<ignore_tendon_compliance>false' '>false<' '>yes<' soleus_r "ignore_tendon_compliance 'yes': use true or false"
+bad bool '<ignore_tendon_compliance>false' '>false<' '>yes<' soleus_r "ignore_tendon_compliance 'yes': use true or false (in any case), or 1 or 0"
+# OpenSim reads a boolean with SimTK::String::tryConvertToBool: true and
+# false in any case, or 1 and 0 (Python scripts write True and False):
+# each the same command as the lower-case word; yes and 2 stay refused
+for v in True:true TRUE:true 1:true False:false 0:false; do
+    line=$(grep -n -m1 -- '<ignore_activation_dynamics>false' "$L" | cut -d: -f1)
+    sed "${line}s|>false<|>${v%%:*}<|" "$L" >"$TMP/bool-a.osim"
+    sed "${line}s|>false<|>${v##*:}<|" "$L" >"$TMP/bool-b.osim"
+    "$OSIM" "$TMP/bool-a.osim" --muscle soleus_r -o "$TMP/out" --dry-run >"$TMP/bool-a" 2>"$TMP/err" &&
+        "$OSIM" "$TMP/bool-b.osim" --muscle soleus_r -o "$TMP/out" --dry-run >"$TMP/bool-b" 2>/dev/null &&
+        cmp -s "$TMP/bool-a" "$TMP/bool-b" && [ -s "$TMP/bool-a" ]
+    ok $? "ignore_activation_dynamics ${v%%:*}: read as OpenSim reads it, the command of ${v##*:}"
+done
+bad bool2 '<ignore_activation_dynamics>false' '>false<' '>2<' soleus_r "ignore_activation_dynamics '2': use true or false (in any case), or 1 or 0"
 long=$(printf '%0300d' 1)
 bad long '<max_isometric_force>1200<' '>1200<' ">$long<" soleus_r 'the value of <max_isometric_force> is longer than 255 characters'
 sed "${f0}p" "$L" >"$TMP/twice.osim"
