@@ -31,6 +31,13 @@ int dmm_cli_load(int argc, char **argv, const char *cmd, dmm_input *in,
                 return DMM_EXIT_INPUT;
             }
             sets[n_sets++] = kv;
+        } else if ((strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "--format") == 0 ||
+                    strcmp(argv[i], "--units") == 0 || strcmp(argv[i], "--name") == 0) &&
+                   i + 1 < argc) {
+            /* an option of run's and its value, before or after MODEL_DIR:
+               `dmm run -o out.csv MODEL` took out.csv for the model */
+            rest[(*n_rest)++] = argv[i];
+            rest[(*n_rest)++] = argv[++i];
         } else if (argv[i][0] != '-' && dir == NULL) {
             dir = argv[i];
         } else {

@@ -189,4 +189,16 @@ sed 's/^/# stale: /' "$TMP/stale"
 ok $? "a stiff tendon beside a flat truss is not a mechanism: checked and run (Wilson, 50 steps)"
 sed 's/^/# /' "$TMP/err"
 
+# run's options before MODEL_DIR: -o, --format, --units, --name took their
+# values for the model directory ("dmm run -o out.csv MODEL": "out.csv:
+# cannot open the model directory")
+rm -f "$TMP/ord1.csv" "$TMP/ord2.csv" "$TMP/ord1.sto" "$TMP/ord2.sto"
+"$DMM" run "$BASE" -o "$TMP/ord1.csv" 2>"$TMP/err" &&
+    "$DMM" run -o "$TMP/ord2.csv" "$BASE" 2>>"$TMP/err" && cmp -s "$TMP/ord1.csv" "$TMP/ord2.csv" &&
+    "$DMM" run "$BASE" --format sto --units si --name sol -o "$TMP/ord1.sto" 2>>"$TMP/err" &&
+    "$DMM" run --format sto --units si --name sol -o "$TMP/ord2.sto" "$BASE" 2>>"$TMP/err" &&
+    cmp -s "$TMP/ord1.sto" "$TMP/ord2.sto"
+ok $? "dmm run with -o, --format, --units, --name before MODEL_DIR: the same bytes as after it"
+sed 's/^/# /' "$TMP/err"
+
 finish
