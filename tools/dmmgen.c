@@ -41,8 +41,7 @@ static dmm_input gen_in;
  * length and with a harsh one, gen_prove) and stays within 1e-4 of the
  * converged run on the ramp, run on the host with the model's own
  * settings; the deviations of every class go into the header as the
- * proof.  None passes: exact Newton at
- * DMM_TICK_ITERATIONS, said so. */
+ * proof.  None passes: gen_fallback, said so. */
 static const char *const gen_candidates[] = {
     "NC", "NB", "NCC", "NBB", "NN", "NCCC", "NBBB", "NNC", "NNB", "NNCC", "NNBB",
     "NBNB", "NNN", "NNNB", "NNNN", "NNNNN", "NNNNNN", "NNNNNNNN"};
@@ -133,6 +132,38 @@ static int gen_prove(const dmm_model *m, const dmm_settings *cfg, bench_ref **re
     return all;
 }
 
+/* When no candidate passes: the cheapest whose refused ticks of the
+ * proof are within a quarter, and two ticks, of the fewest any candidate
+ * refuses.  Why not the fewest alone: the counts under the harsh gait are
+ * noisy in the count (Rajagopal's adductor magnus: NN 23, NNN 11, NNNN
+ * 13, NNNNNN 45, NNNNNNNN 10 of 4,000 ticks, where the converged run
+ * refuses 1,150), and the fewest took eight exact iterations, four times
+ * NN's cost, for one tick fewer than NNN.  (Before that rule: exact
+ * Newton at 3 whatever it refused.) */
+static void gen_fallback(dmm_settings *cfg, const uint32_t refused[GEN_CANDIDATES])
+{
+    uint32_t fewest = refused[0], room;
+    int i, best = 0, least = 0;
+    for (i = 1; i < GEN_CANDIDATES; i++) {
+        if (refused[i] < fewest) {
+            fewest = refused[i];
+            least = i;
+        }
+    }
+    room = fewest / 4u > 2u ? fewest / 4u : 2u;
+    while (refused[best] > fewest + room) {
+        best++;
+    }
+    cfg->iterations = (uint16_t)strlen(gen_candidates[best]);
+    cfg->schedule = gen_word_schedule(gen_candidates[best]);
+    snprintf(gen_pf.word, sizeof gen_pf.word, "%s", gen_candidates[best]);
+    fprintf(stderr, "dmmgen: no schedule refuses no tick of the proof's classes and stays "
+                    "within 1e-4 on the ramp: %s, the cheapest within a quarter (and two "
+                    "ticks) of the fewest refused: %u ticks of the proof, the fewest %u (%s); "
+                    "see the header's proof\n",
+            gen_pf.word, (unsigned)refused[best], (unsigned)fewest, gen_candidates[least]);
+}
+
 /* Sets cfg->iterations and cfg->schedule (unless PARAMS.DAT gives them)
  * and the proof. */
 static void gen_choose(const dmm_model *m, dmm_settings *cfg, int given)
@@ -147,11 +178,9 @@ static void gen_choose(const dmm_model *m, dmm_settings *cfg, int given)
         gen_pf.word[k] = '\0';
         (void)gen_prove(m, cfg, refs, &gen_pf);
     } else {
-        int best = -1;
-        uint32_t best_refused = 0u;
+        uint32_t refused[GEN_CANDIDATES];
         for (i = 0; i < GEN_CANDIDATES; i++) {
             dmm_settings c = *cfg;
-            uint32_t refused = 0u;
             int k;
             c.iterations = (uint16_t)strlen(gen_candidates[i]);
             c.schedule = gen_word_schedule(gen_candidates[i]);
@@ -161,25 +190,14 @@ static void gen_choose(const dmm_model *m, dmm_settings *cfg, int given)
                 gen_pf.chosen = 1;
                 break;
             }
+            refused[i] = 0u;
             for (k = 0; k < gen_pf.cases; k++) {
-                refused += gen_pf.dev[k].refused;
-            }
-            if (best < 0 || refused < best_refused) {
-                best = i;
-                best_refused = refused;
+                refused[i] += gen_pf.dev[k].refused;
             }
         }
         if (!gen_pf.chosen) {
-            /* the cheapest of those that refuse the fewest ticks of the
-               proof (before, exact Newton at 3 whatever it refused) */
-            cfg->iterations = (uint16_t)strlen(gen_candidates[best]);
-            cfg->schedule = gen_word_schedule(gen_candidates[best]);
-            snprintf(gen_pf.word, sizeof gen_pf.word, "%s", gen_candidates[best]);
+            gen_fallback(cfg, refused);
             (void)gen_prove(m, cfg, refs, &gen_pf);
-            fprintf(stderr, "dmmgen: no schedule refuses no tick of the proof's classes and "
-                            "stays within 1e-4 on the ramp: %s, the cheapest of those that "
-                            "refuse the fewest (%u ticks of the proof; see the header's proof)\n",
-                    gen_pf.word, (unsigned)best_refused);
         }
     }
     for (i = 0; i < GEN_CASES; i++) {

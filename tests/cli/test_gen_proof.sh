@@ -73,9 +73,9 @@ ok $? "a driven muscle generated with wilson gets a note that a controller shoul
 ok $? "with bdf2, and for a model that drives no DOF (appendix B with wilson), none"
 # A muscle no schedule passes (a Hill muscle with a 10 mm tendon and
 # 45 mm fibres at 25 degrees, 2 panels, at 5 ms): the fallback is the
-# cheapest candidate refusing the fewest ticks of the proof, named on
-# stderr; it was exact Newton at 3 whatever that refused (45 ticks here,
-# against 34).
+# cheapest candidate within a quarter (and two ticks) of the fewest
+# refused ticks of the proof, named on stderr; it was exact Newton at 3
+# whatever that refused (45 ticks here, against 34 at NNNNN).
 "$1/dmm-mkmuscle" --max-isometric-force 1500 --optimal-fibre-length 45 \
     --tendon-slack-length 10 --pennation 25 --panels 2 -o "$TMP/short" >/dev/null
 "$GEN" "$TMP/short" --name s -o "$TMP" --set dt=0.005 --set integrator=bdf2 >/dev/null 2>"$TMP/err"
@@ -86,8 +86,26 @@ fell=$(total "$TMP/s_model.h")
 "$GEN" "$TMP/short" --name n -o "$TMP" --set dt=0.005 --set integrator=bdf2 \
     --set schedule=NNN >/dev/null 2>&1
 nnn=$(total "$TMP/n_model.h")
-[ $rc -eq 0 ] && grep -q "no schedule refuses no tick.*: $word, the cheapest of those that refuse the fewest ($fell ticks" "$TMP/err" &&
+[ $rc -eq 0 ] && grep -q "no schedule refuses no tick.*: $word, the cheapest within a quarter (and two ticks) of the fewest refused: $fell ticks of the proof" "$TMP/err" &&
     [ "$fell" -lt "$nnn" ]
 ok $? "no schedule passes: the fallback $word refuses $fell ticks of the proof, NNN $nnn"
+# And not eight exact iterations for a tick fewer: Rajagopal 2016's
+# adductor magnus (distal; dmm-osim's numbers), whose converged run refuses
+# over a thousand ticks of the harsh gait and every candidate a handful
+# (NNN 11, NNNNNNNN 10); the fewest alone took NNNNNNNN.
+"$1/dmm-mkmuscle" --max-isometric-force 597.295081967214 --optimal-fibre-length 177.2 \
+    --tendon-slack-length 87.3806954617727 --pennation 11.1557758960103 \
+    --tendon-strain-at-f0 0.049 -o "$TMP/amag" >/dev/null
+"$GEN" "$TMP/amag" --name g -o "$TMP" --set dt=0.001 --set integrator=bdf2 >/dev/null 2>"$TMP/err"
+rc=$?
+line=$(grep 'the cheapest within a quarter' "$TMP/err")
+word=$(sed -n 's|^/\* schedule = \([NCB]*\) \*/$|\1|p' "$TMP/g_model.h")
+fell=$(echo "$line" | sed -n 's/.*fewest refused: \([0-9]*\) ticks.*/\1/p')
+fewest=$(echo "$line" | sed -n 's/.*the fewest \([0-9]*\) (\([NCB]*\)).*/\1/p')
+least=$(echo "$line" | sed -n 's/.*the fewest [0-9]* (\([NCB]*\)).*/\1/p')
+[ $rc -eq 0 ] && [ -n "$fell" ] && [ "$fell" -eq "$(total "$TMP/g_model.h")" ] &&
+    [ "$fell" -le $((fewest + (fewest / 4 > 2 ? fewest / 4 : 2))) ] &&
+    [ ${#word} -lt ${#least} ]
+ok $? "the adductor magnus: the fallback $word ($fell ticks), not $least ($fewest ticks)"
 
 finish
