@@ -18,6 +18,7 @@
  * result files or model files read); every error names the file and the
  * problem.
  */
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -35,11 +36,16 @@
 #define PLOT_RIGHT 24.0
 #define PLOT_TOP 44.0
 #define PLOT_BOTTOM 58.0
+/* The largest coordinate a figure holds, in pixels or (plot config) in mm:
+ * single precision's, the precision SVG viewers compute in. */
+#define PLOT_COORD_MAX ((double)FLT_MAX)
+#define PLOT_NONE ((size_t)-1)
 
 typedef struct {
     const char *file;
     char label[128];
     double *t, *v;
+    long *line; /* the CSV line of each sample */
     size_t n;
 } plot_series;
 
@@ -61,6 +67,12 @@ typedef struct {
 } plot_axes;
 
 static dmm_input plot_in;
+
+/* Set when plot_px or plot_py met a coordinate it cannot write (not
+ * finite, or beyond PLOT_COORD_MAX): the figure is then discarded, never
+ * committed with a stand-in.  The checks before a figure is opened keep it
+ * 0; it is the last guard, not the rule. */
+static int plot_bad_coord;
 
 /* --------------------------------------------------------------- options */
 
@@ -182,11 +194,12 @@ static int plot_options(int argc, char **argv, plot_opts *o, int series)
 
 /* ------------------------------------------------------------ CSV input */
 
-static int plot_push(plot_series *s, size_t *cap, double t, double v)
+static int plot_push(plot_series *s, size_t *cap, double t, double v, long line)
 {
     if (s->n == *cap) {
         size_t nc = *cap ? 2 * *cap : 1024;
         double *nt = realloc(s->t, nc * sizeof *nt), *nv;
+        long *nl;
         if (nt == NULL) {
             return -1;
         }
@@ -196,10 +209,16 @@ static int plot_push(plot_series *s, size_t *cap, double t, double v)
             return -1;
         }
         s->v = nv;
+        nl = realloc(s->line, nc * sizeof *nl);
+        if (nl == NULL) {
+            return -1;
+        }
+        s->line = nl;
         *cap = nc;
     }
     s->t[s->n] = t;
     s->v[s->n] = v;
+    s->line[s->n] = line;
     s->n++;
     return 0;
 }
@@ -221,7 +240,7 @@ static int plot_read_series(plot_series *s, const char *name)
         got = -1;
     }
     while (got == 0 && (got = dmm_result_next(&r)) == 1) {
-        got = plot_push(s, &cap, r.val[ct], r.val[cv]);
+        got = plot_push(s, &cap, r.val[ct], r.val[cv], r.lineno);
         if (got != 0) {
             fprintf(stderr, "dmm plot: %s: out of memory\n", s->file);
         }
@@ -320,29 +339,88 @@ static double plot_step(double span, int want)
     return (m < 1.5 ? 1.0 : m < 3.5 ? 2.0 : m < 7.5 ? 5.0 : 10.0) * p;
 }
 
-/* Widens [lo, hi] to whole tick steps (a flat range gets a width). */
-static double plot_round_range(double *lo, double *hi, int want)
+/* Why an axis cannot be drawn (plot_round_range). */
+enum { PLOT_AXIS_OK, PLOT_AXIS_WIDE, PLOT_AXIS_NARROW };
+
+/* Widens [lo, hi] to whole tick steps (a flat range gets a width) and
+ * returns the step.  Or returns 0 and leaves lo and hi as they were, *why
+ * saying what is wrong: PLOT_AXIS_WIDE when the width, or an end rounded
+ * out to a tick, is beyond double precision (-1e308..1e308 is 2e308 wide);
+ * PLOT_AXIS_NARROW when the step would be below the smallest normal double
+ * or the rounded ends meet (0..1e-310, 1..1 + 2^-52): the coordinates
+ * would be divisions by zero or by nothing. */
+static double plot_round_range(double *lo, double *hi, int want, int *why)
 {
-    double step;
-    if (!(*hi > *lo)) {
-        double w = fabs(*lo) > 0 ? 0.05 * fabs(*lo) : 1.0;
-        *lo -= w;
-        *hi += w;
+    double l = *lo, h = *hi, step;
+    *why = PLOT_AXIS_OK;
+    if (!(h > l)) {
+        double w = 0.05 * fabs(l);
+        w = w >= 1e3 * DBL_MIN ? w : 1.0;
+        l -= w;
+        h += w;
     }
-    step = plot_step(*hi - *lo, want);
-    *lo = floor(*lo / step + 1e-9) * step;
-    *hi = ceil(*hi / step - 1e-9) * step;
+    if (!isfinite(l) || !isfinite(h) || !isfinite(h - l)) {
+        *why = PLOT_AXIS_WIDE;
+        return 0;
+    }
+    step = plot_step(h - l, want);
+    if (!(step >= DBL_MIN)) {
+        *why = PLOT_AXIS_NARROW;
+        return 0;
+    }
+    l = floor(l / step + 1e-9) * step;
+    h = ceil(h / step - 1e-9) * step;
+    if (!isfinite(l) || !isfinite(h) || !isfinite(h - l)) {
+        *why = PLOT_AXIS_WIDE;
+        return 0;
+    }
+    if (!(h - l >= DBL_MIN)) {
+        *why = PLOT_AXIS_NARROW;
+        return 0;
+    }
+    *lo = l;
+    *hi = h;
     return step;
 }
 
-static double plot_px(const plot_axes *a, double x)
+/* Whether c can be written as a coordinate of the figure. */
+static int plot_coord_ok(double c)
+{
+    return fabs(c) <= PLOT_COORD_MAX;
+}
+
+/* Pixel coordinates of a data point, which may fall outside the box (a
+ * series beyond a fixed range, drawn clipped) or beyond what a figure can
+ * hold. */
+static double plot_map_x(const plot_axes *a, double x)
 {
     return a->px0 + (x - a->x0) / (a->x1 - a->x0) * (a->px1 - a->px0);
 }
 
-static double plot_py(const plot_axes *a, double y)
+static double plot_map_y(const plot_axes *a, double y)
 {
     return a->py1 - (y - a->y0) / (a->y1 - a->y0) * (a->py1 - a->py0);
+}
+
+/* The last guard: a coordinate that cannot be written marks the figure
+ * bad (it is then discarded) and is written as 0, never as nan or inf. */
+static double plot_coord(double c)
+{
+    if (!plot_coord_ok(c)) {
+        plot_bad_coord = 1;
+        return 0.0;
+    }
+    return c;
+}
+
+static double plot_px(const plot_axes *a, double x)
+{
+    return plot_coord(plot_map_x(a, x));
+}
+
+static double plot_py(const plot_axes *a, double y)
+{
+    return plot_coord(plot_map_y(a, y));
 }
 
 /* Tick labels print the step's decimals: 0.25 -> "0.25", 50 -> "50". */
@@ -426,14 +504,36 @@ static void plot_default_ylabel(const char *col, char *buf, size_t cap)
     snprintf(buf, cap, "%s", col);
 }
 
+/* One vertex of a polyline, written to f after sep (with f NULL only
+ * checked).  Returns bad, or i when bad is PLOT_NONE and the vertex's
+ * coordinates cannot be written (it is then left out and the figure
+ * marked bad). */
+static size_t plot_vertex(FILE *f, const plot_axes *a, const plot_series *s, size_t i,
+                          const char *sep, size_t bad)
+{
+    double x = plot_map_x(a, s->t[i]), y = plot_map_y(a, s->v[i]);
+    if (!plot_coord_ok(x) || !plot_coord_ok(y)) {
+        if (f != NULL) {
+            plot_bad_coord = 1;
+        }
+        return bad == PLOT_NONE ? i : bad;
+    }
+    if (f != NULL) {
+        fprintf(f, "%s%.2f,%.2f", sep, x, y);
+    }
+    return bad;
+}
+
 /* Points of one series inside the x range (and one beyond each end);
  * beyond max_points of them, each of max_points/2 buckets keeps its
  * lowest and highest value in time order, so that an oscillation too fast
- * to draw still shows as its envelope. */
-static void plot_polyline(FILE *f, const plot_axes *a, const plot_series *s, int k,
-                          long max_points)
+ * to draw still shows as its envelope.  With f NULL nothing is written:
+ * the vertices are only checked.  Returns the first sample whose vertex
+ * cannot be written (far outside a fixed range), or PLOT_NONE. */
+static size_t plot_polyline(FILE *f, const plot_axes *a, const plot_series *s, int k,
+                            long max_points)
 {
-    size_t i, lo = 0, hi = s->n, n, b, buckets = (size_t)(max_points / 2);
+    size_t i, lo = 0, hi = s->n, n, b, buckets = (size_t)(max_points / 2), bad = PLOT_NONE;
     while (lo + 1 < s->n && s->t[lo + 1] <= a->x0) {
         lo++;
     }
@@ -441,14 +541,16 @@ static void plot_polyline(FILE *f, const plot_axes *a, const plot_series *s, int
         hi--;
     }
     n = hi - lo;
-    fprintf(f, "<polyline class=\"series\" data-label=\"");
-    plot_text(f, s->label);
-    fprintf(f, "\" fill=\"none\" stroke=\"%s\" stroke-width=\"1.8\" stroke-dasharray=\"%s\" "
-               "clip-path=\"url(#plotarea)\" points=\"",
-            plot_colour[k % 6], plot_dash[k % 4]);
+    if (f != NULL) {
+        fprintf(f, "<polyline class=\"series\" data-label=\"");
+        plot_text(f, s->label);
+        fprintf(f, "\" fill=\"none\" stroke=\"%s\" stroke-width=\"1.8\" "
+                   "stroke-dasharray=\"%s\" clip-path=\"url(#plotarea)\" points=\"",
+                plot_colour[k % 6], plot_dash[k % 4]);
+    }
     if (n <= (size_t)max_points) {
         for (i = lo; i < hi; i++) {
-            fprintf(f, "%s%.2f,%.2f", i > lo ? " " : "", plot_px(a, s->t[i]), plot_py(a, s->v[i]));
+            bad = plot_vertex(f, a, s, i, i > lo ? " " : "", bad);
         }
     }
     for (b = 0; n > (size_t)max_points && b < buckets; b++) {
@@ -458,11 +560,14 @@ static void plot_polyline(FILE *f, const plot_axes *a, const plot_series *s, int
             imax = s->v[i] > s->v[imax] ? i : imax;
         }
         i = imin < imax ? imin : imax;
-        fprintf(f, "%s%.2f,%.2f", b ? " " : "", plot_px(a, s->t[i]), plot_py(a, s->v[i]));
+        bad = plot_vertex(f, a, s, i, b ? " " : "", bad);
         i = imin < imax ? imax : imin;
-        fprintf(f, " %.2f,%.2f", plot_px(a, s->t[i]), plot_py(a, s->v[i]));
+        bad = plot_vertex(f, a, s, i, " ", bad);
     }
-    fputs("\"/>\n", f);
+    if (f != NULL) {
+        fputs("\"/>\n", f);
+    }
+    return bad;
 }
 
 static void plot_legend(FILE *f, const plot_axes *a, const plot_series *s, int n)
@@ -496,51 +601,109 @@ static int plot_range_ok(const char *axis, double lo, double hi, int fixed)
     return 0;
 }
 
+/* Where an end of an axis comes from: an option, or sample i of a series. */
+typedef struct {
+    const char *opt; /* "--ymin", or NULL */
+    const plot_series *s;
+    size_t i;
+} plot_end;
+
+/* Takes sample i of s as the end e when v is beyond the end so far. */
+static void plot_take_end(plot_end *e, double *end, double v, int lower, const plot_series *s,
+                          size_t i)
+{
+    if (lower ? v < *end : v > *end) {
+        *end = v;
+        e->s = s;
+        e->i = i;
+    }
+}
+
 /* A window between two samples: the y range of the segments crossing it. */
 static void plot_window_between(const plot_series *s, int n, double xlo, double xhi,
-                                plot_axes *a)
+                                plot_axes *a, plot_end *ey0, plot_end *ey1)
 {
     int k;
-    size_t i;
+    size_t i, j;
     for (k = 0; k < n; k++) {
         for (i = 0; i + 1u < s[k].n; i++) {
             if (s[k].t[i] < xlo && s[k].t[i + 1u] > xhi) {
-                a->y0 = fmin(a->y0, fmin(s[k].v[i], s[k].v[i + 1u]));
-                a->y1 = fmax(a->y1, fmax(s[k].v[i], s[k].v[i + 1u]));
+                for (j = i; j <= i + 1u; j++) {
+                    plot_take_end(ey0, &a->y0, s[k].v[j], 1, &s[k], j);
+                    plot_take_end(ey1, &a->y1, s[k].v[j], 0, &s[k], j);
+                }
             }
         }
     }
 }
 
+/* An end of an axis, of value v, in a message: "--ymin -1e+308",
+ * "r.csv:5 (u3x 1.7e+308)". */
+static void plot_end_text(char *buf, size_t cap, const plot_end *e, const char *col, double v)
+{
+    if (e->opt != NULL) {
+        snprintf(buf, cap, "%s %g", e->opt, v);
+    } else {
+        snprintf(buf, cap, "%s:%ld (%s %g)", e->s->file, e->s->line[e->i], col,
+                 col[0] == 't' && col[1] == '\0' ? e->s->t[e->i] : e->s->v[e->i]);
+    }
+}
+
+/* Rounds an axis out to whole ticks (plot_round_range); one that cannot be
+ * drawn is refused naming its ends.  Returns the step, or 0. */
+static double plot_axis(char axis, double *lo, double *hi, int want, const plot_end *elo,
+                        const plot_end *ehi, const char *col)
+{
+    char a[DMM_TEXT_PATH + 96], b[DMM_TEXT_PATH + 96];
+    int why;
+    double step = plot_round_range(lo, hi, want, &why);
+    if (why == PLOT_AXIS_OK) {
+        return step;
+    }
+    plot_end_text(a, sizeof a, elo, col, *lo);
+    plot_end_text(b, sizeof b, ehi, col, *hi);
+    fprintf(stderr, "dmm plot: the %c axis from %s to %s cannot be drawn: %s\n", axis, a, b,
+            why == PLOT_AXIS_WIDE
+                ? "too wide: its width, rounded out to whole ticks, is beyond double "
+                  "precision (1.8e308)"
+                : "too narrow: its tick step would be below double precision's smallest "
+                  "normal number (2.2e-308)");
+    return 0;
+}
+
 /* Data range of all series, unless the options fix it; with the x range
  * fixed, the y range is that of the points inside it (of the segment
- * across it when it falls between two), and there must be some.  Returns
- * 0, or -1 with a message. */
+ * across it when it falls between two), and there must be some.  An axis
+ * that cannot be drawn is refused.  Returns 0, or -1 with a message. */
 static int plot_series_axes(const plot_opts *o, const plot_series *s, int n, plot_axes *a,
                             double *xstep, double *ystep)
 {
     double xlo = isnan(o->xmin) ? -HUGE_VAL : o->xmin, xhi = isnan(o->xmax) ? HUGE_VAL : o->xmax;
+    plot_end ex0 = {NULL, NULL, 0}, ex1 = {NULL, NULL, 0}, ey0 = {NULL, NULL, 0},
+             ey1 = {NULL, NULL, 0};
     int k;
     size_t i;
     a->x0 = a->y0 = INFINITY;
     a->x1 = a->y1 = -INFINITY;
     for (k = 0; k < n; k++) {
         for (i = 0; i < s[k].n; i++) {
-            a->x0 = fmin(a->x0, s[k].t[i]);
-            a->x1 = fmax(a->x1, s[k].t[i]);
+            plot_take_end(&ex0, &a->x0, s[k].t[i], 1, &s[k], i);
+            plot_take_end(&ex1, &a->x1, s[k].t[i], 0, &s[k], i);
             if (s[k].t[i] >= xlo && s[k].t[i] <= xhi) {
-                a->y0 = fmin(a->y0, s[k].v[i]);
-                a->y1 = fmax(a->y1, s[k].v[i]);
+                plot_take_end(&ey0, &a->y0, s[k].v[i], 1, &s[k], i);
+                plot_take_end(&ey1, &a->y1, s[k].v[i], 0, &s[k], i);
             }
         }
     }
     a->x0 = isnan(o->xmin) ? a->x0 : o->xmin;
     a->x1 = isnan(o->xmax) ? a->x1 : o->xmax;
+    ex0.opt = isnan(o->xmin) ? NULL : "--xmin";
+    ex1.opt = isnan(o->xmax) ? NULL : "--xmax";
     if (plot_range_ok("x", a->x0, a->x1, !isnan(o->xmin) || !isnan(o->xmax)) != 0) {
         return -1;
     }
     if (!(a->y1 >= a->y0)) {
-        plot_window_between(s, n, xlo, xhi, a);
+        plot_window_between(s, n, xlo, xhi, a, &ey0, &ey1);
     }
     if (!(a->y1 >= a->y0)) {
         fprintf(stderr, "dmm plot: no data between --xmin and --xmax (%g..%g s)\n", a->x0,
@@ -549,16 +712,62 @@ static int plot_series_axes(const plot_opts *o, const plot_series *s, int n, plo
     }
     a->y0 = isnan(o->ymin) ? a->y0 : o->ymin;
     a->y1 = isnan(o->ymax) ? a->y1 : o->ymax;
+    ey0.opt = isnan(o->ymin) ? NULL : "--ymin";
+    ey1.opt = isnan(o->ymax) ? NULL : "--ymax";
     if (plot_range_ok("y", a->y0, a->y1, !isnan(o->ymin) || !isnan(o->ymax)) != 0) {
         return -1;
     }
-    *xstep = plot_round_range(&a->x0, &a->x1, 8);
-    *ystep = plot_round_range(&a->y0, &a->y1, 6);
+    *xstep = plot_axis('x', &a->x0, &a->x1, 8, &ex0, &ex1, "t");
+    *ystep = *xstep > 0 ? plot_axis('y', &a->y0, &a->y1, 6, &ey0, &ey1, o->column) : 0;
+    if (*ystep == 0) {
+        return -1;
+    }
     a->px0 = PLOT_LEFT;
     a->px1 = PLOT_W - PLOT_RIGHT;
     a->py0 = PLOT_TOP;
     a->py1 = PLOT_H - PLOT_BOTTOM;
     return 0;
+}
+
+/* Every vertex of every series can be written (a sample far outside a
+ * fixed range may not: at 1e300 with --ymax 1e-20 its pixel coordinate
+ * is beyond single precision, or inf).  Returns 0, or -1 naming it. */
+static int plot_series_fit(const plot_opts *o, const plot_axes *a, const plot_series *s, int n)
+{
+    int k;
+    for (k = 0; k < n; k++) {
+        size_t i = plot_polyline(NULL, a, &s[k], k, o->max_points);
+        if (i != PLOT_NONE) {
+            char what[160];
+            int in_x = plot_coord_ok(plot_map_x(a, s[k].t[i]));
+            if (in_x) {
+                snprintf(what, sizeof what, "%s %g (t = %g s)", o->column, s[k].v[i], s[k].t[i]);
+            } else {
+                snprintf(what, sizeof what, "t %g", s[k].t[i]);
+            }
+            fprintf(stderr, "dmm plot: %s:%ld: %s lies too far outside the %c axis %g..%g to "
+                            "draw: its coordinate in the figure would be beyond single precision "
+                            "(%g), which SVG viewers compute in\n",
+                    s[k].file, s[k].line[i], what, in_x ? 'y' : 'x', in_x ? a->y0 : a->x0,
+                    in_x ? a->y1 : a->x1, PLOT_COORD_MAX);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* The end of a figure: committed, or discarded when a coordinate could
+ * not be written (the checks before it was opened should make that
+ * impossible). */
+static int plot_finish(dmm_out *out)
+{
+    if (plot_bad_coord) {
+        dmm_out_discard(out, 1);
+        fprintf(stderr, "dmm plot: %s: a coordinate of the figure is not finite or beyond "
+                        "single precision; nothing written (a bug in dmm plot)\n", out->dest[0] ? out->dest : "-");
+        return DMM_EXIT_INPUT;
+    }
+    return dmm_out_commit(out, 1, "dmm plot") == 0 ? DMM_EXIT_OK : DMM_EXIT_INPUT;
 }
 
 static int plot_series_draw(const plot_opts *o, const plot_series *s, int n)
@@ -570,9 +779,11 @@ static int plot_series_draw(const plot_opts *o, const plot_series *s, int n)
     int k;
     plot_default_ylabel(o->column, ylabel, sizeof ylabel);
     snprintf(title, sizeof title, "%s against time", o->column);
-    if (plot_series_axes(o, s, n, &a, &xstep, &ystep) != 0 || dmm_out_open(&out, "dmm plot", o->out) != 0) {
+    if (plot_series_axes(o, s, n, &a, &xstep, &ystep) != 0 ||
+        plot_series_fit(o, &a, s, n) != 0 || dmm_out_open(&out, "dmm plot", o->out) != 0) {
         return DMM_EXIT_INPUT;
     }
+    plot_bad_coord = 0;
     plot_begin(out.f, PLOT_W, PLOT_H, o->title ? o->title : title);
     fprintf(out.f, "<defs><clipPath id=\"plotarea\"><rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
                    "height=\"%.2f\"/></clipPath></defs>\n",
@@ -580,11 +791,11 @@ static int plot_series_draw(const plot_opts *o, const plot_series *s, int n)
     plot_frame(out.f, &a, xstep, ystep, o->xlabel ? o->xlabel : "time (s)",
                o->ylabel ? o->ylabel : ylabel);
     for (k = 0; k < n; k++) {
-        plot_polyline(out.f, &a, &s[k], k, o->max_points);
+        (void)plot_polyline(out.f, &a, &s[k], k, o->max_points);
     }
     plot_legend(out.f, &a, s, n);
     fputs("</svg>\n", out.f);
-    return dmm_out_commit(&out, 1, "dmm plot") == 0 ? DMM_EXIT_OK : DMM_EXIT_INPUT;
+    return plot_finish(&out);
 }
 
 static int plot_series_cmd(plot_opts *o)
@@ -619,6 +830,7 @@ static int plot_series_cmd(plot_opts *o)
     for (k = 0; k < o->n_pos; k++) {
         free(s[k].t);
         free(s[k].v);
+        free(s[k].line);
     }
     return rc;
 }
@@ -627,6 +839,7 @@ static int plot_series_cmd(plot_opts *o)
 
 typedef struct {
     double t;
+    long line; /* of the row in the result CSV */
     double u[DMM_MAX_DOFS];
 } plot_state;
 
@@ -653,6 +866,7 @@ static void plot_take_state(const dmm_result *r, uint32_t n_nodes, const int *co
 {
     uint32_t k;
     st->t = r->val[0];
+    st->line = r->lineno;
     for (k = 0; k < 2u * n_nodes; k++) {
         st->u[k] = r->val[col[k]];
     }
@@ -691,6 +905,37 @@ static int plot_read_state(const char *file, uint32_t n_nodes, double time, plot
     }
     dmm_result_close(&r);
     return got;
+}
+
+/* Every magnified coordinate of the final configuration within single
+ * precision, the model's own (--magnify 1e308 sent them to inf, and the
+ * figure was nan): 0, or -1 naming the node and --magnify, or the row of
+ * the result CSV when the displacement alone takes the node there. */
+static int plot_config_fit(const dmm_input *in, const plot_state *st, double mag,
+                           const char *file)
+{
+    uint32_t k;
+    for (k = 0; k < 2u * in->n_nodes; k++) {
+        double x = (double)in->xy[k];
+        if (!plot_coord_ok(x + mag * st->u[k])) {
+            char name[32];
+            dmm_dof_label(k, name, sizeof name);
+            if (!plot_coord_ok(x + st->u[k])) {
+                fprintf(stderr, "dmm plot: %s:%ld: %s %g mm moves node %u beyond single "
+                                "precision (%g mm); a figure cannot hold it\n",
+                        file, st->line, name, st->u[k], (unsigned)(k / 2u + 1u),
+                        PLOT_COORD_MAX);
+            } else {
+                fprintf(stderr, "dmm plot: --magnify %g is too large: node %u's %c, %g mm + %g "
+                                "x %s (%g mm, %s:%ld), is beyond single precision (%g mm); a "
+                                "figure cannot hold it\n",
+                        mag, (unsigned)(k / 2u + 1u), k % 2u ? 'y' : 'x', x, mag, name,
+                        st->u[k], file, st->line, PLOT_COORD_MAX);
+            }
+            return -1;
+        }
+    }
+    return 0;
 }
 
 /* Equal scales: the pixel box and data range, from the bounding box. */
@@ -831,6 +1076,9 @@ static int plot_config_draw(const plot_opts *o, const dmm_input *in, const plot_
     double height, step, mag = o->magnify;
     char title[DMM_TEXT_PATH + 128], mtext[64] = "";
     uint32_t k;
+    if (plot_config_fit(in, st, mag, o->pos[1]) != 0) {
+        return DMM_EXIT_INPUT;
+    }
     step = plot_config_axes(in, st, mag, &a, &height);
     if (mag != 1.0) {
         snprintf(mtext, sizeof mtext, ", displacements x%g", mag);
@@ -840,6 +1088,7 @@ static int plot_config_draw(const plot_opts *o, const dmm_input *in, const plot_
     if (dmm_out_open(&out, "dmm plot", o->out) != 0) {
         return DMM_EXIT_INPUT;
     }
+    plot_bad_coord = 0;
     plot_begin(out.f, PLOT_W, height, o->title ? o->title : title);
     plot_frame(out.f, &a, step, step, o->xlabel ? o->xlabel : "x (mm)",
                o->ylabel ? o->ylabel : "y (mm)");
@@ -853,7 +1102,7 @@ static int plot_config_draw(const plot_opts *o, const dmm_input *in, const plot_
     }
     plot_config_legend(out.f, height - 34);
     fputs("</svg>\n", out.f);
-    return dmm_out_commit(&out, 1, "dmm plot") == 0 ? DMM_EXIT_OK : DMM_EXIT_INPUT;
+    return plot_finish(&out);
 }
 
 static int plot_config_cmd(const plot_opts *o)

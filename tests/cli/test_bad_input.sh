@@ -260,6 +260,50 @@ rm -f "$TMP/fig.svg"
     ! grep -qi 'nan\|inf' "$TMP/fig.svg"
 ok $? "plot series draws a window between two samples (0.51..0.52 s at dt 0.025), all coordinates finite"
 
+# An axis, a sample or a magnified node beyond what double (or, in the
+# figure, single) precision holds is refused, naming the option or the
+# file and line: hi - lo overflowed and the figure was written with nan.
+range_refused "a y range wider than double precision" \
+    'the y axis from --ymin -1e\+308 to --ymax 1e\+308 cannot be drawn: too wide' \
+    --ymin -1e308 --ymax 1e308
+range_refused "an x range wider than double precision" \
+    'the x axis from --xmin -1e\+308 to --xmax 1e\+308 cannot be drawn: too wide' \
+    --xmin -1e308 --xmax 1e308
+range_refused "a y range that rounds out beyond double precision" \
+    'the y axis from .*good\.csv:[0-9]+ \(muscle_force [-0-9.e]+\) to --ymax 1\.79e\+308 cannot be drawn: too wide' \
+    --ymax 1.79e308
+range_refused "a y range too narrow for double precision" \
+    'the y axis from --ymin 0 to --ymax 1e-310 cannot be drawn: too narrow' --ymin 0 --ymax 1e-310
+range_refused "a sample too far outside the y range" \
+    'good\.csv:[0-9]+: muscle_force [-0-9.e+]+ \(t = [0-9.e-]+ s\) lies too far outside the y axis 0\.\.1e-40 to draw' \
+    --ymin 0 --ymax 1e-40
+awk -F, 'NR == 2 { $4 = "1.7e308" } NR == 3 { $4 = "-1.7e308" } { print }' OFS=, \
+    "$TMP/good.csv" >"$TMP/huge.csv"
+rm -f "$TMP/fig.svg"
+"$DMM" plot series "$TMP/huge.csv" --column muscle_force -o "$TMP/fig.svg" \
+    >"$TMP/stdout" 2>"$TMP/stderr"
+judge $? "plot series refuses a result whose values span more than double precision" \
+    'the y axis from .*huge\.csv:3 \(muscle_force -1\.7e\+308\) to .*huge\.csv:2 \(muscle_force 1\.7e\+308\) cannot be drawn: too wide' \
+    "$TMP/fig.svg"
+rm -f "$TMP/fig.svg"
+"$DMM" plot config "$BASE" "$TMP/good.csv" --magnify 1e308 -o "$TMP/fig.svg" \
+    >"$TMP/stdout" 2>"$TMP/stderr"
+judge $? "plot config refuses a --magnify that sends a node beyond single precision" \
+    "--magnify 1e\+308 is too large: node [0-9]+'s [xy], .*good\.csv:[0-9]+\), is beyond single precision" \
+    "$TMP/fig.svg"
+awk -F, 'NR == 4 { $9 = "1.7e308" } { print }' OFS=, "$TMP/good.csv" >"$TMP/hugeu.csv"
+rm -f "$TMP/fig.svg"
+"$DMM" plot config "$BASE" "$TMP/hugeu.csv" --time 0.05 -o "$TMP/fig.svg" \
+    >"$TMP/stdout" 2>"$TMP/stderr"
+judge $? "plot config refuses a displacement beyond single precision" \
+    'hugeu\.csv:4: u3x 1\.7e\+308 mm moves node 3 beyond single precision' "$TMP/fig.svg"
+rm -f "$TMP/fig.svg" "$TMP/fig2.svg"
+"$DMM" plot series "$TMP/good.csv" --column muscle_force --ymin -1e308 -o "$TMP/fig.svg" \
+    2>"$TMP/stderr" && [ -s "$TMP/fig.svg" ] && ! grep -qi 'nan\|inf' "$TMP/fig.svg" &&
+    "$DMM" plot config "$BASE" "$TMP/good.csv" --magnify 1e30 -o "$TMP/fig2.svg" \
+        2>"$TMP/stderr" && [ -s "$TMP/fig2.svg" ] && ! grep -qi 'nan\|inf' "$TMP/fig2.svg"
+ok $? "plot draws --ymin -1e308 and --magnify 1e30 (within the precisions), all coordinates finite"
+
 # An option of the other kind of figure is refused, not ignored.
 rm -f "$TMP/fig.svg"
 "$DMM" plot series "$TMP/good.csv" --column u3x --magnify 3 -o "$TMP/fig.svg" \
