@@ -58,6 +58,42 @@ static uint32_t dmm_sig_split(char *line, char **field)
     }
 }
 
+/* Splits the label line of a storage file in place.  With a tab in it,
+ * at tabs only, as OpenSim 4's STOFileAdapter reads it, so that a label
+ * may hold spaces ("knee angle r"): a run of tabs is one separator and the
+ * blanks around a label are dropped.  Without one, at blanks and commas,
+ * as the rows (and OpenSim 3's Storage, which split on any white space). */
+static uint32_t dmm_sig_split_labels(char *line, char **field)
+{
+    uint32_t n = 0;
+    char *p = line;
+    if (strchr(line, '\t') == NULL) {
+        return dmm_sig_split(line, field);
+    }
+    while (*p != '\0') {
+        char *start, *end;
+        while (*p == '\t' || (*p != '\0' && dmm_sig_sep(*p) && *p != ',')) {
+            p++; /* tabs, and the blanks that open a label */
+        }
+        start = p;
+        while (*p != '\0' && *p != '\t') {
+            p++;
+        }
+        end = p;
+        while (end > start && dmm_sig_sep(end[-1]) && end[-1] != ',') {
+            end--;
+        }
+        if (*p != '\0') {
+            p++;
+        }
+        if (end > start) {
+            *end = '\0';
+            field[n++] = start;
+        }
+    }
+    return n;
+}
+
 /* Whether a row has an empty field: a comma with only blanks between it
  * and the start of the row, the comma before it, or the end of the row
  * ("0.1,, 0.2", "0, 1,").  dmm_sig_split would close it up, and the
@@ -270,7 +306,7 @@ static int dmm_sig_labels(dmm_sig *c, uint32_t hdr)
         return -1;
     }
     c->labels = c->text.line;
-    n = dmm_sig_split(line, c->field);
+    n = dmm_sig_split_labels(line, c->field);
     if (n == 0u || !dmm_text_ieq(c->field[0], "time")) {
         dmm_err_set(c->e, c->text.path, c->labels,
                     "the first column label is '%s', not 'time' (the line after "

@@ -193,6 +193,13 @@ model sto-row trap2-mot-both-ends
 printf '0.25\t30.0\t0.7\r\n' >>"$TMP/sto-row/motion.mot"
 refuse sto-row 'motion\.mot:18: expected 4 fields, one per label on line 11, found 3'
 
+# a label line with a tab is split at tabs only (OpenSim 4), so 'knee
+# angle r' is one label, and a row still needs one field per label
+model sto-spaced-row trap2-mot-both-ends
+sed 's/knee_angle_r/knee angle r/' "$MODELS/trap2-mot-both-ends/motion.mot" >"$TMP/sto-spaced-row/motion.mot"
+printf '0.25\t0.7\r\n' >>"$TMP/sto-spaced-row/motion.mot"
+refuse sto-spaced-row 'motion\.mot:18: expected 4 fields, one per label on line 11, found 2'
+
 model sto-start trap2-mot-both-ends
 sed 's/^0\.000	10\.0	0\.0	0\.0/0.000	10.0	0.0	0.5/' "$MODELS/trap2-mot-both-ends/motion.mot" >"$TMP/sto-start/motion.mot"
 refuse sto-start 'motion\.mot:12: motion u1x is 0\.5 mm at start_time = 0 s, not 0'
@@ -390,6 +397,20 @@ run "$TMP/mot.csv" "$MODELS/trap2-mot-both-ends" &&
     run "$TMP/plain.csv" "$TMP/mot" --set motion_file=motion.txt &&
     cmp -s "$TMP/mot.csv" "$TMP/plain.csv"
 ok $? ".mot with an extra column and reordered labels gives the CSV of the plain file"
+
+# labels split at tabs only when the label line has a tab (OpenSim 4's
+# STOFileAdapter): a label may hold spaces.  By label: u7x and u1x are
+# found beside 'knee angle r' (before, the line was split at its spaces
+# into 6 labels and every row refused); in order: blanks around a label
+# are dropped and a run of tabs is one separator.
+sed 's/knee_angle_r/knee angle r/' "$MODELS/trap2-mot-both-ends/motion.mot" >"$TMP/mot/spaced.mot"
+run "$TMP/spaced.csv" "$TMP/mot" --set motion_file=spaced.mot && cmp -s "$TMP/mot.csv" "$TMP/spaced.csv"
+ok $? "a .mot whose tab-separated labels hold spaces: u7x and u1x found by label beside 'knee angle r'"
+printf 'Coordinates\nendheader\ntime\t hip flexion r \t\tknee angle r\n0\t0\t0\n0.06\t0\t0\n0.12\t0.3\t0.45\n0.14\t0.3\t0.7\n0.2\t0.3\t0.7\n' \
+    >"$TMP/mot/spaced-order.mot"
+run "$TMP/spaced-order.csv" "$TMP/mot" --set motion_file=spaced-order.mot &&
+    cmp -s "$TMP/mot.csv" "$TMP/spaced-order.csv"
+ok $? "a .mot with two spaced labels (blanks around them, a double tab) is taken in order"
 
 # a storage file whose labels are not u1x, u7x, with as many data columns
 # as driven DOFs, is taken in order

@@ -194,6 +194,10 @@ run "$TMP/e1.csv" "$TMP/mot-plain" && cmp -s "$TMP/e1.csv" "$GOLD/trap2-mot-both
 ok $? "the .mot motion and the same motion as a plain file give the same CSV"
 run "$TMP/e2.csv" "$TMP/mot-count" && cmp -s "$TMP/e2.csv" "$GOLD/trap2-mot-both-ends.csv"
 ok $? "a storage file with unknown labels but the right column count is taken in order"
+model mot-spaced trap2-mot-both-ends
+sed 's/knee_angle_r/knee angle r/' "$MODELS/trap2-mot-both-ends/motion.mot" >"$TMP/mot-spaced/motion.mot"
+run "$TMP/e3.csv" "$TMP/mot-spaced" && cmp -s "$TMP/e3.csv" "$GOLD/trap2-mot-both-ends.csv"
+ok $? "a .mot whose tab-separated labels hold spaces ('knee angle r'): the columns found by label"
 
 # excitation_file with activation_dynamics off acts as activation_file
 model exc-off trap3-excitation-tension-only

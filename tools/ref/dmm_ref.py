@@ -254,7 +254,8 @@ def read_series(path, labels, what):
 
     Plain text: rows `t v1 v2 ...`.  OpenSim storage (.sto/.mot, recognised by
     a line `endheader`): the header up to it is skipped, then a label line whose
-    first label is `time`; the columns are matched by label (case-insensitive)
+    first label is `time` (split at tabs when it has one, else at blanks and
+    commas); the columns are matched by label (case-insensitive)
     when every label of `labels` is present, else taken in order when their
     number is right, else it is an error naming the label line and the first
     missing label.  Returns (times (n,), values (n, len(labels)), line numbers)."""
@@ -272,7 +273,11 @@ def read_series(path, labels, what):
         if not rest:
             raise InputError("%s:%d: no label line after endheader" % (path, lines[end][0]))
         lno, ltext = rest[0]
-        labs = [x for x in ltext.replace(",", " ").split()]
+        if "\t" in ltext:   # OpenSim 4: labels split at tabs only, may hold spaces
+            labs = [x.strip(" \r\v\f") for x in ltext.split("\t")]
+            labs = [x for x in labs if x]
+        else:
+            labs = [x for x in ltext.replace(",", " ").split()]
         if not labs or labs[0].lower() != "time":
             raise InputError("%s:%d: the first label after endheader must be `time`, not %r"
                              % (path, lno, labs[0] if labs else ""))
