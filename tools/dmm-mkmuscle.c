@@ -1271,9 +1271,52 @@ static double mk_next_scale(double k, double f, double k_prev, double f_prev)
 /* The Hill form: k until the check delivers the target
  * (mk_next_scale), CONNECT.DAT rewritten with it, read back and checked
  * again: mk_result is what the written model does. */
+/* The bracket of the area scale: the largest k whose check fell short of
+ * the target and the smallest that passed it (0 until one is seen). */
+typedef struct {
+    double lo, f_lo, hi, f_hi;
+} mk_bracket;
+
+static void mk_bracket_add(mk_bracket *b, double k, double f)
+{
+    if (f < mk_o.target && (b->lo == 0.0 || k > b->lo)) {
+        b->lo = k;
+        b->f_lo = f;
+    } else if (f >= mk_o.target && (b->hi == 0.0 || k < b->hi)) {
+        b->hi = k;
+        b->f_hi = f;
+    }
+}
+
+/* Within a bracket, the next scale is mk_next_scale's while it falls
+ * inside the bracket and the tries are fewer than ten; else the secant of
+ * ln F against ln k through the bracket's ends (false position), or the
+ * bracket's geometric middle where that secant comes within a tenth of
+ * the bracket of either end.  Why: 20 N on 10 mm fibres with a 400 mm
+ * tendon has d ln F / d ln k of 4 to 6, outside mk_next_scale's trusted
+ * slopes, and its tries cycled between 18.7, 20.3 and 22.8 N about the
+ * target of 19.9 N for all 40 (nothing written); the bracket holds the
+ * target from the second try, and halving it converges whatever the
+ * slope. */
+static double mk_bracketed(const mk_bracket *b, double next, int it)
+{
+    double l, h, x;
+    if (b->lo == 0.0 || b->hi == 0.0 || (it < 10 && next > b->lo && next < b->hi)) {
+        return next;
+    }
+    l = log(b->lo);
+    h = log(b->hi);
+    x = l + (h - l) * (log(mk_o.target) - log(b->f_lo)) / (log(b->f_hi) - log(b->f_lo));
+    if (!(x > l + 0.1 * (h - l) && x < h - 0.1 * (h - l))) {
+        x = 0.5 * (l + h);
+    }
+    return exp(x);
+}
+
 static int mk_calibrate(const char *dir)
 {
     double k = 1.0, err = 0.0, k_prev = 0.0, f_prev = 0.0;
+    mk_bracket br = {0.0, 0.0, 0.0, 0.0};
     int it;
     for (it = 0; it < 40; it++) {
         if (mk_hill_check(&mk_result) != 0) {
@@ -1288,8 +1331,9 @@ static int mk_calibrate(const char *dir)
                             "length; nothing written\n");
             return -1;
         }
+        mk_bracket_add(&br, k, mk_result.force);
         {
-            double next = mk_next_scale(k, mk_result.force, k_prev, f_prev);
+            double next = mk_bracketed(&br, mk_next_scale(k, mk_result.force, k_prev, f_prev), it);
             k_prev = k;
             f_prev = mk_result.force;
             k = next;

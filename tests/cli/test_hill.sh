@@ -70,6 +70,16 @@ for m in "grac 162 352 126 3" "sart 249.4 403 124 1.5"; do
     ok $? "the $1 of OpenSim's models ($2 N, $3 mm fibres at $5 degrees) builds, not a mechanism"
 done
 
+# Short fibres on a long tendon (20 N, 10 mm fibres, 400 mm tendon, 5
+# degrees): the force grows as the fibre area to the power 4 to 6 there,
+# and the area's tries cycled about the target for all 40 ("the fibre area
+# did not converge"); the bracket of the area (mk_bracketed) reaches it.
+"$MK" --max-isometric-force 20 --optimal-fibre-length 10 --tendon-slack-length 400 \
+    --pennation 5 -o "$TMP/long-tendon" >"$TMP/out" 2>&1
+FT=$(sed -n 's/.*: force \([0-9.]*\) N = [0-9.]* F0 cos(pennation) (\([0-9.]*\) N).*/\1 \2/p' "$TMP/out")
+[ -n "$FT" ] && near $FT 1e-4
+ok $? "20 N on 10 mm fibres with a 400 mm tendon: the area calibrated within 1e-4 ($FT)"
+
 # Weak muscles with long fibres and tendons: their Jacobian's constraint
 # gradients (mm^2) are a million times their softest stiffness (N/mm) at
 # the check's first activation, and one pivot scale for the matrix called
