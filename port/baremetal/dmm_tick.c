@@ -356,6 +356,16 @@ static dmm_status dmm_tick_run(dmm_tick *t, const dmm_inputs *in, uint16_t clamp
     }
     o = &t->out;
     o->ticks++;
+    if (t->core.model == 0) {
+        /* never initialised (a zeroed instance), or its init failed: no
+           model to step, nor safe values to latch to (dmm_tick_latch
+           needs the model's rest geometry; it was a NULL dereference) */
+        o->failed++;
+        o->consecutive++;
+        o->faults = DMM_FAULT_INPUT | DMM_FAULT_HELD;
+        o->fault_history |= o->faults;
+        return DMM_ERR_ARGUMENT;
+    }
     if (t->latched) {
         o->faults = DMM_FAULT_LATCHED;
         return DMM_ERR_LATCHED;

@@ -570,6 +570,47 @@ static void test_reset_mtu_relaxed(void **state)
     }
 }
 
+/* An instance never initialised (a zeroed static one, a timer enabled
+ * before dmm_tick_init) or whose init failed has no model: every step is
+ * an invalid call (DMM_ERR_ARGUMENT, DMM_FAULT_INPUT), however many, with
+ * no latch to fall into (dmm_tick_latch read the model's rest geometry:
+ * it dereferenced NULL on the first refused tick of a zeroed instance,
+ * fault_after 0, and on the tenth after a failed init). */
+static void test_step_before_init_is_refused(void **state)
+{
+    static dmm_tick fresh; /* zeroed */
+    static dmm_model_store store;
+    dmm_model m;
+    dmm_tick_config c = ti_config();
+    dmm_storage mem = dmm_test_mem(&ti_store);
+    uint32_t k;
+    (void)state;
+    ti_build(TI_DRIVE_X, &store, &m);
+    for (k = 0; k < 2u * DMM_TICK_FAULT_AFTER; k++) {
+        assert_int_equal(dmm_tick_step(&fresh, 0.5f), DMM_ERR_ARGUMENT);
+        assert_int_equal(dmm_tick_step_mtu(&fresh, 0.5f, 1.0f), DMM_ERR_ARGUMENT);
+        assert_true(fresh.out.faults & DMM_FAULT_INPUT);
+        assert_true(fresh.out.muscle_force == 0.0f);
+    }
+    assert_int_equal(fresh.latched, 0);
+    assert_int_equal(dmm_tick_reset(&fresh, 0.0f), DMM_ERR_ARGUMENT);
+    /* an init refused for its storage or its model hash: the same */
+    mem.state_len = 1u;
+    assert_int_equal(dmm_tick_init(&fresh, &m, &c, &mem), DMM_ERR_MEMORY);
+    for (k = 0; k < 2u * DMM_TICK_FAULT_AFTER; k++) {
+        assert_int_equal(dmm_tick_step(&fresh, 0.5f), DMM_ERR_ARGUMENT);
+    }
+    memset(&fresh, 0, sizeof fresh);
+    mem = dmm_test_mem(&ti_store);
+    c.model_hash = dmm_tick_model_hash(&m) ^ 1u;
+    assert_int_equal(dmm_tick_init(&fresh, &m, &c, &mem), DMM_ERR_ARGUMENT);
+    assert_int_equal(dmm_tick_step(&fresh, 0.5f), DMM_ERR_ARGUMENT);
+    /* and once initialised it runs */
+    c.model_hash = 0u;
+    assert_int_equal(dmm_tick_init(&fresh, &m, &c, &mem), DMM_OK);
+    assert_int_equal(dmm_tick_step(&fresh, 0.5f), DMM_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -585,6 +626,7 @@ int main(void)
         cmocka_unit_test(test_reset_equilibrium),
         cmocka_unit_test(test_reset_mtu),
         cmocka_unit_test(test_reset_mtu_relaxed),
+        cmocka_unit_test(test_step_before_init_is_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
