@@ -185,7 +185,10 @@ dmm_status dmm_tick_reset(dmm_tick *t, float a0);
  * a(0) = e(0) = in->excitation; in->drive NULL: 0, the muscle at rest in
  * its reference geometry; in->load NULL: the model's magnitudes); clears a
  * latched fault, the fault bits and the counters.  DMM_ERR_ARGUMENT: an
- * input not finite or out of range, nothing changed (a latch stays). */
+ * input not finite or out of range, nothing changed (a latch stays);
+ * DMM_ERR_STEP_FAILED: inputs whose geometry does not evaluate (a drive
+ * that brings a bar to length 0), the muscle at rest with the excitation
+ * and loads of in, its driven DOFs at 0 (a latch cleared). */
 dmm_status dmm_tick_reset_inputs(dmm_tick *t, const dmm_inputs *in);
 
 /* Back to t = 0 in the static equilibrium of the inputs in (the core's

@@ -249,7 +249,23 @@ dmm_status dmm_tick_reset_inputs(dmm_tick *t, const dmm_inputs *in)
     }
     t->core.cfg = t->cfg.core;
     st = dmm_reset_inputs(&t->core, in);
-    if (st == DMM_OK) {
+    if (st == DMM_ERR_MODEL) {
+        /* valid inputs whose geometry does not evaluate (a drive that
+           puts the insertion on the other end of its tendon: a bar of
+           length 0): the core's state is at rest with them already, its
+           outputs written into the bank a latch shows.  At rest with the
+           activation alone instead, which evaluates (the model's
+           reference, checked at init), as dmm_tick_reset_equilibrium
+           leaves a muscle with no equilibrium; before, the call returned
+           DMM_ERR_MODEL with the state reset, the outputs and counters
+           not, and a latch's safe arrays overwritten (a bar's force
+           36 N while latched) */
+        dmm_inputs rest = {0.0f, 0, 0};
+        rest.excitation = in->excitation;
+        rest.load = in->load;
+        st = dmm_reset_inputs(&t->core, &rest) == DMM_OK ? DMM_ERR_STEP_FAILED : DMM_ERR_MODEL;
+    }
+    if (st == DMM_OK || st == DMM_ERR_STEP_FAILED) {
         dmm_tick_clear(t);
         dmm_tick_publish(t);
     }

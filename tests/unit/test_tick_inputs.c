@@ -611,6 +611,56 @@ static void test_step_before_init_is_refused(void **state)
     assert_int_equal(dmm_tick_step(&fresh, 0.5f), DMM_OK);
 }
 
+/* dmm_tick_reset_inputs with a valid drive whose geometry does not
+ * evaluate: the soleus's insertion driven onto the other end of its
+ * tendon (dmm_tick_mtu_drive of the length l0 less the tendon's, 0.62 of
+ * l0), a bar of length 0.  The muscle is left at rest, the latch cleared,
+ * the outputs those of the state (DMM_ERR_STEP_FAILED); before, the call
+ * returned DMM_ERR_MODEL with the core's state reset but not the outputs
+ * or counters, and a latch's safe arrays overwritten with the collapsed
+ * geometry's (a bar's force 36 N while latched, a helper's hunt). */
+static void test_reset_inputs_collapsed_geometry(void **state)
+{
+    const dmm_model *m = &ankle_sol_model;
+    const dmm_bar *b = &m->bar[m->tendon];
+    uint32_t j = b->node[0] == m->insertion ? b->node[1] : b->node[0], k;
+    dmm_storage mem = dmm_test_mem(&ti_store);
+    float l0 = fabsf(m->muscle_len0), u, len;
+    dmm_inputs in;
+    (void)state;
+    /* the tendon lies along x from its junction to the insertion */
+    assert_true(m->x0[2u * j + 1u] == m->x0[2u * m->insertion + 1u]);
+    len = l0 + (m->x0[2u * j] - m->x0[2u * m->insertion]);
+    assert_int_equal(dmm_tick_init(&ti, m, &ankle_sol_config, &mem), DMM_OK);
+    assert_int_equal(dmm_tick_mtu_drive(&ti, len, &u), DMM_OK);
+    assert_true(u == m->x0[2u * j] - m->x0[2u * m->insertion]);
+    for (k = 0; k < 50u; k++) {
+        assert_int_equal(dmm_tick_step_mtu(&ti, 1.0f, 1.02f * l0), DMM_OK);
+    }
+    for (k = 0; k < DMM_TICK_FAULT_AFTER; k++) {
+        (void)dmm_tick_step_mtu(&ti, 1.0f, NAN);
+    }
+    assert_int_equal(ti.latched, 1);
+    in.excitation = 0.5f;
+    in.drive = &u;
+    in.load = NULL;
+    assert_int_equal(dmm_tick_reset_inputs(&ti, &in), DMM_ERR_STEP_FAILED);
+    assert_int_equal(ti.latched, 0);
+    assert_int_equal(ti.out.ticks, 0u);
+    assert_true(ti.core.drive[0] == 0.0f && ti.core.u[m->driven[0]] == 0.0f);
+    assert_true(ti.out.activation == 0.5f && ti.out.tendon_force == 0.0f);
+    {
+        /* the outputs are those of dmm_tick_reset(t, 0.5), bit for bit */
+        float f[64];
+        assert_true(m->n_bars <= 64u);
+        memcpy(f, ti.out.bar_force, m->n_bars * sizeof(float));
+        assert_int_equal(dmm_tick_reset(&ti, 0.5f), DMM_OK);
+        ti_same_bits(f, ti.out.bar_force, m->n_bars);
+    }
+    assert_int_equal(dmm_tick_reset_inputs(&ti, &in), DMM_ERR_STEP_FAILED);
+    assert_int_equal(dmm_tick_step_mtu(&ti, 0.5f, l0), DMM_OK);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -627,6 +677,7 @@ int main(void)
         cmocka_unit_test(test_reset_mtu),
         cmocka_unit_test(test_reset_mtu_relaxed),
         cmocka_unit_test(test_step_before_init_is_refused),
+        cmocka_unit_test(test_reset_inputs_collapsed_geometry),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
