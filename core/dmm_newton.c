@@ -345,6 +345,19 @@ static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n
         }
         o = dmm_newton_iterate(s, kind, next, &updates, &alpha,
                                k == 0u ? &s->first_move : &moved);
+        if (o == DMM_SINGULAR && dmm_newton_classify(s, n) != DMM_NOT_CONVERGED) {
+            /* within (10x) tolerance already, where the Jacobian does
+               not factor: as the host's polish (dmm_newton_converge), the
+               iterate is the solution, judged (and flagged) as any other.
+               A relaxed muscle at rest, every element slack, has only its
+               masses on some rows, below the pivot test at a long period
+               (a 10 N, 8-panel muscle at 20 ms, excitation 0 at its rest
+               length: every tick was refused and the tick API latched at
+               the tenth; relaxing from full activation, latched 0.5 s
+               after the excitation went to 0, at 2 tolerances) */
+            s->info.failed_unknown = -1;
+            break;
+        }
         if (o != DMM_ASM_OK) {
             return o; /* singular, or a direction not finite */
         }

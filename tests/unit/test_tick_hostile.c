@@ -349,6 +349,55 @@ static void test_length_step_in_one_tick(void **state)
     assert_true(ho_tick.out.drive_lag == 0.0f);
 }
 
+/* A relaxed muscle with nothing happening: excitation 0 at its rest
+ * length, from init, at a long period; and relaxing there after half a
+ * second of full excitation.  A small Hill muscle
+ * (tests/unit/models/hill-idle-long-tendon: dmm-mkmuscle from F0 10 N,
+ * l_opt 5 mm, tendon slack 500 mm, 45 degrees, 8 panels, at the NBBB and
+ * NNB dmmgen chose for 10 and 20 ms), every element slack, has only its
+ * masses on some rows of the Jacobian, below the pivot test: every tick
+ * was refused as singular although the start iterate is the solution
+ * (residual 0), and the tick API latched at the tenth tick; relaxing, it
+ * latched 0.5 s after the excitation went to 0, the start iterate within
+ * twice the tolerance.  A fixed count now takes an iterate within 10x
+ * tolerance where the Jacobian does not factor, as the host's polish does
+ * (core/dmm_newton.c; found by a helper's hunt, which saw the same with
+ * F0 10 N, tendon 7.8 mm at NN and 20 ms). */
+static uint32_t ho_idle(float dt, uint16_t iterations, uint32_t schedule, float relax_after)
+{
+    dmm_tick_config c = dmm_tick_config_default(dt, iterations);
+    dmm_storage mem = DMM_STORAGE(ho_state, ho_work, ho_index);
+    float l0 = fabsf(ho_in.model.muscle_len0);
+    uint32_t refused = 0u;
+    int k;
+    c.core = ho_in.p.cfg;
+    c.core.dt = dt;
+    c.core.integrator = (uint8_t)DMM_BDF2;
+    c.core.iterations = iterations;
+    c.core.schedule = schedule;
+    assert_int_equal(dmm_tick_init(&ho_tick, &ho_in.model, &c, &mem), DMM_OK);
+    for (k = 1; k <= 1000; k++) {
+        float e = (float)k * dt <= relax_after ? 1.0f : 0.0f;
+        refused += dmm_tick_step_mtu(&ho_tick, e, l0) != DMM_OK;
+        assert_true(isfinite(ho_tick.out.muscle_force));
+    }
+    assert_int_equal(ho_tick.latched, 0);
+    return refused;
+}
+
+static void test_relaxed_at_rest(void **state)
+{
+    const uint32_t nn = 0u, nnb = (uint32_t)DMM_ITER_BROYDEN << 4;
+    const uint32_t nbbb = (uint32_t)DMM_ITER_BROYDEN << 2 | (uint32_t)DMM_ITER_BROYDEN << 4 |
+                          (uint32_t)DMM_ITER_BROYDEN << 6;
+    (void)state;
+    ho_model("tests/unit/models/hill-idle-long-tendon");
+    assert_int_equal(ho_idle(0.02f, 2u, nn, 0.0f), 0u);
+    assert_int_equal(ho_idle(0.01f, 4u, nbbb, 0.0f), 0u); /* its NBBB at 10 ms */
+    assert_int_equal(ho_idle(0.02f, 3u, nnb, 0.0f), 0u);  /* its NNB at 20 ms */
+    (void)ho_idle(0.02f, 3u, nnb, 0.5f); /* relaxing: asserts no latch */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -361,6 +410,7 @@ int main(void)
         cmocka_unit_test(test_tendon_never_pushes),
         cmocka_unit_test(test_slack_gait_at_20_ms),
         cmocka_unit_test(test_length_step_in_one_tick),
+        cmocka_unit_test(test_relaxed_at_rest),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
