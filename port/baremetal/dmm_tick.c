@@ -229,15 +229,20 @@ dmm_status dmm_tick_init(dmm_tick *t, const dmm_model *model,
         dmm_tick_model_hash(model) != cfg->model_hash) {
         return DMM_ERR_ARGUMENT;
     }
+    /* dmm_init changes nothing when it refuses: nor does this, so that a
+       refused re-init leaves a running instance as it was (its
+       configuration was overwritten and its counters cleared, and every
+       tick after refused as a changed configuration until the latch) */
+    st = dmm_init(&t->core, model, &cfg->core, mem);
+    if (st != DMM_OK) {
+        return st;
+    }
     t->cfg = *cfg;
     if (t->cfg.fault_after == 0u) {
         t->cfg.fault_after = (uint16_t)DMM_TICK_FAULT_AFTER;
     }
-    st = dmm_init(&t->core, model, &cfg->core, mem);
     dmm_tick_clear(t);
-    if (st == DMM_OK) {
-        dmm_tick_publish(t);
-    }
+    dmm_tick_publish(t);
     return st;
 }
 

@@ -609,6 +609,19 @@ static void test_step_before_init_is_refused(void **state)
     c.model_hash = 0u;
     assert_int_equal(dmm_tick_init(&fresh, &m, &c, &mem), DMM_OK);
     assert_int_equal(dmm_tick_step(&fresh, 0.5f), DMM_OK);
+    /* a refused re-init leaves it running as it was */
+    {
+        dmm_tick_config bad = c;
+        bad.core.dt = -1.0f;
+        assert_int_equal(dmm_tick_init(&fresh, &m, &bad, &mem), DMM_ERR_ARGUMENT);
+        mem.state_len = 1u;
+        assert_int_equal(dmm_tick_init(&fresh, &m, &c, &mem), DMM_ERR_MEMORY);
+        assert_int_equal(fresh.out.ticks, 1u);
+        for (k = 0; k < 2u * DMM_TICK_FAULT_AFTER; k++) {
+            assert_int_equal(dmm_tick_step(&fresh, 0.5f), DMM_OK);
+        }
+        assert_true(fresh.cfg.core.dt == c.core.dt);
+    }
 }
 
 /* dmm_tick_reset_inputs with a valid drive whose geometry does not
