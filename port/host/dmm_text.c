@@ -195,6 +195,27 @@ static char *dmm_text_slurp(FILE *f, size_t *size, const char *path, dmm_err *e)
     return buf;
 }
 
+/* Whether the n bytes look like UTF-16: its byte order mark (FF FE or
+ * FE FF), or, without one, a NUL in every other byte of the first line
+ * of ASCII text (at least 4 bytes). */
+static int dmm_text_utf16(const char *buf, size_t n)
+{
+    const unsigned char *u = (const unsigned char *)buf;
+    size_t k, lim = n < 64u ? n : 64u;
+    int odd = 1, even = 1;
+    if (n >= 2u && ((u[0] == 0xFFu && u[1] == 0xFEu) || (u[0] == 0xFEu && u[1] == 0xFFu))) {
+        return 1;
+    }
+    if (lim < 4u) {
+        return 0;
+    }
+    for (k = 0; k + 1u < lim; k += 2u) {
+        even &= u[k] == 0u && u[k + 1u] != 0u;
+        odd &= u[k + 1u] == 0u && u[k] != 0u;
+    }
+    return odd || even;
+}
+
 int dmm_text_open(dmm_text *t, const char *path, dmm_err *e)
 {
     char why[256];
@@ -214,9 +235,20 @@ int dmm_text_open(dmm_text *t, const char *path, dmm_err *e)
         free(buf);
         return -1;
     }
-    if (memchr(buf, '\0', n) != NULL) {
+    if (dmm_text_utf16(buf, n)) {
         free(buf);
-        dmm_err_set(e, path, 0, "not a text file (contains a NUL byte)");
+        dmm_err_set(e, path, 0, "not a text file: UTF-16 (as Windows PowerShell's > and "
+                                "Notepad's 'Unicode' write); save it as UTF-8 or ASCII");
+        return -1;
+    }
+    if (memchr(buf, '\0', n) != NULL) {
+        const char *nul = memchr(buf, '\0', n), *c;
+        uint32_t line = 1u;
+        for (c = buf; c < nul; c++) {
+            line += *c == '\n' ? 1u : 0u;
+        }
+        free(buf);
+        dmm_err_set(e, path, line, "not a text file (contains a NUL byte)");
         return -1;
     }
     if (dmm_text_bare_cr(buf, n, path, e) != 0) {

@@ -45,6 +45,15 @@ refuse short-support 'SUPPORT\.DAT:2: expected 3 fields'
 # A CR with more of its line after it (old Mac line ends, or one stray CR
 # after a comment, which let the comment swallow the next line: the load
 # below was silently dropped, and an activation file lost its first sample)
+# UTF-16 (Windows PowerShell's >, Notepad's 'Unicode'), with and without
+# its byte order mark, named as such; another NUL byte, with its line
+m=$(model utf16-bom); printf '\377\3761\000 \0000\000 \0000\000\n\000' >"$m/N2.DAT"
+refuse utf16-bom "N2\.DAT: not a text file: UTF-16 .*save it as UTF-8 or ASCII"
+m=$(model utf16-le); printf '1\000 \0000\000 \0000\000\n\0002\000' >"$m/N2.DAT"
+refuse utf16-le "N2\.DAT: not a text file: UTF-16"
+m=$(model nul-byte); printf '1 0 0\n2 10.686 3.288\n3 19.728\000 -3.288\n4 30.414 0\n' >"$m/N2.DAT"
+refuse nul-byte "N2\.DAT:3: not a text file \(contains a NUL byte\)"
+
 m=$(model cr-after-comment); printf '# load on the free corner\r3 1 5\n' >"$m/FORCE.DAT"
 refuse cr-after-comment 'FORCE\.DAT:1: a carriage return \(CR\) inside a line'
 m=$(model cr-only); printf '1 0 0\r2 10.686 3.288\r3 19.728 -3.288\r4 30.414 0\r' >"$m/N2.DAT"
