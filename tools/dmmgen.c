@@ -775,10 +775,27 @@ static int gen_name_reserved(const char *name)
     return 0;
 }
 
+static void gen_name_err(const char *name, const char *why)
+{
+    char shown[64];
+    size_t k;
+    /* the name as given, its control bytes as '?', cut at 40 */
+    for (k = 0; name[k] != '\0' && k < 40u; k++) {
+        unsigned char c = (unsigned char)name[k];
+        shown[k] = c < 0x20u || c == 0x7Fu ? '?' : (char)c;
+    }
+    shown[k] = '\0';
+    fprintf(stderr, "dmmgen: --name '%s%s': %s (a C identifier in lower case)\n", shown,
+            name[k] != '\0' ? "..." : "", why);
+}
+
 static int gen_name_ok(const char *name, char *up, size_t cap)
 {
     size_t k, n = strlen(name);
     if (n == 0 || n >= cap || !(islower((unsigned char)name[0]))) {
+        gen_name_err(name, n == 0 ? "empty"
+                           : n >= cap ? "too long"
+                                      : "it must begin with a lower-case letter");
         return 0;
     }
     if (gen_name_reserved(name)) {
@@ -789,6 +806,7 @@ static int gen_name_ok(const char *name, char *up, size_t cap)
     for (k = 0; k < n; k++) {
         unsigned char c = (unsigned char)name[k];
         if (!(islower(c) || isdigit(c) || c == '_')) {
+            gen_name_err(name, "only lower-case letters, digits and _");
             return 0;
         }
         up[k] = (char)toupper(c);

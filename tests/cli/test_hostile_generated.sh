@@ -68,5 +68,17 @@ ok $? "dmm plot: a Latin-1 model directory, control bytes and broken UTF-8 in a 
 name dmm_x "the library's prefix; macros DMM_X_..."
 name int "a C keyword"
 name bool "a C23 keyword"
+# badname NAME REASON: refused with what is wrong with NAME, not the usage alone
+badname() {
+    rm -rf "$TMP/out" && mkdir "$TMP/out"
+    "$GEN" "$BASE" --name "$1" -o "$TMP/out" >"$TMP/stdout" 2>"$TMP/stderr"
+    why=$(refused $? "^dmmgen: --name '.*': $2 \\(a C identifier in lower case\\)")
+    [ -n "$(ls "$TMP/out")" ] && why="$why; wrote $(ls "$TMP/out" | tr '\n' ' ')"
+    verdict "dmmgen refuses --name '$1' saying why ($2)" "$why"
+}
+badname 1abc "it must begin with a lower-case letter"
+badname Abc "it must begin with a lower-case letter"
+badname a-b "only lower-case letters, digits and _"
+badname '' "empty"
 
 finish
