@@ -11,6 +11,10 @@
 
 #define DMM_DEFAULT_MAX_ITER 100u
 
+/* Below this activation a fixed count takes the passive law's slack
+ * slope (dmm_newton_count). */
+#define DMM_RELAXED_ACT 1.0e-3f
+
 /* Factors the assembled Jacobian, dense or band as the model says. */
 dmm_outcome dmm_newton_factor(dmm_instance *s, const dmm_lu_shape *sh)
 {
@@ -326,6 +330,23 @@ static dmm_outcome dmm_newton_count(dmm_instance *s, float act, dmm_asm_norms *n
     float alpha = 1.0f, moved;
     dmm_outcome o;
     s->fv_ratio = dmm_newton_fv_ratio(s, act);
+    /* a relaxed muscle (activation below DMM_RELAXED_ACT at both ends of
+       the step): its tension-only passive fibres below their slack
+       length take DMM_PASSIVE_SLACK_SLOPE in the Jacobian (only there:
+       the fixed point is the same), as dmm_reset_equilibrium's solve
+       does.  With no activation such a fibre has no force, no slope and
+       no damping, and the belly's rows keep only their masses: Hill
+       muscles stretched relaxed at 20 ms (a gait of +-5 % at 1 Hz,
+       excitation 0) were refused as singular from the first tick and
+       latched, or committed 3.7 F0 where the converged run gives 0.05 F0
+       (a helper's hunt, /work/exp/h1: over 276 muscle-period pairs the
+       relaxed gait's latched runs 7 -> 1, a relaxing muscle's refused
+       ticks 435 -> 14; the classes with activation unchanged) */
+    if (act < DMM_RELAXED_ACT && s->activation < DMM_RELAXED_ACT) {
+        s->laws = (uint8_t)(s->laws | (uint8_t)DMM_LAWS_SLACK);
+    } else {
+        s->laws = (uint8_t)(s->laws & (uint8_t)~(uint8_t)DMM_LAWS_SLACK);
+    }
     for (k = 0; k < s->cfg.iterations; k++) {
         uint32_t next = k + 1u < s->cfg.iterations
                             ? DMM_SCHEDULE_KIND(s->cfg.schedule, k + 1u)

@@ -363,7 +363,8 @@ static void test_length_step_in_one_tick(void **state)
  * tolerance where the Jacobian does not factor, as the host's polish does
  * (core/dmm_newton.c; found by a helper's hunt, which saw the same with
  * F0 10 N, tendon 7.8 mm at NN and 20 ms). */
-static uint32_t ho_idle(float dt, uint16_t iterations, uint32_t schedule, float relax_after)
+static uint32_t ho_idle(float dt, uint16_t iterations, uint32_t schedule, float relax_after,
+                        float amplitude)
 {
     dmm_tick_config c = dmm_tick_config_default(dt, iterations);
     dmm_storage mem = DMM_STORAGE(ho_state, ho_work, ho_index);
@@ -378,7 +379,8 @@ static uint32_t ho_idle(float dt, uint16_t iterations, uint32_t schedule, float 
     assert_int_equal(dmm_tick_init(&ho_tick, &ho_in.model, &c, &mem), DMM_OK);
     for (k = 1; k <= 1000; k++) {
         float e = (float)k * dt <= relax_after ? 1.0f : 0.0f;
-        refused += dmm_tick_step_mtu(&ho_tick, e, l0) != DMM_OK;
+        float len = l0 * (1.0f + amplitude * sinf(6.2831853f * (float)k * dt));
+        refused += dmm_tick_step_mtu(&ho_tick, e, len) != DMM_OK;
         assert_true(isfinite(ho_tick.out.muscle_force));
     }
     assert_int_equal(ho_tick.latched, 0);
@@ -392,10 +394,17 @@ static void test_relaxed_at_rest(void **state)
                           (uint32_t)DMM_ITER_BROYDEN << 6;
     (void)state;
     ho_model("tests/unit/models/hill-idle-long-tendon");
-    assert_int_equal(ho_idle(0.02f, 2u, nn, 0.0f), 0u);
-    assert_int_equal(ho_idle(0.01f, 4u, nbbb, 0.0f), 0u); /* its NBBB at 10 ms */
-    assert_int_equal(ho_idle(0.02f, 3u, nnb, 0.0f), 0u);  /* its NNB at 20 ms */
-    (void)ho_idle(0.02f, 3u, nnb, 0.5f); /* relaxing: asserts no latch */
+    assert_int_equal(ho_idle(0.02f, 2u, nn, 0.0f, 0.0f), 0u);
+    assert_int_equal(ho_idle(0.01f, 4u, nbbb, 0.0f, 0.0f), 0u); /* its NBBB at 10 ms */
+    assert_int_equal(ho_idle(0.02f, 3u, nnb, 0.0f, 0.0f), 0u);  /* its NNB at 20 ms */
+    /* relaxing, and stretched relaxed in a gait of +-5 % at 1 Hz: no
+       latch (ho_idle asserts it); the gait latched at the tenth tick
+       before the relaxed fibres took the passive law's slack slope in
+       the Jacobian (core/dmm_newton.c, DMM_RELAXED_ACT), and relaxing
+       refused a tick in ten */
+    assert_true(ho_idle(0.02f, 3u, nnb, 0.5f, 0.0f) <= 20u);
+    assert_true(ho_idle(0.01f, 4u, nbbb, 0.0f, 0.05f) <= 20u);
+    assert_true(ho_idle(0.02f, 3u, nnb, 0.0f, 0.05f) <= 50u);
 }
 
 int main(void)
