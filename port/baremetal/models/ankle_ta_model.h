@@ -37,8 +37,8 @@ extern "C" {
 /* The schedule NC (the cheapest that refuses no tick and is within 1e-4 on the ramp) at dt = 0.001 s, bdf2, against the run to convergence
  * (tools/bench/bench_proof.h; docs/benchmarks.md):
  *   class      start  refused (converged run's)  peak deviation  longest run > 1e-3 (ticks)
- *   ramp       rest         0 (0)        6.88e-06  0
- *   ramp       held         0 (0)        6.88e-06  0
+ *   ramp       rest         0 (0)        1.09e-05  0
+ *   ramp       held         0 (0)        1.09e-05  0
  *   step-up    rest         0 (0)         0.00562  23
  *   step-up    held         0 (0)         0.00562  23
  *   step-down  rest         0 (0)        0.000261  0
