@@ -61,12 +61,17 @@ ok $? "the check's length, $L mm, is the one it prints"
 # pivot (~3e-7 of the scaled rigidity) cannot be told from a mechanism's
 # rounding; the probe's second look in double (port/host/dmm_diag.c)
 # builds them, and their checks deliver F0 cos(pennation).
+# builds F0 L_OPT L_TS PENNATION: dmm-mkmuscle builds it, and its check
+# delivers F0 cos(pennation)
+builds() {
+    rm -rf "$TMP/built"
+    "$MK" --max-isometric-force "$1" --optimal-fibre-length "$2" --tendon-slack-length "$3" \
+        --pennation "$4" -o "$TMP/built" >"$TMP/out" 2>&1 &&
+        grep -q "check: full activation.*= 1.0000 F0 cos(pennation)" "$TMP/out"
+}
 for m in "grac 162 352 126 3" "sart 249.4 403 124 1.5"; do
     set -- $m
-    rm -rf "$TMP/$1"
-    "$MK" --max-isometric-force "$2" --optimal-fibre-length "$3" --tendon-slack-length "$4" \
-        --pennation "$5" -o "$TMP/$1" >"$TMP/out" 2>&1 &&
-        grep -q "check: full activation.*= 1.0000 F0 cos(pennation)" "$TMP/out"
+    builds "$2" "$3" "$4" "$5"
     ok $? "the $1 of OpenSim's models ($2 N, $3 mm fibres at $5 degrees) builds, not a mechanism"
 done
 
@@ -88,10 +93,7 @@ ok $? "20 N on 10 mm fibres with a 400 mm tendon: the area calibrated within 1e-
 # builds them.
 for m in "20 250 400 30" "1 100 400 30" "50 250 400 45" "1 50 400 5"; do
     set -- $m
-    rm -rf "$TMP/weak"
-    "$MK" --max-isometric-force "$1" --optimal-fibre-length "$2" --tendon-slack-length "$3" \
-        --pennation "$4" -o "$TMP/weak" >"$TMP/out" 2>&1 &&
-        grep -q "check: full activation.*= 1.0000 F0 cos(pennation)" "$TMP/out"
+    builds "$1" "$2" "$3" "$4"
     ok $? "a weak muscle, $1 N on $2 mm fibres with a $3 mm tendon at $4 degrees, builds and delivers F0 cos(pennation)"
 done
 

@@ -38,13 +38,18 @@ rc=$?
     [ "$(grep -c '^nRows=' "$TMP/evil.sto")" = 1 ] && ! grep -q '^int injected' "$TMP/evil.sto"
 ok $? "dmm run --format sto on that directory: the header keeps its 8 lines, endheader once"
 
-# name NAME: dmmgen refuses --name NAME, and writes nothing
-name() {
+# gen_refuses NAME PATTERN LABEL: dmmgen refuses --name NAME with a
+# message matching PATTERN, and writes nothing
+gen_refuses() {
     rm -rf "$TMP/out" && mkdir "$TMP/out"
     "$GEN" "$BASE" --name "$1" -o "$TMP/out" >"$TMP/stdout" 2>"$TMP/stderr"
-    why=$(refused $? "--name '$1': reserved")
+    why=$(refused $? "$2")
     [ -n "$(ls "$TMP/out")" ] && why="$why; wrote $(ls "$TMP/out" | tr '\n' ' ')"
-    verdict "dmmgen refuses --name $1 ($2)" "$why"
+    verdict "$3" "$why"
+}
+# name NAME WHY: a reserved name
+name() {
+    gen_refuses "$1" "--name '$1': reserved" "dmmgen refuses --name $1 ($2)"
 }
 name dmm "NAME_model would be the type dmm_model"
 name dmm_tick "NAME_config would be the type dmm_tick_config"
@@ -70,11 +75,8 @@ name int "a C keyword"
 name bool "a C23 keyword"
 # badname NAME REASON: refused with what is wrong with NAME, not the usage alone
 badname() {
-    rm -rf "$TMP/out" && mkdir "$TMP/out"
-    "$GEN" "$BASE" --name "$1" -o "$TMP/out" >"$TMP/stdout" 2>"$TMP/stderr"
-    why=$(refused $? "^dmmgen: --name '.*': $2 \\(a C identifier in lower case\\)")
-    [ -n "$(ls "$TMP/out")" ] && why="$why; wrote $(ls "$TMP/out" | tr '\n' ' ')"
-    verdict "dmmgen refuses --name '$1' saying why ($2)" "$why"
+    gen_refuses "$1" "^dmmgen: --name '.*': $2 \\(a C identifier in lower case\\)" \
+        "dmmgen refuses --name '$1' saying why ($2)"
 }
 badname 1abc "it must begin with a lower-case letter"
 badname Abc "it must begin with a lower-case letter"

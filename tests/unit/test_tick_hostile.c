@@ -34,19 +34,27 @@ static dmm_tick ho_tick;
 
 /* Runs class cls (hostile_classes.h) on the model in ho_in at control
  * period dt (s); the refused ticks. */
-static uint32_t ho_run_dt(int cls, uint16_t iterations, uint32_t schedule, float dt)
+/* The loaded model's own settings at period dt with bdf2 and the given
+ * fixed schedule. */
+static dmm_tick_config ho_config(float dt, uint16_t iterations, uint32_t schedule)
 {
     dmm_tick_config c = dmm_tick_config_default(dt, iterations);
-    dmm_storage mem = DMM_STORAGE(ho_state, ho_work, ho_index);
-    float l0 = fabsf(ho_in.model.muscle_len0);
-    uint32_t refused = 0u;
-    hostile_gen g;
-    int k;
     c.core = ho_in.p.cfg;
     c.core.dt = dt;
     c.core.integrator = (uint8_t)DMM_BDF2;
     c.core.iterations = iterations;
     c.core.schedule = schedule;
+    return c;
+}
+
+static uint32_t ho_run_dt(int cls, uint16_t iterations, uint32_t schedule, float dt)
+{
+    dmm_tick_config c = ho_config(dt, iterations, schedule);
+    dmm_storage mem = DMM_STORAGE(ho_state, ho_work, ho_index);
+    float l0 = fabsf(ho_in.model.muscle_len0);
+    uint32_t refused = 0u;
+    hostile_gen g;
+    int k;
     hostile_start(&g, cls);
     assert_int_equal(dmm_tick_init(&ho_tick, &ho_in.model, &c, &mem), DMM_OK);
     for (k = 1; k <= HO_TICKS; k++) {
@@ -366,16 +374,11 @@ static void test_length_step_in_one_tick(void **state)
 static uint32_t ho_idle(float dt, uint16_t iterations, uint32_t schedule, float relax_after,
                         float amplitude)
 {
-    dmm_tick_config c = dmm_tick_config_default(dt, iterations);
+    dmm_tick_config c = ho_config(dt, iterations, schedule);
     dmm_storage mem = DMM_STORAGE(ho_state, ho_work, ho_index);
     float l0 = fabsf(ho_in.model.muscle_len0);
     uint32_t refused = 0u;
     int k;
-    c.core = ho_in.p.cfg;
-    c.core.dt = dt;
-    c.core.integrator = (uint8_t)DMM_BDF2;
-    c.core.iterations = iterations;
-    c.core.schedule = schedule;
     assert_int_equal(dmm_tick_init(&ho_tick, &ho_in.model, &c, &mem), DMM_OK);
     for (k = 1; k <= 1000; k++) {
         float e = (float)k * dt <= relax_after ? 1.0f : 0.0f;
