@@ -780,9 +780,13 @@ static void gen_name_err(const char *name, const char *why)
     char shown[64];
     size_t k;
     /* the name as given, its control bytes as '?', cut at 40 */
-    for (k = 0; name[k] != '\0' && k < 40u; k++) {
+    for (k = 0; k < 40u && name[k] != '\0'; k++) {
         unsigned char c = (unsigned char)name[k];
-        shown[k] = c < 0x20u || c == 0x7Fu ? '?' : (char)c;
+        char ch = name[k];
+        if (c < 0x20u || c == 0x7Fu) {
+            ch = '?';
+        }
+        shown[k] = ch;
     }
     shown[k] = '\0';
     fprintf(stderr, "dmmgen: --name '%s%s': %s (a C identifier in lower case)\n", shown,

@@ -201,15 +201,18 @@ static char *dmm_text_slurp(FILE *f, size_t *size, const char *path, dmm_err *e)
 static int dmm_text_utf16(const char *buf, size_t n)
 {
     const unsigned char *u = (const unsigned char *)buf;
-    size_t k, lim = n < 64u ? n : 64u;
+    size_t k;
     int odd = 1, even = 1;
-    if (n >= 2u && ((u[0] == 0xFFu && u[1] == 0xFEu) || (u[0] == 0xFEu && u[1] == 0xFFu))) {
-        return 1;
-    }
-    if (lim < 4u) {
+    if (n < 2u) {
         return 0;
     }
-    for (k = 0; k + 1u < lim; k += 2u) {
+    if ((u[0] == 0xFFu && u[1] == 0xFEu) || (u[0] == 0xFEu && u[1] == 0xFFu)) {
+        return 1;
+    }
+    if (n < 4u) {
+        return 0;
+    }
+    for (k = 0; k + 1u < n && k < 64u; k += 2u) {
         even &= u[k] == 0u && u[k + 1u] != 0u;
         odd &= u[k + 1u] == 0u && u[k] != 0u;
     }
