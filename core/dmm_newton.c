@@ -51,17 +51,21 @@ static dmm_outcome dmm_newton_solve(dmm_instance *s)
 {
     dmm_lu_shape sh = dmm_asm_shape(s);
     dmm_lu_units u;
+    const dmm_lu_units *look = 0;
     uint32_t bad;
-    u.panel = s->model->panel;
-    u.n_panels = s->model->n_panels;
-    u.k_scale = s->jac_kscale;
-    u.g_scale = s->jac_gscale;
     /* the second look only without a mass term (static and quasi-static
        steps: dmm-mkmuscle's check, dmm_reset_equilibrium): in a dynamic
        step the mass dominates a soft direction's pivot, and one that fails
        the first test is a step to refuse and retry shorter (accepted, the
        converged run of a harsh gait refused 524 ticks instead of 98) */
-    bad = dmm_lu_factor_at(s->jac, &sh, s->piv, s->jac_scale, s->ic.c_a > 0.0f ? 0 : &u);
+    if (!(s->ic.c_a > 0.0f)) {
+        u.panel = s->model->panel;
+        u.n_panels = s->model->n_panels;
+        u.k_scale = s->jac_kscale;
+        u.g_scale = s->jac_gscale;
+        look = &u;
+    }
+    bad = dmm_lu_factor_at(s->jac, &sh, s->piv, s->jac_scale, look);
     if (bad != 0u) {
         s->info.failed_unknown = (int16_t)(bad - 1u);
         return DMM_SINGULAR;
